@@ -1,0 +1,2 @@
+roadfleet_library(signal DEPS Eigen3::Eigen)
+roadfleet_tests(signal)

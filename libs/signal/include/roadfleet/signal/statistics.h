@@ -1,0 +1,14 @@
+#pragma once
+#include <span>
+
+namespace roadfleet {
+
+double mean(std::span<const double> x);
+/// Root mean square about zero.
+double rms(std::span<const double> x);
+/// Population variance about the mean.
+double variance(std::span<const double> x);
+/// Pearson correlation coefficient; 0 if either signal is constant.
+double correlation(std::span<const double> a, std::span<const double> b);
+
+}  // namespace roadfleet

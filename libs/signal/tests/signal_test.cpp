@@ -1,0 +1,85 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "roadfleet/signal/band_pass.h"
+#include "roadfleet/signal/butterworth.h"
+#include "roadfleet/signal/detrend.h"
+#include "roadfleet/signal/resample.h"
+#include "roadfleet/signal/statistics.h"
+
+namespace roadfleet {
+namespace {
+
+std::vector<double> sine(double f_hz, double fs, std::size_t n) {
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = std::sin(2 * std::numbers::pi * f_hz * static_cast<double>(i) / fs);
+  return x;
+}
+
+TEST(Butterworth, LowpassZeroPhaseGainAtCutoffIsHalf) {
+  const double fs = 1000, fc = 50;
+  const auto sos = butterworth_lowpass(4, fc, fs);
+  const auto x = sine(fc, fs, 20000);
+  const auto y = filtfilt(sos, x);
+  // interior amplitude, |H|^2 = 0.5 at the cut-off
+  const std::span<const double> mid(y.data() + 5000, 10000);
+  EXPECT_NEAR(rms(mid) * std::sqrt(2.0), 0.5, 5e-3);
+  // no phase shift: the peak of the output lines up with the input
+  EXPECT_GT(correlation(mid, std::span<const double>(x.data() + 5000, 10000)), 0.999);
+}
+
+TEST(Butterworth, PassbandAndStopband) {
+  const double fs = 1000;
+  const auto sos = butterworth_lowpass(4, 50, fs);
+  const auto pass = filtfilt(sos, sine(10, fs, 20000));
+  const auto stop = filtfilt(sos, sine(200, fs, 20000));
+  EXPECT_NEAR(rms(std::span<const double>(pass.data() + 5000, 10000)) * std::sqrt(2.0), 1.0, 1e-3);
+  EXPECT_LT(rms(std::span<const double>(stop.data() + 5000, 10000)) * std::sqrt(2.0), 1e-4);
+  const auto hp = butterworth_highpass(4, 50, fs);
+  const auto hpass = filtfilt(hp, sine(200, fs, 20000));
+  EXPECT_NEAR(rms(std::span<const double>(hpass.data() + 5000, 10000)) * std::sqrt(2.0), 1.0, 1e-3);
+}
+
+TEST(Butterworth, RejectsBadDesign) {
+  EXPECT_THROW(butterworth_lowpass(3, 10, 100), std::invalid_argument);
+  EXPECT_THROW(butterworth_lowpass(4, 60, 100), std::invalid_argument);
+}
+
+TEST(Detrend, RemovesQuadraticExactly) {
+  std::vector<double> x(1000);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = 3.0 + 0.01 * i - 2e-5 * i * i;
+  const auto d = detrend_polynomial(x, 2);
+  EXPECT_LT(rms(d), 1e-10);
+}
+
+TEST(BandPass, KeepsInBandDropsOutOfBand) {
+  const double dx = 0.05;
+  const std::size_t n = 4000;  // 200 m
+  std::vector<double> in_band(n), out_band(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = dx * static_cast<double>(i);
+    in_band[i] = std::sin(2 * std::numbers::pi * x / 5.0);
+    out_band[i] = std::sin(2 * std::numbers::pi * x / 100.0) + std::sin(2 * std::numbers::pi * x / 0.2);
+  }
+  std::vector<double> sum(n);
+  for (std::size_t i = 0; i < n; ++i) sum[i] = in_band[i] + out_band[i];
+  EXPECT_LT(band_error(sum, in_band, dx), 0.05);
+  EXPECT_GT(band_correlation(sum, in_band, dx), 0.99);
+}
+
+TEST(Resample, LinearAndNanOutside) {
+  const std::vector<double> x{0, 1, 2}, y{0, 10, 40};
+  const std::vector<double> q{-1, 0.5, 1.5, 2, 3};
+  const auto r = interpolate_linear(x, y, q);
+  EXPECT_TRUE(std::isnan(r[0]));
+  EXPECT_DOUBLE_EQ(r[1], 5);
+  EXPECT_DOUBLE_EQ(r[2], 25);
+  EXPECT_DOUBLE_EQ(r[3], 40);
+  EXPECT_TRUE(std::isnan(r[4]));
+}
+
+}  // namespace
+}  // namespace roadfleet

@@ -1,0 +1,20 @@
+#pragma once
+// Sprung-mass vehicle (paper Fig. 1a, Eq. 1-2): one body of mass m on a tyre/suspension
+// spring k, no damping. Equation of motion
+//     m y'' + k (y - r) = 0                                           (Eq. 1-2)
+// with y the body displacement and r the road elevation under the wheel.
+namespace roadfleet {
+
+struct SprungMassParameters {
+  double m_kg = 0.0;
+  double k_N_per_m = 0.0;
+
+  /// The only group the direct-integration inverse sees: r = y + (m/k) y''.
+  double m_over_k_s2() const { return m_kg / k_N_per_m; }
+  friend bool operator==(const SprungMassParameters&, const SprungMassParameters&) = default;
+};
+
+/// Throws std::invalid_argument naming the field unless m and k are finite and > 0.
+void validate(const SprungMassParameters& p);
+
+}  // namespace roadfleet
