@@ -1,0 +1,2 @@
+roadfleet_library(road DEPS roadfleet::signal)
+roadfleet_tests(road)
