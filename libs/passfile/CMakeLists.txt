@@ -1,0 +1,2 @@
+roadfleet_library(passfile DEPS roadfleet::vehicle)
+roadfleet_tests(passfile)
