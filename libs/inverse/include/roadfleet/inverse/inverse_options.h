@@ -1,0 +1,35 @@
+#pragma once
+#include <span>
+
+#include "roadfleet/vehicle/newmark.h"
+
+namespace roadfleet {
+
+struct InverseOptions {
+  /// The paper's constants by default (Eq. 10); use the same as the forward model for an
+  /// exact algebraic inverse.
+  NewmarkConstants newmark{};
+  /// Zero-phase low-pass of the measured signals before the inverse (band_limit.h);
+  /// 0 disables it (noise-free round-off checks).
+  double band_limit_cutoff_hz = 0.0;
+  int band_limit_order = 4;
+  /// Least-squares detrend of the integrated body motion over the pass, in time: body
+  /// displacement (quadratic: bias b gives b t^2/2, a velocity error dv gives dv t),
+  /// body velocity and pitch angle (linear). The vehicle's true mean motion over a pass
+  /// is level, so this removes the unknown integration constants and sensor bias where
+  /// they are polynomial, in time, before speed variations bend them in distance. Off
+  /// for the exact round-off check, where the initial state is known.
+  bool detrend_body_motion = true;
+  /// The unknown initial state of the inverse (theta'' and the axle states at the first
+  /// sample) causes a transient that decays with -(1-gamma)/gamma per step and with the
+  /// suspension time constant Cs/Ks: profiles are NaN for this long from the start so no
+  /// later step (detrend, filters, consensus) sees it. 0 keeps every sample.
+  double settle_time_s = 0.3;
+};
+
+/// Number of leading samples covered by options.settle_time_s at interval dt_s.
+std::size_t settling_samples(const InverseOptions& options, double dt_s);
+/// Sets those leading samples of a profile to NaN.
+void mark_settling(const InverseOptions& options, double dt_s, std::span<double> profile_m);
+
+}  // namespace roadfleet
