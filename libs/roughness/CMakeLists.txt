@@ -1,0 +1,3 @@
+roadfleet_library(roughness DEPS roadfleet::signal roadfleet::road)
+roadfleet_tests(roughness)
+roadfleet_benchmark(roughness)
