@@ -1,0 +1,360 @@
+#include "roadfleet/geo/map_matching.h"
+
+#include <GeographicLib/LocalCartesian.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "roadfleet/passfile/pass_kinematics.h"
+
+namespace roadfleet {
+
+struct NetworkProjector::PlanarRoad {
+  GeographicLib::LocalCartesian frame;
+  std::vector<double> x, y;  // east, north of each vertex [m]
+  double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
+};
+
+NetworkProjector::NetworkProjector(const RoadNetwork& net) : net_(&net) {
+  for (const Road& road : net.roads()) {
+    PlanarRoad pr{GeographicLib::LocalCartesian(road.vertices[0].lat_deg, road.vertices[0].lon_deg, 0.0), {}, {}};
+    for (const GeoPoint& v : road.vertices) {
+      double x = 0, y = 0, z = 0;
+      pr.frame.Forward(v.lat_deg, v.lon_deg, 0.0, x, y, z);
+      pr.x.push_back(x);
+      pr.y.push_back(y);
+    }
+    pr.xmin = *std::min_element(pr.x.begin(), pr.x.end());
+    pr.xmax = *std::max_element(pr.x.begin(), pr.x.end());
+    pr.ymin = *std::min_element(pr.y.begin(), pr.y.end());
+    pr.ymax = *std::max_element(pr.y.begin(), pr.y.end());
+    roads_.push_back(std::move(pr));
+  }
+}
+
+NetworkProjector::~NetworkProjector() = default;
+
+namespace {
+
+struct SegmentFoot {
+  double dist = 0, chainage = 0, lateral = 0, heading = 0;
+};
+
+SegmentFoot foot_on_segment(const std::vector<double>& xs, const std::vector<double>& ys, const Road& road,
+                            std::size_t i, double px, double py) {
+  const double ax = xs[i], ay = ys[i];
+  const double dx = xs[i + 1] - ax, dy = ys[i + 1] - ay;
+  const double l2 = dx * dx + dy * dy;
+  double u = l2 > 0 ? ((px - ax) * dx + (py - ay) * dy) / l2 : 0.0;
+  u = std::clamp(u, 0.0, 1.0);
+  const double fx = ax + u * dx, fy = ay + u * dy;
+  SegmentFoot f;
+  f.dist = std::hypot(px - fx, py - fy);
+  f.chainage = road.chainage_m[i] + u * (road.chainage_m[i + 1] - road.chainage_m[i]);
+  const double cross = dx * (py - ay) - dy * (px - ax);
+  f.lateral = cross >= 0 ? f.dist : -f.dist;
+  double az = std::atan2(dx, dy) * 180.0 / std::numbers::pi;
+  if (az < 0) az += 360.0;
+  f.heading = az;
+  return f;
+}
+
+}  // namespace
+
+RoadProjection NetworkProjector::project(std::size_t r, GeoPoint p) const {
+  const PlanarRoad& pr = roads_.at(r);
+  const Road& road = net_->roads()[r];
+  double px = 0, py = 0, pz = 0;
+  pr.frame.Forward(p.lat_deg, p.lon_deg, 0.0, px, py, pz);
+  RoadProjection best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < pr.x.size(); ++i) {
+    const SegmentFoot f = foot_on_segment(pr.x, pr.y, road, i, px, py);
+    if (f.dist < best_d) {
+      best_d = f.dist;
+      best = {r, i, f.chainage, f.lateral, f.heading};
+    }
+  }
+  return best;
+}
+
+std::vector<RoadProjection> NetworkProjector::candidates(std::size_t r, GeoPoint p, double max_lateral_m) const {
+  const PlanarRoad& pr = roads_.at(r);
+  const Road& road = net_->roads()[r];
+  double px = 0, py = 0, pz = 0;
+  pr.frame.Forward(p.lat_deg, p.lon_deg, 0.0, px, py, pz);
+  std::vector<RoadProjection> all;
+  if (px < pr.xmin - max_lateral_m || px > pr.xmax + max_lateral_m || py < pr.ymin - max_lateral_m ||
+      py > pr.ymax + max_lateral_m)
+    return all;
+  for (std::size_t i = 0; i + 1 < pr.x.size(); ++i) {
+    const SegmentFoot f = foot_on_segment(pr.x, pr.y, road, i, px, py);
+    if (f.dist <= max_lateral_m) all.push_back({r, i, f.chainage, f.lateral, f.heading});
+  }
+  std::sort(all.begin(), all.end(),
+            [](const RoadProjection& a, const RoadProjection& b) { return std::abs(a.lateral_m) < std::abs(b.lateral_m); });
+  std::vector<RoadProjection> out;
+  for (const auto& c : all) {
+    const bool near_kept = std::any_of(out.begin(), out.end(), [&](const RoadProjection& k) {
+      return std::abs(k.chainage_m - c.chainage_m) < 2.0 * max_lateral_m;
+    });
+    if (!near_kept) out.push_back(c);
+  }
+  return out;
+}
+
+std::optional<RoadProjection> NetworkProjector::nearest(GeoPoint p, double max_lateral_m) const {
+  std::optional<RoadProjection> best;
+  for (std::size_t r = 0; r < roads_.size(); ++r) {
+    const auto c = candidates(r, p, max_lateral_m);
+    if (!c.empty() && (!best || std::abs(c.front().lateral_m) < std::abs(best->lateral_m))) best = c.front();
+  }
+  return best;
+}
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const std::size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + m, v.end());
+  double med = v[m];
+  if (v.size() % 2 == 0) med = 0.5 * (med + *std::max_element(v.begin(), v.begin() + m));
+  return med;
+}
+
+struct Run {
+  std::size_t road = 0;
+  std::vector<std::size_t> fixes;  // accepted fix indices, increasing
+};
+
+struct LineFit {
+  double a = 0, b = 1;
+  std::vector<bool> inlier;
+  double rms = 0;
+};
+
+/// Least squares of c = a + b s over the inliers; b fixed to `sign` unless free_b.
+void solve(const std::vector<double>& s, const std::vector<double>& c, double sign, bool free_b, LineFit& f) {
+  double n = 0, ss = 0, sc = 0, sss = 0, ssc = 0;
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    if (!f.inlier[j]) continue;
+    n += 1;
+    ss += s[j];
+    sc += c[j];
+    sss += s[j] * s[j];
+    ssc += s[j] * c[j];
+  }
+  if (n == 0) return;
+  const double var = sss / n - (ss / n) * (ss / n);
+  if (free_b && n >= 3 && var > 1.0) {
+    f.b = (ssc / n - (ss / n) * (sc / n)) / var;
+    f.a = sc / n - f.b * ss / n;
+  } else {
+    f.b = sign;
+    f.a = (sc - sign * ss) / n;
+  }
+}
+
+/// Robust sigma 1.4826·MAD, floored.
+double robust_sigma(const std::vector<double>& r, double floor) {
+  const double med = median(r);
+  std::vector<double> dev(r.size());
+  for (std::size_t j = 0; j < r.size(); ++j) dev[j] = std::abs(r[j] - med);
+  return std::max(1.4826 * median(dev), floor);
+}
+
+/// Along-road fit with outlier rejection; fixes whose lateral distance is an outlier
+/// (vehicle leaving the road, multipath across the road) are excluded throughout.
+LineFit robust_fit(const std::vector<double>& s, const std::vector<double>& c, const std::vector<double>& lateral,
+                   double sign, bool free_b, const MapMatchingOptions& opt) {
+  LineFit f;
+  f.b = sign;
+  std::vector<double> d(s.size());
+  for (std::size_t j = 0; j < s.size(); ++j) d[j] = c[j] - sign * s[j];
+  f.a = median(d);  // robust start
+  f.inlier.assign(s.size(), true);
+  const double lat_med = median(lateral);
+  const double lat_sigma = robust_sigma(lateral, opt.min_sigma_m);
+  std::vector<bool> lat_ok(s.size());
+  for (std::size_t j = 0; j < s.size(); ++j)
+    lat_ok[j] = std::abs(lateral[j] - lat_med) <= opt.lateral_outlier_sigmas * lat_sigma;
+  std::vector<double> r(s.size());
+  for (int iter = 0; iter < 30; ++iter) {
+    for (std::size_t j = 0; j < s.size(); ++j) r[j] = c[j] - (f.a + f.b * s[j]);
+    // First MAD (robust start), then the RMS of the current inliers (more efficient).
+    double sigma = robust_sigma(r, opt.min_sigma_m);
+    if (iter > 0) {
+      double sum = 0;
+      std::size_t k = 0;
+      for (std::size_t j = 0; j < s.size(); ++j)
+        if (f.inlier[j]) sum += r[j] * r[j], ++k;
+      if (k > 2) sigma = std::max(std::sqrt(sum / double(k - 1)), opt.min_sigma_m);
+    }
+    std::vector<bool> in(s.size());
+    std::size_t n_in = 0;
+    for (std::size_t j = 0; j < s.size(); ++j)
+      n_in += (in[j] = lat_ok[j] && std::abs(r[j]) <= opt.outlier_sigmas * sigma);
+    if (n_in < 2) break;
+    const bool changed = in != f.inlier || iter == 0;
+    f.inlier = std::move(in);
+    solve(s, c, sign, free_b, f);
+    if (!changed) break;
+  }
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t j = 0; j < s.size(); ++j)
+    if (f.inlier[j]) {
+      const double e = c[j] - (f.a + f.b * s[j]);
+      sum += e * e;
+      ++n;
+    }
+  f.rms = n ? std::sqrt(sum / double(n)) : 0.0;
+  return f;
+}
+
+}  // namespace
+
+std::vector<MatchedSpan> match_pass(const NetworkProjector& proj, const Pass& pass, const MapMatchingOptions& opt) {
+  const std::vector<double> dist = distance_from_speed(pass);  // throws without fixes
+  const RoadNetwork& net = proj.network();
+  const std::size_t n_roads = net.roads().size();
+  const auto& fixes = pass.fixes;
+  const std::size_t n_fix = fixes.size();
+
+  // Candidates of every fix on every road.
+  std::vector<std::vector<std::vector<RoadProjection>>> cand(n_fix, std::vector<std::vector<RoadProjection>>(n_roads));
+  for (std::size_t j = 0; j < n_fix; ++j)
+    for (std::size_t r = 0; r < n_roads; ++r)
+      cand[j][r] = proj.candidates(r, {fixes[j].lat_deg, fixes[j].lon_deg}, opt.max_lateral_m);
+
+  // Runs of fixes per road, with hysteresis.
+  std::vector<Run> runs;
+  const std::size_t none = std::numeric_limits<std::size_t>::max();
+  std::size_t cur = none, streak = 0;
+  for (std::size_t j = 0; j < n_fix; ++j) {
+    if (cur != none && !cand[j][cur].empty()) {
+      runs.back().fixes.push_back(j);
+      streak = 0;
+      continue;
+    }
+    std::size_t best = none;
+    double best_lat = std::numeric_limits<double>::infinity();
+    for (std::size_t r = 0; r < n_roads; ++r)
+      if (!cand[j][r].empty() && std::abs(cand[j][r].front().lateral_m) < best_lat) {
+        best_lat = std::abs(cand[j][r].front().lateral_m);
+        best = r;
+      }
+    if (best != none) {
+      cur = best;
+      runs.push_back({best, {j}});
+      streak = 0;
+    } else if (++streak >= opt.off_road_fixes_to_split) {
+      cur = none;
+    }
+  }
+
+  std::vector<MatchedSpan> spans;
+  for (const Run& run : runs) {
+    const std::size_t m = run.fixes.size();
+    if (m < opt.min_fixes) continue;
+    const Road& road = net.roads()[run.road];
+    std::vector<double> s(m), c(m), lat(m);
+    std::vector<std::size_t> choice(m, 0);
+    for (std::size_t k = 0; k < m; ++k) {
+      s[k] = dist[fixes[run.fixes[k]].sample_index];
+      c[k] = cand[run.fixes[k]][run.road][0].chainage_m;
+      lat[k] = cand[run.fixes[k]][run.road][0].lateral_m;
+    }
+    if (s.back() - s.front() < opt.min_progress_m) continue;
+    // Direction: median slope of chainage over distance for pairs half the run apart.
+    std::vector<double> slopes;
+    const std::size_t h = std::max<std::size_t>(1, m / 2);
+    for (std::size_t k = 0; k + h < m; ++k)
+      if (s[k + h] - s[k] > 1.0) slopes.push_back((c[k + h] - c[k]) / (s[k + h] - s[k]));
+    if (slopes.empty()) continue;
+    const double sign = median(slopes) >= 0 ? 1.0 : -1.0;
+
+    LineFit fit;
+    for (int pass_no = 0; pass_no < 4; ++pass_no) {
+      fit = robust_fit(s, c, lat, sign, opt.fit_speed_scale, opt);
+      if (opt.fit_speed_scale && std::abs(std::abs(fit.b) - 1.0) > opt.max_speed_scale_error)
+        fit = robust_fit(s, c, lat, sign, false, opt);
+      // Re-assign each fix to the candidate nearest the fitted chainage.
+      bool changed = false;
+      for (std::size_t k = 0; k < m; ++k) {
+        const auto& cs = cand[run.fixes[k]][run.road];
+        const double pred = fit.a + fit.b * s[k];
+        std::size_t bestc = 0;
+        for (std::size_t q = 1; q < cs.size(); ++q)
+          if (std::abs(cs[q].chainage_m - pred) < std::abs(cs[bestc].chainage_m - pred)) bestc = q;
+        if (bestc != choice[k]) {
+          choice[k] = bestc;
+          c[k] = cs[bestc].chainage_m;
+          lat[k] = cs[bestc].lateral_m;
+          changed = true;
+        }
+      }
+      if (!changed) break;
+    }
+
+    MatchedSpan span;
+    span.road_id = road.road_id;
+    span.road_index = run.road;
+    span.forward = fit.b > 0;
+    span.offset_m = fit.a;
+    span.speed_scale = std::abs(fit.b);
+    span.residual_rms_m = fit.rms;
+    double lat2 = 0;
+    for (std::size_t k = 0; k < m; ++k)
+      if (fit.inlier[k]) {
+        ++span.fixes_used;
+        const double l = cand[run.fixes[k]][run.road][choice[k]].lateral_m;
+        lat2 += l * l;
+      }
+    span.lateral_rms_m = span.fixes_used ? std::sqrt(lat2 / double(span.fixes_used)) : 0.0;
+    span.fixes_rejected = (run.fixes.back() - run.fixes.front() + 1) - span.fixes_used;
+    if (span.fixes_used < opt.min_fixes) continue;
+
+    // Span from the first to the last inlier fix; to the pass ends if every fix before
+    // (after) it belongs to this run.
+    std::size_t k_first = 0, k_last = m - 1;
+    while (!fit.inlier[k_first]) ++k_first;
+    while (!fit.inlier[k_last]) --k_last;
+    std::size_t first = fixes[run.fixes[k_first]].sample_index;
+    std::size_t last = fixes[run.fixes[k_last]].sample_index;
+    if (run.fixes[k_first] == k_first) first = 0;
+    if (run.fixes[k_last] + (m - 1 - k_last) == n_fix - 1 && run.fixes.back() == n_fix - 1) last = pass.size() - 1;
+    auto chain = [&](std::size_t i) { return fit.a + fit.b * dist[i]; };
+    auto on_road = [&](std::size_t i) {
+      const double v = chain(i);
+      return v >= 0.0 && v <= road.length_m();
+    };
+    while (first <= last && !on_road(first)) ++first;
+    while (last > first && !on_road(last)) --last;
+    if (first > last || !on_road(first)) continue;
+    span.first_sample = first;
+    span.last_sample = last;
+    span.chainage_m.resize(last - first + 1);
+    for (std::size_t i = first; i <= last; ++i) span.chainage_m[i - first] = chain(i);
+    spans.push_back(std::move(span));
+  }
+  return spans;
+}
+
+std::vector<MatchedSpan> match_pass(const RoadNetwork& net, const Pass& pass, const MapMatchingOptions& options) {
+  const NetworkProjector proj(net);
+  return match_pass(proj, pass, options);
+}
+
+std::vector<bool> matched_samples(const std::vector<MatchedSpan>& spans, std::size_t sample_count) {
+  std::vector<bool> m(sample_count, false);
+  for (const auto& s : spans)
+    for (std::size_t i = s.first_sample; i <= s.last_sample && i < sample_count; ++i) m[i] = true;
+  return m;
+}
+
+}  // namespace roadfleet
