@@ -63,12 +63,12 @@ AxleProfiles invert_half_car(const HalfCarParameters& p, std::span<const double>
   validate(p);
   if (accel.size() != pitch_rate.size())
     throw std::invalid_argument("invert_half_car: acceleration and pitch rate differ in length");
-  const auto a = band_limit(accel, dt_s, options.band_limit_cutoff_hz, options.band_limit_order);
-  const auto w = band_limit(pitch_rate, dt_s, options.band_limit_cutoff_hz, options.band_limit_order);
-  BodyKinematics body =
-      integrate_body_kinematics(a, w, dt_s, options.newmark, initial ? initial->body : BodyInitialState{});
+  BodyKinematics body = integrate_body_kinematics(
+      band_limit(accel, dt_s, options.band_limit_cutoff_hz, options.band_limit_order),
+      band_limit(pitch_rate, dt_s, options.band_limit_cutoff_hz, options.band_limit_order), dt_s, options.newmark,
+      initial ? initial->body : BodyInitialState{});
   if (options.detrend_body_motion) detrend_body_motion(body);
-  AxleProfiles out{std::vector<double>(a.size()), std::vector<double>(a.size())};
+  AxleProfiles out{std::vector<double>(accel.size()), std::vector<double>(accel.size())};
   axle_profile(body, front_axle_coefficients(p), options.newmark, out.axle1_m, initial ? &initial->axle1 : nullptr);
   axle_profile(body, rear_axle_coefficients(p), options.newmark, out.axle2_m, initial ? &initial->axle2 : nullptr);
   mark_settling(options, dt_s, out.axle1_m);

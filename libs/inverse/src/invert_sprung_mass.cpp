@@ -14,10 +14,11 @@ void sprung_mass_profile(const BodyKinematics& body, double m_over_k_s2, std::sp
 std::vector<double> invert_sprung_mass(const SprungMassParameters& p, std::span<const double> accel, double dt_s,
                                        const InverseOptions& options, const BodyInitialState& initial) {
   validate(p);
-  const std::vector<double> a = band_limit(accel, dt_s, options.band_limit_cutoff_hz, options.band_limit_order);
-  BodyKinematics body = integrate_body_kinematics(a, {}, dt_s, options.newmark, initial);
+  BodyKinematics body = integrate_body_kinematics(
+      band_limit(accel, dt_s, options.band_limit_cutoff_hz, options.band_limit_order), {}, dt_s, options.newmark,
+      initial);
   if (options.detrend_body_motion) detrend_body_motion(body);
-  std::vector<double> r(a.size());
+  std::vector<double> r(accel.size());
   sprung_mass_profile(body, p.m_over_k_s2(), r);
   mark_settling(options, dt_s, r);
   return r;

@@ -2,24 +2,46 @@
 
 #include <Eigen/Dense>
 #include <stdexcept>
+#include <string>
 
 namespace roadfleet {
 
-std::vector<double> detrend_polynomial(std::span<const double> x, int degree) {
-  if (degree < 0) throw std::invalid_argument("detrend_polynomial: degree must be >= 0");
-  const Eigen::Index n = static_cast<Eigen::Index>(x.size());
-  std::vector<double> out(x.begin(), x.end());
-  if (n <= degree) return out;
-  // Legendre-like scaling of the abscissa to [-1, 1] keeps the normal equations well posed.
-  Eigen::MatrixXd V(n, degree + 1);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double s = n > 1 ? 2.0 * static_cast<double>(i) / static_cast<double>(n - 1) - 1.0 : 0.0;
+void detrend_polynomial_in_place(std::span<double> x, int degree) {
+  if (degree < 0 || degree > kMaxDetrendDegree)
+    throw std::invalid_argument("detrend_polynomial: degree must be 0.." + std::to_string(kMaxDetrendDegree));
+  const std::size_t n = x.size();
+  if (n <= static_cast<std::size_t>(degree)) return;
+  // Normal equations in one pass over the samples, with the abscissa scaled to [-1, 1]
+  // so that the monomial Gram matrix stays well conditioned for the low degrees used.
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDetrendDegree + 1, kMaxDetrendDegree + 1>;
+  using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDetrendDegree + 1, 1>;
+  const int m = degree + 1;
+  Small gram = Small::Zero(m, m);
+  SmallVec rhs = SmallVec::Zero(m);
+  const double scale = n > 1 ? 2.0 / static_cast<double>(n - 1) : 0.0;
+  const double shift = n > 1 ? 1.0 : 0.0;
+  double basis[kMaxDetrendDegree + 1];
+  for (std::size_t i = 0; i < n; ++i) {
+    const double s = scale * static_cast<double>(i) - shift;
     double p = 1.0;
-    for (int d = 0; d <= degree; ++d, p *= s) V(i, d) = p;
+    for (int d = 0; d < m; ++d, p *= s) basis[d] = p;
+    for (int r = 0; r < m; ++r) {
+      rhs(r) += x[i] * basis[r];
+      for (int c = 0; c <= r; ++c) gram(r, c) += basis[r] * basis[c];
+    }
   }
-  const Eigen::Map<const Eigen::VectorXd> y(x.data(), n);
-  const Eigen::VectorXd coeff = V.colPivHouseholderQr().solve(y);
-  Eigen::Map<Eigen::VectorXd>(out.data(), n) = y - V * coeff;
+  const SmallVec coeff = gram.selfadjointView<Eigen::Lower>().ldlt().solve(rhs);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double s = scale * static_cast<double>(i) - shift;
+    double fit = 0.0;
+    for (int d = m - 1; d >= 0; --d) fit = fit * s + coeff(d);  // Horner
+    x[i] -= fit;
+  }
+}
+
+std::vector<double> detrend_polynomial(std::span<const double> x, int degree) {
+  std::vector<double> out(x.begin(), x.end());
+  detrend_polynomial_in_place(out, degree);
   return out;
 }
 

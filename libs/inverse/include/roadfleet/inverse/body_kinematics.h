@@ -36,7 +36,9 @@ struct BodyKinematics {
 void detrend_body_motion(BodyKinematics& body);
 
 /// Bounce only (sprung mass: pitch_rate empty) or bounce and pitch (half-car).
-BodyKinematics integrate_body_kinematics(std::span<const double> accel_mps2, std::span<const double> pitch_rate_radps,
+/// The measured signals are taken by value and kept in the result (a_mps2,
+/// theta_rate_radps): move them in to avoid a copy.
+BodyKinematics integrate_body_kinematics(std::vector<double> accel_mps2, std::vector<double> pitch_rate_radps,
                                          double dt_s, NewmarkConstants newmark, const BodyInitialState& initial = {});
 
 }  // namespace roadfleet

@@ -8,5 +8,8 @@ namespace roadfleet {
 /// Degree 2 removes what an unknown initial velocity (linear) and a constant
 /// accelerometer bias (quadratic) leave after double integration.
 std::vector<double> detrend_polynomial(std::span<const double> x, int degree);
+void detrend_polynomial_in_place(std::span<double> x, int degree);
+
+inline constexpr int kMaxDetrendDegree = 8;
 
 }  // namespace roadfleet
