@@ -317,7 +317,7 @@ std::vector<MatchedSpan> match_pass(const NetworkProjector& proj, const Pass& pa
       }
     span.lateral_rms_m = span.fixes_used ? std::sqrt(lat2 / double(span.fixes_used)) : 0.0;
     span.fixes_rejected = (run.fixes.back() - run.fixes.front() + 1) - span.fixes_used;
-    if (span.fixes_used < opt.min_fixes) continue;
+    if (span.fixes_used < std::max<std::size_t>(opt.min_fixes, 2)) continue;
 
     // Span from the first to the last inlier fix; to the pass ends if every fix before
     // (after) it belongs to this run.
