@@ -1,0 +1,71 @@
+#pragma once
+// A simulated drive-by campaign, so the system can be tried without vehicles: a curved
+// road, its true profile, a fleet of vehicles whose parameters the solver is not told,
+// and their passes as a real recorder would write them (already moving when recording
+// starts, varying speed, GPS fixes with metres of error, noisy IMU).
+//
+// The vehicle responses come from the exact state-space model (exact_forward.h) at a
+// quarter of the sample interval, never from the Newmark code the inverse uses.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "roadfleet/geo/road_network.h"
+#include "roadfleet/passfile/pass.h"
+#include "roadfleet/road/iso8608.h"
+#include "roadfleet/road/road_profile.h"
+#include "roadfleet/vehicle/vehicle.h"
+
+namespace roadfleet {
+
+struct ScenarioConfig {
+  // Road
+  std::string road_id = "R1";
+  double road_length_m = 1000.0;
+  double turn_deg = 60.0;
+  GeoPoint origin{53.30, -6.22};
+  double heading_deg = 45.0;
+  double section_length_m = 100.0;
+  Iso8608Class road_class = Iso8608Class::B;
+  // Fleet
+  VehicleModel model = VehicleModel::half_car;
+  std::size_t vehicles = 6;
+  std::size_t passes_per_vehicle = 2;
+  /// Relative spread (uniform +-) of every parameter around the reference vehicle.
+  double parameter_spread = 0.10;
+  // Driving and recording
+  double speed_min_mps = 12.0, speed_max_mps = 25.0;
+  double sample_rate_hz = 1000.0;
+  double gps_rate_hz = 1.0;
+  double gps_error_m = 3.0;        ///< std of each horizontal coordinate
+  double gps_speed_error_mps = 0.1;
+  double snr_power_ratio = 100.0;  ///< Eq. 34-35; infinity for noise-free
+  /// Recording starts at a random chainage in [0, this] (vehicle already moving).
+  double max_start_offset_m = 150.0;
+  std::string start_utc_date = "2026-12-01";
+  std::uint64_t seed = 2026;
+};
+
+/// Loads a scenario YAML (keys as the fields above); unknown keys are an error naming
+/// the file and key.
+ScenarioConfig load_scenario_config(const std::filesystem::path& path);
+
+struct Scenario {
+  ScenarioConfig config;
+  GeneratedNetwork network;
+  RoadProfile true_profile;  ///< forward lane, tyre-patch filtered, chainage of the road
+  std::vector<Vehicle> vehicles;
+  std::vector<Pass> passes;
+};
+
+Scenario simulate_scenario(const ScenarioConfig& config);
+
+/// Writes DIR/roads.geojson, DIR/passes/<pass>.csv, DIR/truth/vehicles.yaml and
+/// DIR/truth/profile_<road>_fwd.csv (chainage_m,elevation_m).
+void write_scenario(const std::filesystem::path& dir, const Scenario& scenario);
+
+/// File name of a pass inside DIR/passes.
+std::string pass_file_name(const Pass& pass);
+
+}  // namespace roadfleet
