@@ -1,0 +1,13 @@
+find_package(Threads REQUIRED)
+roadfleet_library(consensus DEPS roadfleet::inverse roadfleet::optim roadfleet::signal roadfleet::vehicle Threads::Threads)
+if(TARGET roadfleet_consensus)
+  # The batched kernels are written for the auto-vectoriser (lanes = trials).
+  target_compile_options(roadfleet_consensus PRIVATE -O3)
+endif()
+roadfleet_tests(consensus DEPS roadfleet::simulation roadfleet::road yaml-cpp)
+roadfleet_benchmark(consensus DEPS roadfleet::simulation roadfleet::road yaml-cpp)
+foreach(t consensus_tests consensus_bench)
+  if(TARGET ${t})
+    target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/testsupport)
+  endif()
+endforeach()

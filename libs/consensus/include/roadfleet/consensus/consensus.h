@@ -1,0 +1,129 @@
+#pragma once
+// Fleet consensus solve: the vehicle parameters that make every profile agree
+// (Keenahan et al. 2019, Sec. 3, Eq. 32-33), paper-faithful and improved, side by side.
+//
+// PaperCrossEntropy — all parameters of all vehicles in one Cross-Entropy search, as in
+//   the paper: sprung mass (m, k) per vehicle; half-car the 12 parameters of Table 4 per
+//   vehicle (ms, Is, mu1, mu2, Ks1, Ks2, Cs1, Cs2, Kt1, Kt2, D1, D2; D1 + D2 enters
+//   the inverse, the rear axle is placed with the measured wheelbase). Elite 10 %,
+//   injection (cross_entropy.h). The objective is FleetObjective's J.
+//
+// Improved:
+//   sprung mass — r_v = x_v + c_v a_v is linear in c_v = m_v / k_v, and so is the
+//     per-profile detrend, so S(c) = sum_p || Pi (x_p + c_v(p) a_p) - mean ||^2 is a convex
+//     quadratic: its minimiser is the linear least-squares solution (column-pivoting QR
+//     of the (P G) x V design). Gauge: none needed — a direction of zero curvature needs
+//     c_v Pi a_v equal for every vehicle, i.e. proportional body accelerations on the
+//     grid, which different vehicles do not produce; rank is checked and reported.
+//     Anchored vehicles (known m/k) move to the right-hand side. J = 0 at the exact
+//     solution for noise-free data, so the minimisers of S and of J coincide there.
+//   half-car — each vehicle's profiles are invariant to the common scale of its masses,
+//     inertia, stiffnesses and dampings (exact), so only 10 groups per vehicle are
+//     searched: ln(Is/ms), ln(mu1/ms), ln(mu2/ms), ln(Ks1/ms), ln(Ks2/ms), ln(Cs1/ms),
+//     ln(Cs2/ms), ln(Kt1/ms), ln(Kt2/ms) and D1 / L with L the measured wheelbase
+//     (D2 = L - D1); ms is held at reference_ms_kg (the scale is reported, not found).
+//     An optional short CE stage, then a local refine: Levenberg-Marquardt on the spread
+//     residuals (Jacobian by forward differences, one vehicle at a time, normal
+//     equations assembled from per-vehicle blocks — the fleet-mean coupling is rank
+//     V, see consensus.cpp) or Nelder-Mead on J. Anchored vehicles are held fixed.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "roadfleet/consensus/fleet_data.h"
+#include "roadfleet/consensus/fleet_objective.h"
+#include "roadfleet/optim/cross_entropy.h"
+#include "roadfleet/optim/nelder_mead.h"
+#include "roadfleet/vehicle/half_car.h"
+#include "roadfleet/vehicle/sprung_mass.h"
+
+namespace roadfleet {
+
+enum class ConsensusMode { PaperCrossEntropy, Improved };
+enum class HalfCarRefine { None, LevenbergMarquardt, NelderMead };
+
+/// Number of searched groups per half-car vehicle in the improved mode.
+inline constexpr int kHalfCarGroupCount = 10;
+
+struct ConsensusOptions {
+  ConsensusMode mode = ConsensusMode::Improved;
+  FleetObjectiveOptions objective{};
+
+  /// CE settings (population, elite_fraction, smoothing, generations, tolerances,
+  /// injections, seed). initial_mean/std and bounds are set by the solver from the
+  /// fields below.
+  CrossEntropyOptions cross_entropy{};
+
+  // --- paper-faithful sprung mass: sampling distribution per vehicle (the paper gives
+  // the initial mean, Table 2 text; the std and bounds are this implementation's).
+  SprungMassParameters sprung_initial{10000, 3.0e5};
+  SprungMassParameters sprung_initial_std{5000, 3.0e6};
+  SprungMassParameters sprung_lower{1000, 1.0e5}, sprung_upper{50000, 1.0e7};
+
+  // --- half-car: initial values (Table 4), used by both modes.
+  HalfCarParameters half_car_initial{8000, 80000, 300, 800, 3.0e5, 8.0e5, 9000, 10000, 1.0e6, 2.0e6, 2.0, 2.0};
+  /// Paper mode: std = relative_std x initial value, bounds [lower, upper] x initial
+  /// value (lever arms: [0.25, 1.75] x initial).
+  double half_car_relative_std = 1.0;
+  double half_car_lower_factor = 0.1, half_car_upper_factor = 5.0;
+
+  // --- improved half-car.
+  /// Scale held fixed (the unidentifiable one); 0 means half_car_initial.ms_kg.
+  double reference_ms_kg = 0.0;
+  /// CE stage before the refine (0 generations: none, start from half_car_initial).
+  int improved_ce_generations = 0;
+  int improved_ce_population = 100;
+  double improved_log_std = 0.5;      ///< CE std of the log groups
+  double improved_log_halfwidth = 2.3; ///< bounds: initial ln(group) +- this (factor 10)
+  HalfCarRefine refine = HalfCarRefine::LevenbergMarquardt;
+  int refine_max_iterations = 100;     ///< LM iterations
+  NelderMeadOptions nelder_mead{};
+
+  /// Known calibrations, indexed like FleetData::vehicle_ids (empty or nullopt = unknown).
+  /// Held fixed in every mode (this also fixes that vehicle's scale).
+  std::vector<std::optional<double>> anchor_m_over_k_s2;
+  std::vector<std::optional<HalfCarParameters>> anchor_half_car;
+};
+
+struct ConsensusResult {
+  VehicleModel model = VehicleModel::sprung_mass;
+  std::vector<std::string> vehicle_ids;
+  /// Sprung mass: the identifiable group per vehicle; `sprung` holds the (m, k) found
+  /// by CE (paper mode; only m/k is meaningful) or (m/k, 1) (improved).
+  std::vector<double> m_over_k_s2;
+  std::vector<SprungMassParameters> sprung;
+  /// Half-car: parameters per vehicle (improved: ms = reference_ms_kg, the rest scaled).
+  std::vector<HalfCarParameters> half_car;
+
+  std::vector<double> grid_m;
+  /// Mean of all (detrended) profiles, after remove_drift (drift_removal.h).
+  std::vector<double> consensus_m;
+  /// Per grid point: standard deviation across profiles (population, divisor P).
+  std::vector<double> spread_m;
+  /// The detrended profiles, G x P.
+  Eigen::MatrixXd profiles;
+
+  double objective = 0.0;       ///< FleetObjective's J at the result
+  int generations = 0;          ///< CE generations (0 if none)
+  long long evaluations = 0;    ///< trial evaluations (CE + refine; LM Jacobian columns count)
+  int refine_iterations = 0;
+  int design_rank = 0;          ///< sprung LSQ: rank of the design (= free vehicles when well posed)
+  std::string stop_reason;
+};
+
+ConsensusResult solve_consensus(const FleetData& data, const ConsensusOptions& options = {});
+
+// --- parameter maps used by the modes (public for tests and studies) -------------------
+
+/// Improved half-car groups of one vehicle (see the header comment) and back, for a
+/// wheelbase L and a reference body mass.
+Eigen::Matrix<double, kHalfCarGroupCount, 1> half_car_groups(const HalfCarParameters& p);
+HalfCarParameters half_car_from_groups(const Eigen::Ref<const Eigen::VectorXd>& groups, double wheelbase_m,
+                                       double ms_kg);
+
+/// The consensus result's profile statistics from per-vehicle parameters (no search).
+ConsensusResult evaluate_consensus(const FleetObjective& objective, std::span<const HalfCarParameters> per_vehicle);
+ConsensusResult evaluate_consensus(const FleetObjective& objective, std::span<const double> m_over_k_per_vehicle);
+
+}  // namespace roadfleet

@@ -1,0 +1,94 @@
+#pragma once
+// The fleet consensus objective (Keenahan et al. 2019, Eq. 32-33).
+//
+// The paper averages the profiles the fleet's vehicles compute with their trial
+// parameters (Eq. 32, r_mean(x) = (1/N) sum_i r_i(x)) and minimises the squared
+// disagreement with that mean over the road (Eq. 33, sum_i sum_x (r_i(x) - r_mean(x))^2).
+// What is implemented, with P profiles on the G points of the common grid (a half-car
+// pass gives two profiles, front and rear axle: two observations of the same road):
+//
+//   1. r_p = profile of trial parameters, resampled on the grid (linear interpolation);
+//   2. r_p <- r_p - (least-squares line of r_p over the grid)   [ProfileDetrend::Linear]
+//      or r_p - mean(r_p)                                         [ProfileDetrend::Mean]:
+//      each profile's datum and residual drift are unknown and must not count as
+//      disagreement (the body motion itself is detrended once in prepare_fleet_data);
+//   3. r_mean_g = (1/P) sum_p r_pg                                  (Eq. 32)
+//   4. S = sum_p sum_g (r_pg - r_mean_g)^2                          (Eq. 33)
+//   5. J = S / (P sum_g r_mean_g^2)            [normalise = true, the default]
+//      J = S / (P G)                           [normalise = false: mean square, m^2]
+//
+// Normalised, J is the fleet's disagreement as a fraction of the consensus profile's
+// power: it is invariant to a common scaling of all profiles, so a parameter set that
+// shrinks every profile towards zero (the degenerate way to make them "agree") gains
+// nothing; unnormalised, S would reward it. J = 0 iff all profiles agree.
+//
+// Exact invariance: scaling one half-car vehicle's masses, inertia, stiffnesses and
+// dampings by a common factor leaves its profiles, and hence J, unchanged (see
+// invert_half_car.h). Sprung mass: r = x + (m/k) a depends on m/k only.
+//
+// Evaluation is batched: many trials per sweep over the data, lanes = trials inside the
+// sample loop (vectorised), blocks of lanes spread over threads. Every trial's cost is
+// computed by the same arithmetic whatever the batch, block or thread count, so results
+// are deterministic. Nothing is allocated per trial.
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+#include "roadfleet/consensus/fleet_data.h"
+#include "roadfleet/vehicle/half_car.h"
+
+namespace roadfleet {
+
+enum class ProfileDetrend { Mean, Linear };
+
+struct FleetObjectiveOptions {
+  ProfileDetrend detrend = ProfileDetrend::Linear;
+  bool normalise = true;
+  /// Threads over blocks of trials (0 = hardware concurrency).
+  unsigned threads = 1;
+};
+
+class FleetObjective {
+ public:
+  /// Trials per vectorised sweep over a pass.
+  static constexpr int kLanes = 8;
+
+  FleetObjective(const FleetData& data, FleetObjectiveOptions options = {});
+
+  const FleetData& data() const { return *data_; }
+  const FleetObjectiveOptions& options() const { return options_; }
+
+  /// Half-car: params holds trials x vehicles, trial-major (params[t * V + v]); cost
+  /// has one entry per trial.
+  void evaluate(std::span<const HalfCarParameters> params, std::span<double> cost) const;
+  /// Sprung mass: m_over_k holds trials x vehicles (s^2), trial-major.
+  void evaluate(std::span<const double> m_over_k_s2, std::span<double> cost) const;
+
+  double operator()(std::span<const HalfCarParameters> per_vehicle) const;
+  double operator()(std::span<const double> m_over_k_per_vehicle) const;
+
+  /// The profiles of one trial on the grid before the per-profile detrend, G x P
+  /// (column 2 p + axle for half-cars, axle 0 front; column p for sprung mass).
+  Eigen::MatrixXd profiles(std::span<const HalfCarParameters> per_vehicle) const;
+  Eigen::MatrixXd profiles(std::span<const double> m_over_k_per_vehicle) const;
+
+  /// Raw profiles of pass `pass` (half-car) for up to kLanes parameter sets at once:
+  /// front and rear point to G x kLanes arrays, lane-minor (front[g * kLanes + lane]);
+  /// lanes beyond lanes.size() repeat the last one.
+  void pass_profiles(std::size_t pass, std::span<const HalfCarParameters> lanes, double* front, double* rear) const;
+  /// Each column minus its mean or least-squares line, as configured (step 2).
+  void detrend_columns(Eigen::MatrixXd& profiles) const;
+  /// Cost from profiles already on the grid (G x P), detrended as configured first.
+  double cost_of_profiles(Eigen::MatrixXd profiles) const;
+
+ private:
+  template <class Block>
+  void run_blocks(std::size_t trials, const Block& block) const;
+
+  const FleetData* data_;
+  FleetObjectiveOptions options_;
+  std::vector<double> centred_index_;  // t_g - mean, for the linear detrend
+  double centred_index_sq_ = 0.0;
+};
+
+}  // namespace roadfleet

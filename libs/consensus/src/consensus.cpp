@@ -1,0 +1,473 @@
+#include "roadfleet/consensus/consensus.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "roadfleet/inverse/drift_removal.h"
+
+namespace roadfleet {
+namespace {
+
+constexpr int NG = kHalfCarGroupCount;
+
+ConsensusResult statistics(const FleetObjective& obj, Eigen::MatrixXd profiles) {
+  const FleetData& d = obj.data();
+  ConsensusResult r;
+  r.model = d.model;
+  r.vehicle_ids = d.vehicle_ids;
+  r.grid_m = d.grid_m();
+  r.objective = obj.cost_of_profiles(profiles);
+  obj.detrend_columns(profiles);
+  const Eigen::VectorXd mean = profiles.rowwise().mean();
+  const std::vector<double> m(mean.data(), mean.data() + mean.size());
+  r.consensus_m = remove_drift(m, d.spacing_m);
+  r.spread_m.resize(d.grid_size);
+  for (std::size_t j = 0; j < d.grid_size; ++j) {
+    const auto row = profiles.row(static_cast<Eigen::Index>(j)).array();
+    r.spread_m[j] = std::sqrt((row - mean(j)).square().mean());
+  }
+  r.profiles = std::move(profiles);
+  return r;
+}
+
+std::vector<double> wheelbases(const FleetData& d) {
+  std::vector<double> L(d.vehicle_count(), 0.0);
+  for (const auto& p : d.passes)
+    if (L[p.vehicle] == 0.0) L[p.vehicle] = p.wheelbase_m;
+  return L;
+}
+
+template <class T>
+std::optional<T> anchor_of(const std::vector<std::optional<T>>& a, std::size_t v) {
+  return v < a.size() ? a[v] : std::nullopt;
+}
+
+// ---------------------------------------------------------------- sprung mass, improved
+ConsensusResult sprung_least_squares(const FleetObjective& obj, const ConsensusOptions& o) {
+  const FleetData& d = obj.data();
+  const auto G = static_cast<Eigen::Index>(d.grid_size);
+  const auto P = static_cast<Eigen::Index>(d.profile_count());
+  const std::size_t V = d.vehicle_count();
+  std::vector<int> column(V, -1);
+  int free = 0;
+  for (std::size_t v = 0; v < V; ++v)
+    if (!anchor_of(o.anchor_m_over_k_s2, v)) column[v] = free++;
+  // u_p = Pi x_p (+ anchored c_v Pi a_p), b_p = Pi a_p; residual of profile p:
+  //   e_p = u_p + c_v(p) b_p - (1/P) sum_q (u_q + c_v(q) b_q)
+  Eigen::MatrixXd U(G, P), B(G, P);
+  for (Eigen::Index p = 0; p < P; ++p) {
+    const auto& pass = d.passes[static_cast<std::size_t>(p)];
+    U.col(p) = Eigen::Map<const Eigen::VectorXd>(pass.x_grid_m.data(), G);
+    B.col(p) = Eigen::Map<const Eigen::VectorXd>(pass.a_grid_mps2.data(), G);
+  }
+  obj.detrend_columns(U);
+  obj.detrend_columns(B);
+  for (Eigen::Index p = 0; p < P; ++p)
+    if (auto a = anchor_of(o.anchor_m_over_k_s2, d.passes[static_cast<std::size_t>(p)].vehicle))
+      U.col(p) += *a * B.col(p);
+  const Eigen::VectorXd umean = U.rowwise().mean();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(G * P, std::max(free, 1));
+  Eigen::VectorXd rhs(G * P);
+  Eigen::MatrixXd Bsum = Eigen::MatrixXd::Zero(G, std::max(free, 1));  // sum of b_q per free vehicle
+  for (Eigen::Index p = 0; p < P; ++p) {
+    const int c = column[d.passes[static_cast<std::size_t>(p)].vehicle];
+    if (c >= 0) Bsum.col(c) += B.col(p);
+  }
+  for (Eigen::Index p = 0; p < P; ++p) {
+    const int c = column[d.passes[static_cast<std::size_t>(p)].vehicle];
+    auto rows = A.middleRows(p * G, G);
+    rows = -Bsum / static_cast<double>(P);
+    if (c >= 0) rows.col(c) += B.col(p);
+    rhs.segment(p * G, G) = -(U.col(p) - umean);
+  }
+  ConsensusResult r;
+  std::vector<double> c(V);
+  int rank = 0;
+  Eigen::VectorXd sol = Eigen::VectorXd::Zero(std::max(free, 1));
+  if (free > 0) {
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+    qr.setThreshold(1e-10);
+    rank = static_cast<int>(qr.rank());
+    sol = qr.solve(rhs);
+  }
+  for (std::size_t v = 0; v < V; ++v) {
+    const auto a = anchor_of(o.anchor_m_over_k_s2, v);
+    c[v] = a ? *a : sol(column[v]);
+  }
+  r = statistics(obj, obj.profiles(c));
+  r.m_over_k_s2 = c;
+  for (double x : c) r.sprung.push_back({x, 1.0});
+  r.design_rank = rank;
+  r.evaluations = 0;
+  r.stop_reason = rank == free ? "least squares, full rank" : "least squares, RANK DEFICIENT";
+  return r;
+}
+
+// ---------------------------------------------------------------- sprung mass, paper CE
+ConsensusResult sprung_cross_entropy(const FleetObjective& obj, const ConsensusOptions& o) {
+  const FleetData& d = obj.data();
+  const std::size_t V = d.vehicle_count();
+  CrossEntropyOptions ce = o.cross_entropy;
+  ce.initial_mean.resize(2 * V), ce.initial_std.resize(2 * V), ce.lower.resize(2 * V), ce.upper.resize(2 * V);
+  for (std::size_t v = 0; v < V; ++v) {
+    const auto i = static_cast<Eigen::Index>(2 * v);
+    ce.initial_mean.segment<2>(i) << o.sprung_initial.m_kg, o.sprung_initial.k_N_per_m;
+    ce.initial_std.segment<2>(i) << o.sprung_initial_std.m_kg, o.sprung_initial_std.k_N_per_m;
+    ce.lower.segment<2>(i) << o.sprung_lower.m_kg, o.sprung_lower.k_N_per_m;
+    ce.upper.segment<2>(i) << o.sprung_upper.m_kg, o.sprung_upper.k_N_per_m;
+    if (auto a = anchor_of(o.anchor_m_over_k_s2, v)) {  // fixed: (a k0, k0)
+      ce.initial_mean(i) = *a * o.sprung_initial.k_N_per_m;
+      ce.initial_std(i) = ce.initial_std(i + 1) = 0.0;
+      ce.initial_mean(i + 1) = o.sprung_initial.k_N_per_m;
+      ce.lower(i) = std::min(ce.lower(i), ce.initial_mean(i));
+      ce.upper(i) = std::max(ce.upper(i), ce.initial_mean(i));
+    }
+  }
+  std::vector<double> c;
+  const BatchObjective f = [&](const Eigen::MatrixXd& x, Eigen::VectorXd& cost) {
+    c.resize(static_cast<std::size_t>(x.cols()) * V);
+    for (Eigen::Index t = 0; t < x.cols(); ++t)
+      for (std::size_t v = 0; v < V; ++v)
+        c[static_cast<std::size_t>(t) * V + v] = x(2 * v, t) / x(2 * v + 1, t);
+    obj.evaluate(c, std::span<double>(cost.data(), static_cast<std::size_t>(cost.size())));
+  };
+  const CrossEntropyResult res = cross_entropy_minimize(f, ce);
+  std::vector<double> best(V);
+  std::vector<SprungMassParameters> sp(V);
+  for (std::size_t v = 0; v < V; ++v) {
+    sp[v] = {res.best_point(2 * v), res.best_point(2 * v + 1)};
+    best[v] = sp[v].m_over_k_s2();
+  }
+  ConsensusResult r = statistics(obj, obj.profiles(best));
+  r.m_over_k_s2 = best;
+  r.sprung = sp;
+  r.generations = res.generations;
+  r.evaluations = res.evaluations;
+  r.stop_reason = std::string("cross-entropy: ") + std::string(to_string(res.stop_reason));
+  return r;
+}
+
+// ---------------------------------------------------------------- half-car, paper CE
+ConsensusResult half_car_cross_entropy(const FleetObjective& obj, const ConsensusOptions& o) {
+  const FleetData& d = obj.data();
+  const std::size_t V = d.vehicle_count();
+  constexpr std::size_t D = kHalfCarParameterCount;
+  CrossEntropyOptions ce = o.cross_entropy;
+  const auto n = static_cast<Eigen::Index>(D * V);
+  ce.initial_mean.resize(n), ce.initial_std.resize(n), ce.lower.resize(n), ce.upper.resize(n);
+  const auto init = to_array(o.half_car_initial);
+  for (std::size_t v = 0; v < V; ++v) {
+    const auto anchor = anchor_of(o.anchor_half_car, v);
+    const auto fixed = anchor ? to_array(*anchor) : init;
+    for (std::size_t i = 0; i < D; ++i) {
+      const auto k = static_cast<Eigen::Index>(v * D + i);
+      const bool lever = i >= 10;
+      ce.initial_mean(k) = fixed[i];
+      ce.initial_std(k) = anchor ? 0.0 : (lever ? 0.25 : o.half_car_relative_std) * init[i];
+      ce.lower(k) = std::min(fixed[i], (lever ? 0.25 : o.half_car_lower_factor) * init[i]);
+      ce.upper(k) = std::max(fixed[i], (lever ? 1.75 : o.half_car_upper_factor) * init[i]);
+    }
+  }
+  std::vector<HalfCarParameters> params;
+  const BatchObjective f = [&](const Eigen::MatrixXd& x, Eigen::VectorXd& cost) {
+    params.resize(static_cast<std::size_t>(x.cols()) * V);
+    std::array<double, D> a;
+    for (Eigen::Index t = 0; t < x.cols(); ++t)
+      for (std::size_t v = 0; v < V; ++v) {
+        for (std::size_t i = 0; i < D; ++i) a[i] = x(static_cast<Eigen::Index>(v * D + i), t);
+        params[static_cast<std::size_t>(t) * V + v] = half_car_from_array(a);
+      }
+    obj.evaluate(params, std::span<double>(cost.data(), static_cast<std::size_t>(cost.size())));
+  };
+  const CrossEntropyResult res = cross_entropy_minimize(f, ce);
+  std::vector<HalfCarParameters> best(V);
+  for (std::size_t v = 0; v < V; ++v) {
+    std::array<double, D> a;
+    for (std::size_t i = 0; i < D; ++i) a[i] = res.best_point(static_cast<Eigen::Index>(v * D + i));
+    best[v] = half_car_from_array(a);
+  }
+  ConsensusResult r = statistics(obj, obj.profiles(best));
+  r.half_car = best;
+  r.generations = res.generations;
+  r.evaluations = res.evaluations;
+  r.stop_reason = std::string("cross-entropy: ") + std::string(to_string(res.stop_reason));
+  return r;
+}
+
+// ---------------------------------------------------------------- half-car, improved
+struct GroupMap {
+  const FleetData* d;
+  std::vector<double> L;
+  double ms;
+  std::vector<int> slot;  // vehicle -> free index or -1
+  std::vector<HalfCarParameters> fixed;
+  int free = 0;
+
+  void to_params(const double* x, HalfCarParameters* out) const {
+    for (std::size_t v = 0; v < slot.size(); ++v)
+      out[v] = slot[v] < 0 ? fixed[v]
+                           : half_car_from_groups(Eigen::Map<const Eigen::VectorXd>(x + NG * slot[v], NG), L[v], ms);
+  }
+};
+
+// Levenberg-Marquardt on the spread residuals E = R - mean(R) (G x P, R detrended).
+// With D_p = dR_p / dtheta_w for the profiles p of vehicle w (forward differences) and
+// M_w = sum_{p in w} D_p, the residual Jacobian is dE_p/dtheta_w = [p in w] D_p - M_w / P, so
+//   J^T J (w, w') = [w = w'] sum_{p in w} D_p^T D_p - M_w^T M_w' / P
+//   J^T E (w)     = sum_{p in w} D_p^T E_p          (since sum_p E_p = 0)
+// assembled in O(P G NG^2 + V^2 G NG^2) without forming the (P G) x (NG V) Jacobian.
+struct LmOutcome {
+  Eigen::VectorXd x;
+  int iterations = 0;
+  long long evaluations = 0;
+  std::string stop;
+};
+
+LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Eigen::VectorXd x, int max_iter) {
+  const FleetData& d = obj.data();
+  const std::size_t V = d.vehicle_count(), Gs = d.grid_size;
+  const auto G = static_cast<Eigen::Index>(Gs);
+  const auto P = static_cast<double>(d.profile_count());
+  const int n = map.free * NG;
+  std::vector<HalfCarParameters> params(V);
+  LmOutcome out;
+  auto residual = [&](const Eigen::VectorXd& th, Eigen::MatrixXd& R) {
+    map.to_params(th.data(), params.data());
+    R = obj.profiles(params);
+    obj.detrend_columns(R);
+    ++out.evaluations;
+    const Eigen::VectorXd mean = R.rowwise().mean();
+    R.colwise() -= mean;
+    return R.squaredNorm();
+  };
+  Eigen::MatrixXd E, Etry;
+  double S = residual(x, E);
+  double lambda = 1e-3;
+  const double h = 1e-6;
+  std::vector<double> bf(Gs * FleetObjective::kLanes), br(Gs * FleetObjective::kLanes);
+  Eigen::MatrixXd A(n, n);
+  Eigen::VectorXd g(n);
+  std::vector<Eigen::MatrixXd> M(V);
+  out.stop = "max iterations";
+  for (int it = 0; it < max_iter; ++it) {
+    out.iterations = it + 1;
+    A.setZero();
+    g.setZero();
+    map.to_params(x.data(), params.data());
+    for (std::size_t v = 0; v < V; ++v) {
+      const int s = map.slot[v];
+      if (s < 0) continue;
+      M[v] = Eigen::MatrixXd::Zero(G, NG);
+      // Lanes: 0 = base, 1..NG = perturbed groups, in blocks of kLanes.
+      std::array<HalfCarParameters, NG + 1> lanes;
+      lanes[0] = params[v];
+      for (int i = 0; i < NG; ++i) {
+        Eigen::Matrix<double, NG, 1> gr = x.segment<NG>(NG * s);
+        gr(i) += h;
+        lanes[i + 1] = half_car_from_groups(gr, map.L[v], map.ms);
+      }
+      for (std::size_t pi = 0; pi < d.passes.size(); ++pi) {
+        if (d.passes[pi].vehicle != v) continue;
+        Eigen::MatrixXd base(G, 2);
+        std::array<Eigen::MatrixXd, 2> Dax{Eigen::MatrixXd(G, NG), Eigen::MatrixXd(G, NG)};
+        constexpr int K = FleetObjective::kLanes;
+        for (int b0 = 0; b0 < NG + 1; b0 += K) {
+          const int nl = std::min(K, NG + 1 - b0);
+          obj.pass_profiles(pi, std::span<const HalfCarParameters>(lanes.data() + b0, static_cast<std::size_t>(nl)),
+                            bf.data(), br.data());
+          out.evaluations += nl;
+          for (int l = 0; l < nl; ++l) {
+            const int lane = b0 + l;
+            for (int axle = 0; axle < 2; ++axle) {
+              const double* src = axle == 0 ? bf.data() : br.data();
+              Eigen::VectorXd col(G);
+              for (Eigen::Index j = 0; j < G; ++j) col(j) = src[static_cast<std::size_t>(j) * K + l];
+              if (lane == 0)
+                base.col(axle) = col;
+              else
+                Dax[axle].col(lane - 1) = col;
+            }
+          }
+        }
+        for (int axle = 0; axle < 2; ++axle) {
+          Dax[axle].colwise() -= base.col(axle);
+          Dax[axle] /= h;
+          obj.detrend_columns(Dax[axle]);
+          const auto col = static_cast<Eigen::Index>(2 * pi + axle);
+          A.block(NG * s, NG * s, NG, NG) += Dax[axle].transpose() * Dax[axle];
+          g.segment(NG * s, NG) += Dax[axle].transpose() * E.col(col);
+          M[v] += Dax[axle];
+        }
+      }
+    }
+    for (std::size_t v = 0; v < V; ++v) {
+      if (map.slot[v] < 0) continue;
+      for (std::size_t w = 0; w < V; ++w) {
+        if (map.slot[w] < 0) continue;
+        A.block(NG * map.slot[v], NG * map.slot[w], NG, NG) -= M[v].transpose() * M[w] / P;
+      }
+    }
+    bool accepted = false;
+    for (int tries = 0; tries < 12 && !accepted; ++tries) {
+      Eigen::MatrixXd Ad = A;
+      Ad.diagonal() += lambda * (A.diagonal().array() + 1e-12 * A.diagonal().maxCoeff()).matrix();
+      const Eigen::VectorXd step = Ad.ldlt().solve(-g);
+      Eigen::VectorXd xt = x + step;
+      for (int v = 0; v < map.free; ++v) xt(NG * v + NG - 1) = std::clamp(xt(NG * v + NG - 1), 0.05, 0.95);
+      const double St = residual(xt, Etry);
+      if (std::isfinite(St) && St < S) {
+        const double rel = (S - St) / S;
+        x = xt, E.swap(Etry), S = St;
+        lambda = std::max(lambda / 3.0, 1e-9);
+        accepted = true;
+        if (rel < 1e-10 || step.norm() < 1e-10) {
+          out.stop = "converged (relative decrease)";
+          out.x = x;
+          return out;
+        }
+      } else {
+        lambda *= 4.0;
+      }
+    }
+    if (!accepted) {
+      out.stop = "converged (no descent step)";
+      break;
+    }
+  }
+  out.x = x;
+  return out;
+}
+
+ConsensusResult half_car_improved(const FleetObjective& obj, const ConsensusOptions& o) {
+  const FleetData& d = obj.data();
+  const std::size_t V = d.vehicle_count();
+  GroupMap map{&d, wheelbases(d), o.reference_ms_kg > 0 ? o.reference_ms_kg : o.half_car_initial.ms_kg, {}, {}, 0};
+  map.slot.assign(V, -1);
+  map.fixed.resize(V);
+  for (std::size_t v = 0; v < V; ++v) {
+    if (auto a = anchor_of(o.anchor_half_car, v))
+      map.fixed[v] = *a;
+    else
+      map.slot[v] = map.free++;
+  }
+  ConsensusResult r;
+  std::vector<HalfCarParameters> best(V);
+  if (map.free == 0) {
+    map.to_params(nullptr, best.data());
+    r = statistics(obj, obj.profiles(best));
+    r.half_car = best;
+    return r;
+  }
+  const int n = map.free * NG;
+  const auto g0 = half_car_groups(o.half_car_initial);
+  Eigen::VectorXd x(n);
+  for (int s = 0; s < map.free; ++s) x.segment<NG>(NG * s) = g0;
+  // the initial D1 / L from the initial lever arms; the wheelbase is the measured one
+  int generations = 0;
+  long long evaluations = 0;
+  std::string stop;
+  if (o.improved_ce_generations > 0) {
+    CrossEntropyOptions ce = o.cross_entropy;
+    ce.population = o.improved_ce_population;
+    ce.max_generations = o.improved_ce_generations;
+    ce.initial_mean = x;
+    ce.initial_std = Eigen::VectorXd::Constant(n, o.improved_log_std);
+    ce.lower = x.array() - o.improved_log_halfwidth;
+    ce.upper = x.array() + o.improved_log_halfwidth;
+    for (int s = 0; s < map.free; ++s) {
+      ce.initial_std(NG * s + NG - 1) = 0.1;
+      ce.lower(NG * s + NG - 1) = 0.1, ce.upper(NG * s + NG - 1) = 0.9;
+    }
+    std::vector<HalfCarParameters> params;
+    const BatchObjective f = [&](const Eigen::MatrixXd& t, Eigen::VectorXd& cost) {
+      params.resize(static_cast<std::size_t>(t.cols()) * V);
+      for (Eigen::Index j = 0; j < t.cols(); ++j) map.to_params(t.col(j).data(), params.data() + j * V);
+      obj.evaluate(params, std::span<double>(cost.data(), static_cast<std::size_t>(cost.size())));
+    };
+    const auto res = cross_entropy_minimize(f, ce);
+    x = res.best_point;
+    generations = res.generations;
+    evaluations += res.evaluations;
+    stop = "cross-entropy: " + std::string(to_string(res.stop_reason)) + "; ";
+  }
+  int iterations = 0;
+  if (o.refine == HalfCarRefine::LevenbergMarquardt) {
+    const auto lm = levenberg_marquardt(obj, map, x, o.refine_max_iterations);
+    x = lm.x;
+    iterations = lm.iterations;
+    evaluations += lm.evaluations;
+    stop += "levenberg-marquardt: " + lm.stop;
+  } else if (o.refine == HalfCarRefine::NelderMead) {
+    NelderMeadOptions nm = o.nelder_mead;
+    if (nm.initial_step.size() == 0) nm.initial_step = Eigen::VectorXd::Constant(n, 0.05);
+    std::vector<HalfCarParameters> params(V);
+    const TrialObjective f = [&](const Eigen::VectorXd& t) {
+      map.to_params(t.data(), params.data());
+      return obj(params);
+    };
+    const auto res = nelder_mead_minimize(f, x, nm);
+    x = res.x;
+    iterations = res.iterations;
+    evaluations += res.evaluations;
+    stop += "nelder-mead: " + std::string(to_string(res.stop_reason));
+  }
+  map.to_params(x.data(), best.data());
+  r = statistics(obj, obj.profiles(best));
+  r.half_car = best;
+  r.generations = generations;
+  r.evaluations = evaluations;
+  r.refine_iterations = iterations;
+  r.stop_reason = stop;
+  return r;
+}
+
+}  // namespace
+
+Eigen::Matrix<double, kHalfCarGroupCount, 1> half_car_groups(const HalfCarParameters& p) {
+  Eigen::Matrix<double, NG, 1> g;
+  const double ms = p.ms_kg;
+  g << std::log(p.Is_kgm2 / ms), std::log(p.mu1_kg / ms), std::log(p.mu2_kg / ms), std::log(p.Ks1_N_per_m / ms),
+      std::log(p.Ks2_N_per_m / ms), std::log(p.Cs1_Ns_per_m / ms), std::log(p.Cs2_Ns_per_m / ms),
+      std::log(p.Kt1_N_per_m / ms), std::log(p.Kt2_N_per_m / ms), p.D1_m / p.wheelbase_m();
+  return g;
+}
+
+HalfCarParameters half_car_from_groups(const Eigen::Ref<const Eigen::VectorXd>& g, double L, double ms) {
+  HalfCarParameters p;
+  p.ms_kg = ms;
+  p.Is_kgm2 = ms * std::exp(g(0));
+  p.mu1_kg = ms * std::exp(g(1));
+  p.mu2_kg = ms * std::exp(g(2));
+  p.Ks1_N_per_m = ms * std::exp(g(3));
+  p.Ks2_N_per_m = ms * std::exp(g(4));
+  p.Cs1_Ns_per_m = ms * std::exp(g(5));
+  p.Cs2_Ns_per_m = ms * std::exp(g(6));
+  p.Kt1_N_per_m = ms * std::exp(g(7));
+  p.Kt2_N_per_m = ms * std::exp(g(8));
+  p.D1_m = L * g(9);
+  p.D2_m = L - p.D1_m;
+  return p;
+}
+
+ConsensusResult evaluate_consensus(const FleetObjective& obj, std::span<const HalfCarParameters> v) {
+  ConsensusResult r = statistics(obj, obj.profiles(v));
+  r.half_car.assign(v.begin(), v.end());
+  return r;
+}
+
+ConsensusResult evaluate_consensus(const FleetObjective& obj, std::span<const double> c) {
+  ConsensusResult r = statistics(obj, obj.profiles(c));
+  r.m_over_k_s2.assign(c.begin(), c.end());
+  return r;
+}
+
+ConsensusResult solve_consensus(const FleetData& data, const ConsensusOptions& o) {
+  const FleetObjective obj(data, o.objective);
+  const bool hc = data.model == VehicleModel::half_car;
+  if (o.mode == ConsensusMode::PaperCrossEntropy) return hc ? half_car_cross_entropy(obj, o) : sprung_cross_entropy(obj, o);
+  return hc ? half_car_improved(obj, o) : sprung_least_squares(obj, o);
+}
+
+}  // namespace roadfleet

@@ -1,0 +1,323 @@
+#include "roadfleet/consensus/fleet_objective.h"
+
+#include <algorithm>
+#include <array>
+#include <exception>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+#include "roadfleet/inverse/invert_half_car.h"
+
+namespace roadfleet {
+namespace {
+
+constexpr int K = FleetObjective::kLanes;
+
+struct LaneCoefficients {
+  alignas(64) double lever[K], fpa[K], fba[K], ks[K], cs[K], mu[K], inv_kt[K], inv_eff[K];
+};
+
+void fill_lanes(std::span<const HalfCarParameters> lanes, bool front, double dt, NewmarkConstants nm,
+                LaneCoefficients& c) {
+  for (int k = 0; k < K; ++k) {
+    const HalfCarParameters& p = lanes[std::min<std::size_t>(k, lanes.size() - 1)];  // pad with the last
+    const AxleInverseCoefficients a = front ? front_axle_coefficients(p) : rear_axle_coefficients(p);
+    c.lever[k] = a.lever_m, c.fpa[k] = a.force_per_pitch_acc, c.fba[k] = a.force_per_bounce_acc;
+    c.ks[k] = a.Ks_N_per_m, c.cs[k] = a.Cs_Ns_per_m, c.mu[k] = a.mu_kg, c.inv_kt[k] = 1.0 / a.Kt_N_per_m;
+    c.inv_eff[k] = 1.0 / (a.Ks_N_per_m * dt * dt * nm.beta + a.Cs_Ns_per_m * dt * nm.gamma);
+  }
+}
+
+// axle_profile (invert_half_car.cpp, Eq. 23-31) for K trials and both axles at once,
+// emitting grid values through the interpolation events instead of storing per sample.
+// Lane arithmetic is identical to the scalar version's order of operations.
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
+void half_car_kernel(const BodyKinematics& body, NewmarkConstants nm, const LaneCoefficients& cf,
+                     const LaneCoefficients& cr, const GridSampleEvent* fe, const GridSampleEvent* fe_end,
+                     const GridSampleEvent* re, const GridSampleEvent* re_end, double* __restrict out_f,
+                     double* __restrict out_r) {
+  const std::size_t n = body.x_m.size();
+  const double dt = body.dt_s;
+  const double* a = body.a_mps2.data();
+  const double* vb = body.v_mps.data();
+  const double* xb = body.x_m.data();
+  const double* th = body.theta_rad.data();
+  const double* thd = body.theta_rate_radps.data();
+  const double* thdd = body.theta_acc_radps2.data();
+  const double c_v0 = dt * (1.0 - nm.gamma), c_v1 = dt * nm.gamma;
+  const double c_x0 = dt * dt * (0.5 - nm.beta), c_x1 = dt * dt * nm.beta;
+  alignas(64) double yf[K], vf[K], af[K], of[K], pf[K];
+  alignas(64) double yr[K], vr[K], ar[K], orr[K], pr[K];
+  for (int k = 0; k < K; ++k) {
+    double force = cf.fpa[k] * thdd[0] + cf.fba[k] * a[0];
+    vf[k] = vb[0] + cf.lever[k] * thd[0];
+    yf[k] = xb[0] + cf.lever[k] * th[0] - force / cf.ks[k];
+    af[k] = a[0] + cf.lever[k] * thdd[0];
+    of[k] = yf[k] + (cf.mu[k] * af[k] - force) * cf.inv_kt[k];
+    force = cr.fpa[k] * thdd[0] + cr.fba[k] * a[0];
+    vr[k] = vb[0] + cr.lever[k] * thd[0];
+    yr[k] = xb[0] + cr.lever[k] * th[0] - force / cr.ks[k];
+    ar[k] = a[0] + cr.lever[k] * thdd[0];
+    orr[k] = yr[k] + (cr.mu[k] * ar[k] - force) * cr.inv_kt[k];
+  }
+  for (std::size_t i = 1; i < n; ++i) {
+    const double ai = a[i], xi = xb[i], vi = vb[i], ti = th[i], tdi = thd[i], tddi = thdd[i];
+#pragma GCC ivdep
+    for (int k = 0; k < K; ++k) {
+      pf[k] = of[k];
+      const double force = cf.fpa[k] * tddi + cf.fba[k] * ai;
+      const double y_pred = yf[k] + dt * vf[k] + c_x0 * af[k];
+      const double v_pred = vf[k] + c_v0 * af[k];
+      const double g = cf.ks[k] * (xi + cf.lever[k] * ti) + cf.cs[k] * (vi + cf.lever[k] * tdi) - force;
+      const double acc = (g - cf.ks[k] * y_pred - cf.cs[k] * v_pred) * cf.inv_eff[k];
+      af[k] = acc;
+      yf[k] = y_pred + c_x1 * acc;
+      vf[k] = v_pred + c_v1 * acc;
+      of[k] = yf[k] + (cf.mu[k] * acc - force) * cf.inv_kt[k];
+    }
+#pragma GCC ivdep
+    for (int k = 0; k < K; ++k) {
+      pr[k] = orr[k];
+      const double force = cr.fpa[k] * tddi + cr.fba[k] * ai;
+      const double y_pred = yr[k] + dt * vr[k] + c_x0 * ar[k];
+      const double v_pred = vr[k] + c_v0 * ar[k];
+      const double g = cr.ks[k] * (xi + cr.lever[k] * ti) + cr.cs[k] * (vi + cr.lever[k] * tdi) - force;
+      const double acc = (g - cr.ks[k] * y_pred - cr.cs[k] * v_pred) * cr.inv_eff[k];
+      ar[k] = acc;
+      yr[k] = y_pred + c_x1 * acc;
+      vr[k] = v_pred + c_v1 * acc;
+      orr[k] = yr[k] + (cr.mu[k] * acc - force) * cr.inv_kt[k];
+    }
+    for (; fe != fe_end && fe->hi == i; ++fe) {
+      const double w = fe->weight;
+      double* o = out_f + static_cast<std::size_t>(fe->grid) * K;
+      for (int k = 0; k < K; ++k) o[k] = (1.0 - w) * pf[k] + w * of[k];
+    }
+    for (; re != re_end && re->hi == i; ++re) {
+      const double w = re->weight;
+      double* o = out_r + static_cast<std::size_t>(re->grid) * K;
+      for (int k = 0; k < K; ++k) o[k] = (1.0 - w) * pr[k] + w * orr[k];
+    }
+  }
+}
+
+// Per-thread accumulators for one block of K trials: G x K each, lane-minor.
+struct Workspace {
+  std::vector<double> front, rear, sum, sumsq;
+  explicit Workspace(std::size_t g) : front(g * K), rear(g * K), sum(g * K), sumsq(g * K) {}
+};
+
+}  // namespace
+
+FleetObjective::FleetObjective(const FleetData& data, FleetObjectiveOptions options)
+    : data_(&data), options_(options) {
+  if (data.grid_size < 2 || data.passes.empty()) throw std::invalid_argument("FleetObjective: empty fleet data");
+  const std::size_t g = data.grid_size;
+  centred_index_.resize(g);
+  const double mid = 0.5 * static_cast<double>(g - 1);
+  for (std::size_t j = 0; j < g; ++j) {
+    centred_index_[j] = static_cast<double>(j) - mid;
+    centred_index_sq_ += centred_index_[j] * centred_index_[j];
+  }
+}
+
+namespace {
+
+// Detrend K lanes of a G x K block in place, then add to sum and sumsq.
+void detrend_and_accumulate(double* r, std::size_t g, ProfileDetrend d, const double* t, double tt, double* sum,
+                            double* sumsq) {
+  alignas(64) double m[K] = {}, s[K] = {};
+  for (std::size_t j = 0; j < g; ++j)
+    for (int k = 0; k < K; ++k) m[k] += r[j * K + k], s[k] += r[j * K + k] * t[j];
+  const double inv_g = 1.0 / static_cast<double>(g);
+  for (int k = 0; k < K; ++k) m[k] *= inv_g, s[k] = d == ProfileDetrend::Linear ? s[k] / tt : 0.0;
+  for (std::size_t j = 0; j < g; ++j)
+    for (int k = 0; k < K; ++k) {
+      const double v = r[j * K + k] - m[k] - s[k] * t[j];
+      sum[j * K + k] += v;
+      sumsq[j * K + k] += v * v;
+    }
+}
+
+}  // namespace
+
+template <class Block>
+void FleetObjective::run_blocks(std::size_t trials, const Block& block) const {
+  const std::size_t blocks = (trials + K - 1) / K;
+  unsigned threads = options_.threads ? options_.threads : std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, blocks));
+  auto work = [&](unsigned t) {
+    Workspace ws(data_->grid_size);
+    // contiguous block ranges per thread
+    const std::size_t b0 = blocks * t / threads, b1 = blocks * (t + 1) / threads;
+    for (std::size_t b = b0; b < b1; ++b) block(b, ws);
+  };
+  if (threads <= 1) {
+    work(0);
+    return;
+  }
+  std::vector<std::thread> pool;
+  std::exception_ptr error;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back([&, t] {
+    try {
+      work(t);
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  work(0);
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+void FleetObjective::evaluate(std::span<const HalfCarParameters> params, std::span<double> cost) const {
+  const FleetData& d = *data_;
+  if (d.model != VehicleModel::half_car) throw std::invalid_argument("FleetObjective: fleet is not half-car");
+  const std::size_t V = d.vehicle_count(), trials = cost.size(), G = d.grid_size;
+  if (params.size() != trials * V) throw std::invalid_argument("FleetObjective::evaluate: params != trials x vehicles");
+  const double P = static_cast<double>(d.profile_count());
+  run_blocks(trials, [&](std::size_t b, Workspace& ws) {
+    const std::size_t t0 = b * K, nt = std::min<std::size_t>(K, trials - t0);
+    std::fill(ws.sum.begin(), ws.sum.end(), 0.0);
+    std::fill(ws.sumsq.begin(), ws.sumsq.end(), 0.0);
+    std::array<HalfCarParameters, K> lanes;
+    for (const FleetPassData& p : d.passes) {
+      for (std::size_t k = 0; k < K; ++k) lanes[k] = params[(t0 + std::min(k, nt - 1)) * V + p.vehicle];
+      LaneCoefficients cf, cr;
+      fill_lanes(lanes, true, p.dt_s, d.newmark, cf);
+      fill_lanes(lanes, false, p.dt_s, d.newmark, cr);
+      half_car_kernel(p.body, d.newmark, cf, cr, p.front_events.data(), p.front_events.data() + p.front_events.size(),
+                      p.rear_events.data(), p.rear_events.data() + p.rear_events.size(), ws.front.data(),
+                      ws.rear.data());
+      detrend_and_accumulate(ws.front.data(), G, options_.detrend, centred_index_.data(), centred_index_sq_,
+                             ws.sum.data(), ws.sumsq.data());
+      detrend_and_accumulate(ws.rear.data(), G, options_.detrend, centred_index_.data(), centred_index_sq_,
+                             ws.sum.data(), ws.sumsq.data());
+    }
+    alignas(64) double spread[K] = {}, power[K] = {};
+    for (std::size_t j = 0; j < G; ++j)
+      for (int k = 0; k < K; ++k) {
+        const double s = ws.sum[j * K + k];
+        spread[k] += ws.sumsq[j * K + k] - s * s / P;
+        power[k] += s * s / (P * P);
+      }
+    for (std::size_t k = 0; k < nt; ++k)
+      cost[t0 + k] = options_.normalise ? std::max(spread[k], 0.0) / (P * power[k])
+                                        : std::max(spread[k], 0.0) / (P * static_cast<double>(G));
+  });
+}
+
+void FleetObjective::evaluate(std::span<const double> m_over_k, std::span<double> cost) const {
+  const FleetData& d = *data_;
+  if (d.model != VehicleModel::sprung_mass) throw std::invalid_argument("FleetObjective: fleet is not sprung-mass");
+  const std::size_t V = d.vehicle_count(), trials = cost.size(), G = d.grid_size;
+  if (m_over_k.size() != trials * V)
+    throw std::invalid_argument("FleetObjective::evaluate: m_over_k != trials x vehicles");
+  const double P = static_cast<double>(d.profile_count());
+  run_blocks(trials, [&](std::size_t b, Workspace& ws) {
+    const std::size_t t0 = b * K, nt = std::min<std::size_t>(K, trials - t0);
+    std::fill(ws.sum.begin(), ws.sum.end(), 0.0);
+    std::fill(ws.sumsq.begin(), ws.sumsq.end(), 0.0);
+    alignas(64) double c[K];
+    for (const FleetPassData& p : d.passes) {
+      for (std::size_t k = 0; k < K; ++k) c[k] = m_over_k[(t0 + std::min(k, nt - 1)) * V + p.vehicle];
+      const double* x = p.x_grid_m.data();
+      const double* a = p.a_grid_mps2.data();
+      double* r = ws.front.data();
+      for (std::size_t j = 0; j < G; ++j)
+        for (int k = 0; k < K; ++k) r[j * K + k] = x[j] + c[k] * a[j];  // Eq. 16
+      detrend_and_accumulate(r, G, options_.detrend, centred_index_.data(), centred_index_sq_, ws.sum.data(),
+                             ws.sumsq.data());
+    }
+    alignas(64) double spread[K] = {}, power[K] = {};
+    for (std::size_t j = 0; j < G; ++j)
+      for (int k = 0; k < K; ++k) {
+        const double s = ws.sum[j * K + k];
+        spread[k] += ws.sumsq[j * K + k] - s * s / P;
+        power[k] += s * s / (P * P);
+      }
+    for (std::size_t k = 0; k < nt; ++k)
+      cost[t0 + k] = options_.normalise ? std::max(spread[k], 0.0) / (P * power[k])
+                                        : std::max(spread[k], 0.0) / (P * static_cast<double>(G));
+  });
+}
+
+double FleetObjective::operator()(std::span<const HalfCarParameters> v) const {
+  double c = 0;
+  evaluate(v, std::span<double>(&c, 1));
+  return c;
+}
+
+double FleetObjective::operator()(std::span<const double> v) const {
+  double c = 0;
+  evaluate(v, std::span<double>(&c, 1));
+  return c;
+}
+
+Eigen::MatrixXd FleetObjective::profiles(std::span<const HalfCarParameters> v) const {
+  const FleetData& d = *data_;
+  if (d.model != VehicleModel::half_car || v.size() != d.vehicle_count())
+    throw std::invalid_argument("FleetObjective::profiles: need one HalfCarParameters per vehicle");
+  const std::size_t G = d.grid_size;
+  Eigen::MatrixXd out(G, d.profile_count());
+  std::vector<double> f(G * K), r(G * K);
+  for (std::size_t pi = 0; pi < d.passes.size(); ++pi) {
+    const FleetPassData& p = d.passes[pi];
+    const HalfCarParameters lane[1] = {v[p.vehicle]};
+    LaneCoefficients cf, cr;
+    fill_lanes(lane, true, p.dt_s, d.newmark, cf);
+    fill_lanes(lane, false, p.dt_s, d.newmark, cr);
+    half_car_kernel(p.body, d.newmark, cf, cr, p.front_events.data(), p.front_events.data() + p.front_events.size(),
+                    p.rear_events.data(), p.rear_events.data() + p.rear_events.size(), f.data(), r.data());
+    for (std::size_t j = 0; j < G; ++j) out(j, 2 * pi) = f[j * K], out(j, 2 * pi + 1) = r[j * K];
+  }
+  return out;
+}
+
+void FleetObjective::pass_profiles(std::size_t pass, std::span<const HalfCarParameters> lanes, double* front,
+                                   double* rear) const {
+  const FleetData& d = *data_;
+  if (d.model != VehicleModel::half_car || pass >= d.passes.size() || lanes.empty() || lanes.size() > K)
+    throw std::invalid_argument("FleetObjective::pass_profiles: half-car pass and 1..kLanes parameter sets needed");
+  const FleetPassData& p = d.passes[pass];
+  LaneCoefficients cf, cr;
+  fill_lanes(lanes, true, p.dt_s, d.newmark, cf);
+  fill_lanes(lanes, false, p.dt_s, d.newmark, cr);
+  half_car_kernel(p.body, d.newmark, cf, cr, p.front_events.data(), p.front_events.data() + p.front_events.size(),
+                  p.rear_events.data(), p.rear_events.data() + p.rear_events.size(), front, rear);
+}
+
+Eigen::MatrixXd FleetObjective::profiles(std::span<const double> m_over_k) const {
+  const FleetData& d = *data_;
+  if (d.model != VehicleModel::sprung_mass || m_over_k.size() != d.vehicle_count())
+    throw std::invalid_argument("FleetObjective::profiles: need one m/k per vehicle");
+  Eigen::MatrixXd out(d.grid_size, d.profile_count());
+  for (std::size_t pi = 0; pi < d.passes.size(); ++pi) {
+    const FleetPassData& p = d.passes[pi];
+    for (std::size_t j = 0; j < d.grid_size; ++j) out(j, pi) = p.x_grid_m[j] + m_over_k[p.vehicle] * p.a_grid_mps2[j];
+  }
+  return out;
+}
+
+void FleetObjective::detrend_columns(Eigen::MatrixXd& r) const {
+  if (static_cast<std::size_t>(r.rows()) != centred_index_.size())
+    throw std::invalid_argument("FleetObjective: profiles are not on the fleet grid");
+  const Eigen::Map<const Eigen::VectorXd> t(centred_index_.data(), r.rows());
+  for (Eigen::Index p = 0; p < r.cols(); ++p) {
+    const double m = r.col(p).mean();
+    const double s = options_.detrend == ProfileDetrend::Linear ? r.col(p).dot(t) / centred_index_sq_ : 0.0;
+    r.col(p) = (r.col(p).array() - m - s * t.array()).matrix();
+  }
+}
+
+double FleetObjective::cost_of_profiles(Eigen::MatrixXd r) const {
+  const auto G = r.rows(), P = r.cols();
+  detrend_columns(r);
+  const Eigen::VectorXd mean = r.rowwise().mean();
+  const double spread = (r.colwise() - mean).squaredNorm();
+  return options_.normalise ? spread / (static_cast<double>(P) * mean.squaredNorm())
+                            : spread / static_cast<double>(P * G);
+}
+
+}  // namespace roadfleet

@@ -1,0 +1,222 @@
+// Fleet consensus on data from the exact (state-space) model of the paper's fleets,
+// read from config/paper/keenahan2019.yaml (Table 2, Table 4).
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "roadfleet/consensus/consensus.h"
+#include "roadfleet/consensus/fleet_simulation.h"
+#include "roadfleet/inverse/chainage_mapping.h"
+#include "roadfleet/inverse/drift_removal.h"
+#include "roadfleet/inverse/invert_half_car.h"
+#include "roadfleet/signal/band_pass.h"
+
+namespace roadfleet {
+namespace {
+
+YAML::Node paper() { return YAML::LoadFile(std::string(ROADFLEET_SHARED_DIR) + "/config/paper/keenahan2019.yaml"); }
+
+std::vector<SprungMassParameters> table2() {
+  std::vector<SprungMassParameters> v;
+  for (const auto& n : paper()["sprung_mass_fleet_table2"]["vehicles"])
+    v.push_back({n["m_kg"].as<double>(), n["k_N_per_m"].as<double>()});
+  return v;
+}
+
+HalfCarParameters half_car_node(const YAML::Node& n, double d1, double d2) {
+  return {n["ms"].as<double>(),  n["Is"].as<double>(),  n["mu1"].as<double>(), n["mu2"].as<double>(),
+          n["Ks1"].as<double>(), n["Ks2"].as<double>(), n["Cs1"].as<double>(), n["Cs2"].as<double>(),
+          n["Kt1"].as<double>(), n["Kt2"].as<double>(), d1,                     d2};
+}
+
+std::vector<HalfCarParameters> table4() {
+  std::vector<HalfCarParameters> v;
+  const double d = paper()["half_car_table1"]["D1_m"].as<double>();  // Table 4: D1 = D2 = 2.375 m
+  for (const auto& n : paper()["half_car_fleet_table4"]["vehicles"]) v.push_back(half_car_node(n, d, d));
+  return v;
+}
+
+HalfCarParameters table4_initial() {
+  const auto n = paper()["half_car_fleet_table4"]["initial_values"];
+  return half_car_node(n, n["D1"].as<double>(), n["D2"].as<double>());
+}
+
+struct Fleet {
+  RoadProfile road;
+  FleetData data;
+};
+
+Fleet sprung_fleet(const std::vector<SprungMassParameters>& vehicles, double recorded_m = 100.0) {
+  Fleet f{testing::paper_road(7), {}};
+  std::vector<FleetPassInput> passes;
+  for (std::size_t v = 0; v < vehicles.size(); ++v) {
+    testing::PassSimulation s;
+    s.recorded_m = recorded_m;
+    s.speed_mps = 20.0 + static_cast<double>(v % 3);  // 20-22 m/s
+    passes.push_back(testing::simulate_pass(f.road, "veh-" + std::to_string(v), nullptr, &vehicles[v], s));
+  }
+  f.data = prepare_fleet_data(passes);
+  return f;
+}
+
+Fleet half_car_fleet(const std::vector<HalfCarParameters>& vehicles, double recorded_m = 100.0) {
+  Fleet f{testing::paper_road(8), {}};
+  std::vector<FleetPassInput> passes;
+  for (std::size_t v = 0; v < vehicles.size(); ++v) {
+    testing::PassSimulation s;
+    s.recorded_m = recorded_m;
+    s.speed_mps = 20.0 + static_cast<double>(v % 3);
+    passes.push_back(testing::simulate_pass(f.road, "veh-" + std::to_string(v), &vehicles[v], nullptr, s));
+  }
+  FleetDataOptions o;
+  f.data = prepare_fleet_data(passes, o);
+  return f;
+}
+
+double consensus_band_error(const Fleet& f, const ConsensusResult& r) {
+  const auto truth = remove_drift(testing::truth_on_grid(f.road, f.data), f.data.spacing_m);
+  return band_error(r.consensus_m, truth, f.data.spacing_m);
+}
+
+TEST(FleetData, BatchedKernelMatchesScalarInverse) {
+  const auto v = table4();
+  const Fleet f = half_car_fleet({v[0], v[1]}, 40.0);
+  const FleetObjective obj(f.data);
+  const Eigen::MatrixXd R = obj.profiles(std::vector<HalfCarParameters>{v[0], v[1]});
+  const auto grid = f.data.grid_m();
+  double worst = 0;
+  for (std::size_t pi = 0; pi < 2; ++pi) {
+    const auto& p = f.data.passes[pi];
+    std::vector<double> r1(p.body.x_m.size()), r2(p.body.x_m.size());
+    axle_profile(p.body, front_axle_coefficients(v[pi]), f.data.newmark, r1);
+    axle_profile(p.body, rear_axle_coefficients(v[pi]), f.data.newmark, r2);
+    const auto g1 = resample_on_chainage(p.front_chainage_m, r1, grid);
+    const auto g2 = resample_on_chainage(p.rear_chainage_m, r2, grid);
+    for (std::size_t j = 0; j < grid.size(); ++j)
+      worst = std::max({worst, std::abs(g1[j] - R(j, 2 * pi)), std::abs(g2[j] - R(j, 2 * pi + 1))});
+  }
+  std::printf("batched kernel vs axle_profile + resample_on_chainage: max |diff| %.2e m\n", worst);
+  EXPECT_LE(worst, 1e-12);
+}
+
+TEST(FleetObjective, DeterministicAcrossThreadsAndBatches) {
+  const auto v = table4();
+  const Fleet f = half_car_fleet({v[0], v[1], v[2]}, 30.0);
+  std::vector<HalfCarParameters> trials;
+  for (int t = 0; t < 19; ++t)
+    for (int k = 0; k < 3; ++k) {
+      auto p = v[static_cast<std::size_t>(k)];
+      p.Ks1_N_per_m *= 1.0 + 0.01 * t;
+      trials.push_back(p);
+    }
+  std::vector<double> c1(19), c2(19);
+  FleetObjectiveOptions o1, o2;
+  o2.threads = 2;
+  FleetObjective(f.data, o1).evaluate(trials, c1);
+  FleetObjective(f.data, o2).evaluate(trials, c2);
+  for (int t = 0; t < 19; ++t) {
+    EXPECT_EQ(c1[t], c2[t]);
+    const double single = FleetObjective(f.data)(std::span<const HalfCarParameters>(trials.data() + 3 * t, 3));
+    EXPECT_EQ(single, c1[t]);
+  }
+}
+
+TEST(FleetObjective, ScaleInvarianceAndMinimumAtTruth) {
+  const auto v = table4();
+  const std::vector<HalfCarParameters> truth{v[0], v[1], v[2]};
+  const Fleet f = half_car_fleet(truth, 60.0);
+  const FleetObjective obj(f.data);
+  const double j0 = obj(truth);
+  auto scaled = truth;
+  const double s[3] = {0.37, 2.9, 1.0 / 3.0};
+  for (int k = 0; k < 3; ++k) {
+    auto& p = scaled[static_cast<std::size_t>(k)];
+    for (double* x : {&p.ms_kg, &p.Is_kgm2, &p.mu1_kg, &p.mu2_kg, &p.Ks1_N_per_m, &p.Ks2_N_per_m, &p.Cs1_Ns_per_m,
+                      &p.Cs2_Ns_per_m, &p.Kt1_N_per_m, &p.Kt2_N_per_m})
+      *x *= s[k];
+  }
+  const double j_scaled = obj(scaled);
+  auto off = truth;
+  off[1].Ks1_N_per_m *= 1.2;
+  const double j_off = obj(off);
+  auto initial = std::vector<HalfCarParameters>(3, table4_initial());
+  const double j_init = obj(initial);
+  std::printf("half-car J: truth %.3e, each vehicle scaled %.3e (rel diff %.1e), Ks1 of one +20%% %.3e, Table 4 "
+              "initial %.3e\n",
+              j0, j_scaled, std::abs(j_scaled - j0) / j0, j_off, j_init);
+  EXPECT_LE(std::abs(j_scaled - j0), 1e-9 * j0);
+  EXPECT_LE(j0, 1e-3);
+  EXPECT_GT(j_off, 10 * j0);
+  EXPECT_GT(j_init, 100 * j0);
+  // Shrinking every profile cannot lower the normalised objective.
+  const Eigen::MatrixXd R = obj.profiles(off);
+  EXPECT_NEAR(obj.cost_of_profiles(0.01 * R), obj.cost_of_profiles(R), 1e-12);
+}
+
+TEST(SprungMassConsensus, Table2LeastSquaresExact) {
+  const auto vehicles = table2();
+  const Fleet f = sprung_fleet(vehicles);
+  const ConsensusResult r = solve_consensus(f.data);
+  double worst = 0;
+  for (std::size_t v = 0; v < vehicles.size(); ++v) {
+    const double e = r.m_over_k_s2[v] / vehicles[v].m_over_k_s2() - 1.0;
+    std::printf("  vehicle %zu: m/k found %.6f true %.6f error %+.3f %%\n", v, r.m_over_k_s2[v],
+                vehicles[v].m_over_k_s2(), 100 * e);
+    worst = std::max(worst, std::abs(e));
+  }
+  const double be = consensus_band_error(f, r);
+  std::printf("Table 2 fleet, least squares: worst m/k error %.3f %%, J %.2e, band error %.4f, rank %d\n", 100 * worst,
+              r.objective, be, r.design_rank);
+  EXPECT_EQ(r.design_rank, 6);
+  EXPECT_LE(worst, 0.01);
+  EXPECT_LE(be, 0.05);
+}
+
+TEST(SprungMassConsensus, Table2PaperCrossEntropyReducedBudget) {
+  const auto vehicles = table2();
+  const Fleet f = sprung_fleet(vehicles, 60.0);
+  ConsensusOptions o;
+  o.mode = ConsensusMode::PaperCrossEntropy;
+  const auto init = paper()["sprung_mass_fleet_table2"]["initial_mean"];
+  o.sprung_initial = {init["m_kg"].as<double>(), init["k_N_per_m"].as<double>()};
+  o.cross_entropy.elite_fraction = paper()["cross_entropy"]["elite_fraction"].as<double>();
+  o.cross_entropy.population = 200;
+  o.cross_entropy.max_generations = 150;
+  o.cross_entropy.max_injections = 3;
+  o.cross_entropy.std_tolerance = 1e-3;
+  o.cross_entropy.seed = 3;
+  const ConsensusResult r = solve_consensus(f.data, o);
+  double worst = 0;
+  for (std::size_t v = 0; v < vehicles.size(); ++v)
+    worst = std::max(worst, std::abs(r.m_over_k_s2[v] / vehicles[v].m_over_k_s2() - 1.0));
+  std::printf("Table 2 fleet, paper CE (pop 200): worst m/k error %.2f %%, J %.2e, %d generations, %lld evaluations, "
+              "band error %.4f (%s)\n",
+              100 * worst, r.objective, r.generations, r.evaluations, consensus_band_error(f, r),
+              r.stop_reason.c_str());
+  EXPECT_LE(worst, 0.05);
+}
+
+TEST(HalfCarConsensus, Table4ImprovedThreeVehicles) {
+  const auto v = table4();
+  const std::vector<HalfCarParameters> truth{v[0], v[1], v[2]};
+  const Fleet f = half_car_fleet(truth);
+  ConsensusOptions o;
+  o.half_car_initial = table4_initial();
+  const ConsensusResult r = solve_consensus(f.data, o);
+  const double be = consensus_band_error(f, r);
+  std::printf("Table 4 (3 vehicles) improved: J %.3e, band error %.4f, %d LM iterations, %lld evaluations (%s)\n",
+              r.objective, be, r.refine_iterations, r.evaluations, r.stop_reason.c_str());
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto g = half_car_groups(r.half_car[k]), t = half_car_groups(truth[k]);
+    std::printf("  vehicle %zu group errors %%:", k);
+    for (int i = 0; i < kHalfCarGroupCount; ++i)
+      std::printf(" %+.1f", 100 * (i < 9 ? std::exp(g(i) - t(i)) - 1 : g(i) / t(i) - 1));
+    std::printf("\n");
+  }
+  EXPECT_LE(be, 0.05);
+}
+
+}  // namespace
+}  // namespace roadfleet
