@@ -1,0 +1,57 @@
+#pragma once
+// Accuracy of a solve against the truth of a simulated scenario (DESIGN.md measures):
+// per section, the consensus profile vs the true profile on the same chainage grid:
+// band error and band correlation in 0.5-30 m (signal/band_pass.h), and the IRI error
+// |IRI(estimate) - IRI(true)| / IRI(true), the true IRI computed by the same code over
+// the same stretch [start_m, end_m] of the true profile.
+#include <filesystem>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "roadfleet/road/road_profile.h"
+
+namespace roadfleet {
+
+struct SectionEvaluation {
+  std::string section_id;
+  double start_m = 0.0, end_m = 0.0;
+  std::string status;
+  double band_error = std::numeric_limits<double>::quiet_NaN();
+  double band_correlation = std::numeric_limits<double>::quiet_NaN();
+  double iri_estimate_m_per_km = std::numeric_limits<double>::quiet_NaN();
+  double iri_true_m_per_km = std::numeric_limits<double>::quiet_NaN();
+  double iri_error = std::numeric_limits<double>::quiet_NaN();  ///< relative
+};
+
+struct EvaluationSummary {
+  std::vector<SectionEvaluation> sections;  ///< evaluated sections (truth available, profile present)
+  std::size_t sections_without_profile = 0;
+  double median_band_error = 0, worst_band_error = 0;
+  double median_band_correlation = 0, worst_band_correlation = 0;  ///< worst = lowest
+  double median_iri_error = 0, worst_iri_error = 0;
+};
+
+/// One section: estimate (chainage increasing, uniform spacing) vs truth; the IRI of both
+/// over the estimate's chainage range.
+SectionEvaluation evaluate_profile(const std::string& section_id, std::span<const double> chainage_m,
+                                   std::span<const double> elevation_m, const RoadProfile& truth);
+
+/// Medians and worst values over `sections`.
+EvaluationSummary summarise(std::vector<SectionEvaluation> sections);
+
+/// Reads OUT/sections.csv and OUT/profiles/*.csv of a solve and TRUTH/profile_<road>_<dir>.csv
+/// (rev sections fall back to the fwd truth only if `rev_uses_fwd_truth`). Throws
+/// std::runtime_error naming file and line on malformed input.
+EvaluationSummary evaluate_solve(const std::filesystem::path& solve_dir, const std::filesystem::path& truth_dir,
+                                 bool rev_uses_fwd_truth = false);
+
+/// `chainage_m,elevation_m` CSV (header required) as a uniform RoadProfile; throws naming file/line.
+RoadProfile read_profile_csv(const std::filesystem::path& path);
+
+/// CSV of the evaluation: section_id,start_m,end_m,status,band_error,band_correlation,
+/// iri_estimate_m_per_km,iri_true_m_per_km,iri_error.
+void write_evaluation_csv(const std::filesystem::path& path, const EvaluationSummary& summary);
+
+}  // namespace roadfleet

@@ -1,0 +1,83 @@
+#pragma once
+// Settings of the section pipeline (fleetctl solve and the fleet-solver service):
+// map matching, cutting passes into sections, alignment, inverse band limit, the fleet
+// consensus, drift removal and IRI. config/pipeline.yaml documents every key with its
+// default; load_pipeline_config reads that file (every key optional, unknown keys are
+// errors naming the file and key).
+#include <cstddef>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "roadfleet/consensus/consensus.h"
+#include "roadfleet/geo/map_matching.h"
+#include "roadfleet/inverse/band_limit.h"
+#include "roadfleet/inverse/drift_removal.h"
+#include "roadfleet/roughness/iri.h"
+#include "roadfleet/roughness/iso8608_class.h"
+
+namespace roadfleet {
+
+/// Registration of each pass segment's profile against a reference before the consensus
+/// (GPS chainage of different passes disagrees by metres; see alignment.h).
+struct AlignmentOptions {
+  bool enabled = true;
+  double max_lag_m = 10.0;          ///< search window +- this
+  double min_wavelength_m = 1.0;    ///< band of the correlated profiles
+  double max_wavelength_m = 30.0;
+  /// Refinement rounds: round 1 aligns to the reference pass, later rounds to the mean of
+  /// the aligned passes.
+  int iterations = 2;
+};
+
+/// How a vehicle's calibration from a new section merges with what is known (CalibrationBook).
+enum class CalibrationMerge {
+  /// Half-car: geometric mean of the scale-free groups (and D1/L) over the sections,
+  /// weighted by section count; sprung mass: mean of m/k. Known (given) vehicles stay fixed.
+  running_mean,
+  latest,  ///< the latest section's values replace the previous ones
+};
+
+struct PipelineConfig {
+  double grid_spacing_m = 0.05;       ///< consensus grid
+  /// Each section is solved on [start - margin, end + margin] (what the passes cover of
+  /// it) so the inverse's settling, the filters' edges and the alignment shifts stay
+  /// outside the section; the result is reported on [start, end] only.
+  double section_margin_m = 20.0;
+  /// A pass segment must cover the section itself plus this much on each side.
+  double min_coverage_margin_m = 2.0;
+  std::size_t min_distinct_vehicles = 3;
+  MapMatchingOptions map_matching{};
+  /// Band limit of the measured signals: cut-off = max speed of the pass / this (band_limit.h).
+  double shortest_wavelength_m = kShortestWavelength_m;
+  double settle_time_s = 0.3;         ///< InverseOptions::settle_time_s
+  /// remove_drift cut-off (drift_removal.h): 100 m keeps the IRI band 1.3-30 m (gain 0.9999 at 30 m).
+  double drift_cutoff_wavelength_m = kDriftCutoffWavelength_m;
+  ConsensusOptions consensus{};
+  AlignmentOptions alignment{};
+  IriOptions iri{};
+  Iso8608FitOptions iso8608{};
+  /// Half-car wheelbase (D1 + D2) used to place the rear axle when the vehicle is not in
+  /// `wheelbase_m` nor known (pass files do not carry it). Table 1: 4.75 m.
+  double default_wheelbase_m = 4.75;
+  std::map<std::string, double> wheelbase_m;  ///< per vehicle_id
+  /// A section whose vehicles are all calibrated is inverted directly with the known
+  /// parameters and averaged (no search), even with fewer than min_distinct_vehicles.
+  bool fast_path = true;
+  CalibrationMerge calibration_merge = CalibrationMerge::running_mean;
+  /// Threads for the consensus objective (0 = hardware concurrency).
+  unsigned threads = 1;
+};
+
+/// Parses the YAML mapping of config/pipeline.yaml; `source` prefixes error messages
+/// (`<source>: <key.path>: <problem>`).
+PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& source);
+/// Reads a file; throws std::runtime_error naming the file (and key) on any problem.
+PipelineConfig load_pipeline_config(const std::filesystem::path& path);
+
+/// Wheelbase for a half-car vehicle: config.wheelbase_m[id] if present, else the default.
+double wheelbase_for(const PipelineConfig& config, const std::string& vehicle_id);
+
+}  // namespace roadfleet
