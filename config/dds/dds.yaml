@@ -1,0 +1,13 @@
+# roadfleet DDS configuration (read by every service and fleetctl; see libs/transport config.h).
+# Environment overrides: ROADFLEET_DDS_DOMAIN, ROADFLEET_DDS_PROFILE, ROADFLEET_DDS_QOS_FILE.
+dds:
+  domain_id: 42                                  # 0..232; tests use pid % 230
+  # rf_participant_udp_loopback (UDP on 127.0.0.1 only; default, Cyclone-compatible) or
+  # rf_participant_shm_udp (16 MiB shared memory + UDP discovery; same host, same user).
+  # Every participant of a domain must use the same one.
+  participant_profile: rf_participant_udp_loopback
+  qos_file: qos_profiles.xml                     # relative to this file
+services:
+  fleet_solver: fleet-solver-1
+  profile_store: profile-store-1
+  fleetctl: fleetctl

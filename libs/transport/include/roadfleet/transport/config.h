@@ -1,0 +1,53 @@
+#pragma once
+// DDS configuration (config/dds/dds.yaml). Light header: no Fast DDS includes.
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+namespace roadfleet::transport {
+
+/// Invalid or unreadable DDS configuration. what() names the file, line and field,
+/// e.g. "dds.yaml:3: field 'dds.domain_id': must be an integer in 0..232 (got 300)".
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Largest usable DDS domain id with the default RTPS port mapping
+/// (port = 7400 + 250 * domain + offsets must stay below 65536).
+inline constexpr int kMaxDomainId = 232;
+
+struct DdsConfig {
+  int domain_id = 0;
+  std::string participant_profile = "rf_participant_udp_loopback";
+  std::filesystem::path qos_file;                    ///< absolute after load()
+  std::map<std::string, std::string> service_ids;    ///< e.g. {"fleet_solver": "solver-1"}
+
+  /// Parses YAML text. Relative `qos_file` is resolved against base_dir; `origin` names
+  /// the source in error messages. Schema:
+  ///   dds: {domain_id: int 0..232, participant_profile: str, qos_file: path}
+  ///   services: {<name>: <id>, ...}        (optional)
+  /// Throws ConfigError naming the field on any missing/ill-typed/out-of-range value,
+  /// and when qos_file does not exist.
+  static DdsConfig parse(const std::string& yaml_text, const std::filesystem::path& base_dir,
+                         const std::string& origin = "<yaml>");
+  /// Loads a file (relative qos_file resolved against the file's directory).
+  static DdsConfig load(const std::filesystem::path& file);
+
+  /// Environment overrides, applied after loading: ROADFLEET_DDS_DOMAIN (int),
+  /// ROADFLEET_DDS_PROFILE, ROADFLEET_DDS_QOS_FILE. Throws ConfigError on bad values.
+  void apply_env_overrides();
+
+  /// Service id for `name`, or `fallback` when not configured.
+  std::string service_id(const std::string& name, const std::string& fallback) const;
+};
+
+/// The repository's default QoS file (config/dds/qos_profiles.xml under the source tree
+/// this library was built from).
+std::filesystem::path default_qos_file();
+
+/// A DDS domain for tests: (pid + offset) % 230, so parallel test processes differ.
+int test_domain_id(int offset = 0);
+
+}  // namespace roadfleet::transport

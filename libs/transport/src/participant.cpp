@@ -1,0 +1,111 @@
+#include "roadfleet/transport/participant.h"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <spdlog/spdlog.h>
+
+#include <set>
+
+#include "participant_state.h"
+#include "roadfleet/transport/config.h"
+
+namespace fdds = eprosima::fastdds::dds;  // not "dds": Fast DDS 2.9 declares a global ::dds
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace roadfleet::transport {
+
+void load_profiles(const std::filesystem::path& qos_file) {
+  static std::mutex mutex;
+  static std::set<std::string> loaded;
+  std::lock_guard lock(mutex);
+  const std::string path = std::filesystem::absolute(qos_file).lexically_normal().string();
+  if (loaded.count(path)) return;
+  if (!std::filesystem::is_regular_file(path)) throw TransportError("DDS QoS profiles file not found: " + path);
+  if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK)
+    throw TransportError("DDS QoS profiles file could not be parsed (see Fast DDS log): " + path);
+  loaded.insert(path);
+}
+
+void set_intraprocess_delivery(bool enabled) {
+  eprosima::fastrtps::LibrarySettingsAttributes att;
+  att.intraprocess_delivery =
+      enabled ? eprosima::fastrtps::INTRAPROCESS_FULL : eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(att);
+}
+
+namespace detail {
+
+ParticipantState::~ParticipantState() {
+  if (!participant) return;
+  participant->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+}
+
+fdds::Topic* ParticipantState::acquire_topic(const std::string& name, fdds::TopicDataType* type) {
+  fdds::TypeSupport ts(type);  // owns type from here on
+  const std::string type_name = ts.get_type_name();
+  std::lock_guard lock(mutex_);
+  if (participant->find_type(type_name).empty()) {
+    if (ts.register_type(participant) != ReturnCode_t::RETCODE_OK)
+      throw TransportError("DDS: cannot register type " + type_name);
+  }
+  auto& use = topics_[name];
+  if (!use.topic) {
+    use.topic = participant->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+    if (!use.topic) {
+      topics_.erase(name);
+      throw TransportError("DDS: cannot create topic '" + name + "' of type " + type_name);
+    }
+  } else if (use.topic->get_type_name() != type_name) {
+    throw TransportError("DDS: topic '" + name + "' already used with type " + use.topic->get_type_name() +
+                         ", not " + type_name);
+  }
+  ++use.uses;
+  return use.topic;
+}
+
+void ParticipantState::release_topic(fdds::Topic* topic) {
+  std::lock_guard lock(mutex_);
+  for (auto it = topics_.begin(); it != topics_.end(); ++it) {
+    if (it->second.topic != topic) continue;
+    if (--it->second.uses == 0) {
+      participant->delete_topic(topic);
+      topics_.erase(it);
+    }
+    return;
+  }
+}
+
+}  // namespace detail
+
+Participant::Participant(const DdsConfig& config)
+    : Participant(config.qos_file, config.participant_profile, config.domain_id) {}
+
+Participant::Participant(const std::filesystem::path& qos_file, std::string_view participant_profile, int domain_id) {
+  if (domain_id < 0 || domain_id > kMaxDomainId)
+    throw TransportError("DDS: domain id " + std::to_string(domain_id) + " outside 0.." + std::to_string(kMaxDomainId));
+  load_profiles(qos_file);
+  auto state = std::make_shared<detail::ParticipantState>();
+  state->profile = std::string(participant_profile);
+  state->domain_id = domain_id;
+  state->participant =
+      fdds::DomainParticipantFactory::get_instance()->create_participant_with_profile(domain_id, state->profile);
+  if (!state->participant)
+    throw TransportError("DDS: cannot create participant from profile '" + state->profile + "' (file " +
+                         qos_file.string() + ", domain " + std::to_string(domain_id) + ")");
+  state->publisher = state->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  state->subscriber = state->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!state->publisher || !state->subscriber) throw TransportError("DDS: cannot create publisher/subscriber");
+  spdlog::debug("DDS participant '{}' on domain {}", state->profile, domain_id);
+  state_ = std::move(state);
+}
+
+Participant::~Participant() = default;
+Participant::Participant(Participant&&) noexcept = default;
+Participant& Participant::operator=(Participant&&) noexcept = default;
+
+int Participant::domain_id() const { return state_->domain_id; }
+const std::string& Participant::profile() const { return state_->profile; }
+fdds::DomainParticipant* Participant::native() const { return state_->participant; }
+
+}  // namespace roadfleet::transport
