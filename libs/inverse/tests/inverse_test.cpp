@@ -13,6 +13,7 @@
 #include "roadfleet/inverse/drift_removal.h"
 #include "roadfleet/inverse/invert_half_car.h"
 #include "roadfleet/inverse/invert_sprung_mass.h"
+#include "roadfleet/roughness/iri.h"
 #include "roadfleet/signal/band_pass.h"
 #include "roadfleet/signal/resample.h"
 #include "roadfleet/signal/statistics.h"
@@ -62,6 +63,7 @@ TEST(InverseRoundOff, SprungMassFigure3) {
   const auto in = road_under_axles(road, c, 0.0);
   const auto resp = simulate_sprung_mass_newmark(kFigure3, in.axle1_m, dt, NewmarkConstants{}, in.axle1_m[0]);
   InverseOptions exact;
+  exact.newmark = NewmarkConstants{};  // the forward model's (the paper's)
   exact.detrend_body_motion = false;
   exact.settle_time_s = 0;
   const auto r = invert_sprung_mass(kFigure3, resp.a_mps2, dt, exact, {in.axle1_m[0], 0.0, 0.0, 0.0});
@@ -82,6 +84,7 @@ TEST(InverseRoundOff, HalfCarTable1BothAxles) {
   init.axle1 = {s0.x[2], 0.0, 0.0};
   init.axle2 = {s0.x[3], 0.0, 0.0};
   InverseOptions exact;
+  exact.newmark = NewmarkConstants{};  // the forward model's (the paper's)
   exact.detrend_body_motion = false;
   exact.settle_time_s = 0;
   const auto r = invert_half_car(kTable1, resp.body_accel_mps2(), resp.pitch_rate_radps(), dt, exact, &init);
@@ -127,7 +130,7 @@ ExactPass record_exact(const TestRoad& road, const HalfCarParameters* hc, const 
 }
 
 struct Accuracy {
-  double band_error, correlation;
+  double band_error, correlation, iri_error;  ///< iri_error relative, |IRI(est) - IRI(true)| / IRI(true)
 };
 
 // Profile per sample -> 0.05 m grid over the interior -> drift removal -> band error.
@@ -142,7 +145,9 @@ Accuracy accuracy_on_grid(const TestRoad& road, std::span<const double> chainage
   for (std::size_t i = 0; i < count; ++i) truth[i] = road(grid[i]);
   const auto m = static_cast<std::ptrdiff_t>(margin_m / spacing);
   const std::span<const double> e(est.data() + m, count - 2 * m), t(truth.data() + m, count - 2 * m);
-  return {band_error(e, t, spacing), band_correlation(e, t, spacing)};
+  const auto g = std::span<const double>(grid).subspan(m, count - 2 * m);
+  const double iri_true = iri_m_per_km(g, t), iri_est = iri_m_per_km(g, e);
+  return {band_error(e, t, spacing), band_correlation(e, t, spacing), std::abs(iri_est - iri_true) / iri_true};
 }
 
 TEST(InverseVsExactModel, SprungMassUnknownMovingStartWithBias) {
@@ -151,9 +156,10 @@ TEST(InverseVsExactModel, SprungMassUnknownMovingStartWithBias) {
   for (double& a : pass.accel) a += 0.05;  // accelerometer bias, m/s^2
   const auto r = invert_sprung_mass(kFigure3, pass.accel, pass.dt);
   const auto acc = accuracy_on_grid(road, pass.chainage, r);
-  std::printf("sprung mass vs exact model, moving start, 0.05 m/s2 bias: band error %.4f, correlation %.5f\n",
-              acc.band_error, acc.correlation);
+  std::printf("sprung mass vs exact model, moving start, 0.05 m/s2 bias: band error %.4f, correlation %.5f, IRI error %.4f\n",
+              acc.band_error, acc.correlation, acc.iri_error);
   EXPECT_LE(acc.band_error, 0.05);
+  EXPECT_LE(acc.iri_error, 0.02);
 }
 
 TEST(InverseVsExactModel, HalfCarUnknownMovingStartBothAxles) {
@@ -162,10 +168,12 @@ TEST(InverseVsExactModel, HalfCarUnknownMovingStartBothAxles) {
   const auto r = invert_half_car(kTable1, pass.accel, pass.pitch_rate, pass.dt);
   const auto a1 = accuracy_on_grid(road, pass.chainage, r.axle1_m);
   const auto a2 = accuracy_on_grid(road, rear_axle_chainage(pass.chainage, kTable1.wheelbase_m(), +1), r.axle2_m);
-  std::printf("half-car vs exact model, moving start: band error axle 1 %.4f, axle 2 %.4f\n", a1.band_error,
-              a2.band_error);
+  std::printf("half-car vs exact model, moving start: band error axle 1 %.4f, axle 2 %.4f; IRI error %.4f, %.4f\n",
+              a1.band_error, a2.band_error, a1.iri_error, a2.iri_error);
   EXPECT_LE(a1.band_error, 0.05);
   EXPECT_LE(a2.band_error, 0.05);
+  EXPECT_LE(a1.iri_error, 0.01);
+  EXPECT_LE(a2.iri_error, 0.01);
 }
 
 TEST(InverseVsExactModel, HalfCarAtSnr100NeedsBandLimit) {
@@ -184,8 +192,10 @@ TEST(InverseVsExactModel, HalfCarAtSnr100NeedsBandLimit) {
     opt.band_limit_cutoff_hz = band_limit_cutoff_hz(22.0, shortest);
     const auto r = invert_half_car(kTable1, accel, rate, pass.dt, opt);
     const auto a1 = accuracy_on_grid(road, pass.chainage, r.axle1_m), a2 = accuracy_on_grid(road, rear, r.axle2_m);
-    std::printf("  band limit %5.1f Hz (%.1f m at 22 m/s): band error axle 1 %.3f, axle 2 %.3f; correlation %.3f %.3f\n",
-                opt.band_limit_cutoff_hz, shortest, a1.band_error, a2.band_error, a1.correlation, a2.correlation);
+    std::printf("  band limit %5.1f Hz (%.1f m at 22 m/s): band error axle 1 %.3f, axle 2 %.3f; correlation %.3f %.3f; "
+                "IRI error %.3f %.3f\n",
+                opt.band_limit_cutoff_hz, shortest, a1.band_error, a2.band_error, a1.correlation, a2.correlation,
+                a1.iri_error, a2.iri_error);
     if (shortest == 1.0) e_chosen = a1.band_error;
   }
   EXPECT_GT(e_raw, 20 * e_chosen);
@@ -200,7 +210,7 @@ TEST(InverseVsExactModel, SprungMassAtSnr100) {
   InverseOptions opt;
   opt.band_limit_cutoff_hz = band_limit_cutoff_hz(22.0);
   const auto acc = accuracy_on_grid(road, pass.chainage, invert_sprung_mass(kFigure3, accel, pass.dt, opt));
-  std::printf("sprung mass SNR 100 with band limit: band error %.4f\n", acc.band_error);
+  std::printf("sprung mass SNR 100 with band limit: band error %.4f, IRI error %.4f\n", acc.band_error, acc.iri_error);
   EXPECT_LE(acc.band_error, 0.25);
 }
 

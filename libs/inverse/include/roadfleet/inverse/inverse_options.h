@@ -6,9 +6,16 @@
 namespace roadfleet {
 
 struct InverseOptions {
-  /// The paper's constants by default (Eq. 10); use the same as the forward model for an
-  /// exact algebraic inverse.
-  NewmarkConstants newmark{};
+  /// Newmark constants of the inverse (Eq. 10). The paper's gamma = 0.8 is first-order
+  /// accurate: on continuous-time data it differentiates with a phase lead of about
+  /// (gamma - 1/2) omega dt, which the half-car's axle terms amplify. Measured against
+  /// the exact model (libs/inverse/tests, Table 1 half-car, noise-free, moving start):
+  /// band error 2.4 % and IRI error 2.0 % with gamma 0.8, 1.4 % and 0.7 % with 0.6,
+  /// 1.2 % and 0.3 % with 0.55. The default 0.6 keeps fast forgetting of the unknown
+  /// start (error x -(1-gamma)/gamma = -0.67 per step) and a moderate Nyquist gain;
+  /// use NewmarkConstants{} (the paper's) to invert data from the paper's own forward
+  /// model exactly.
+  NewmarkConstants newmark = NewmarkConstants::with_gamma(0.6);
   /// Zero-phase low-pass of the measured signals before the inverse (band_limit.h);
   /// 0 disables it (noise-free round-off checks).
   double band_limit_cutoff_hz = 0.0;
