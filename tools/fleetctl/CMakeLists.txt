@@ -16,3 +16,10 @@ target_link_libraries(fleetctl PRIVATE roadfleet::inverse roadfleet::passfile ro
 if(TARGET roadfleet_pipeline)
   target_link_libraries(fleetctl PRIVATE roadfleet::pipeline)
 endif()
+
+# DDS commands (status, sections, show, vehicles, export, resolve) when the transport is built.
+if(TARGET roadfleet_service_common AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/dds_commands.cpp)
+  target_sources(fleetctl PRIVATE src/dds_commands.cpp)
+  target_compile_definitions(fleetctl PRIVATE FLEETCTL_HAS_DDS_COMMANDS)
+  target_link_libraries(fleetctl PRIVATE roadfleet::service_common)
+endif()
