@@ -34,9 +34,11 @@ struct EvaluationSummary {
 };
 
 /// One section: estimate (chainage increasing, uniform spacing) vs truth; the IRI of both
-/// over the estimate's chainage range.
+/// over the estimate's chainage range, in the direction of travel (`reverse`: towards
+/// lower chainage), with default IriOptions.
 SectionEvaluation evaluate_profile(const std::string& section_id, std::span<const double> chainage_m,
-                                   std::span<const double> elevation_m, const RoadProfile& truth);
+                                   std::span<const double> elevation_m, const RoadProfile& truth,
+                                   bool reverse = false);
 
 /// Medians and worst values over `sections`.
 EvaluationSummary summarise(std::vector<SectionEvaluation> sections);

@@ -67,6 +67,8 @@ struct PipelineConfig {
   /// parameters and averaged (no search), even with fewer than min_distinct_vehicles.
   bool fast_path = true;
   CalibrationMerge calibration_merge = CalibrationMerge::running_mean;
+  /// A vehicle counts as calibrated (anchor / fast path) after this many consensus sections.
+  std::size_t calibrate_sections = 2;
   /// Threads for the consensus objective (0 = hardware concurrency).
   unsigned threads = 1;
 };

@@ -62,7 +62,7 @@ struct PassSegment {
   std::vector<double> front_chainage_m;  ///< road chainage of the front axle per sample, monotonic
   bool forward = true;                   ///< chainage grows with time
   double wheelbase_m = 0.0;              ///< half-car: rear axle placement (config / known vehicle)
-  double max_speed_mps = 0.0;            ///< of the whole pass: band-limit cut-off
+  double max_speed_mps = 0.0;            ///< highest speed over the segment: band-limit cut-off
   double match_residual_rms_m = 0.0;     ///< map matching's along-road residual
   /// Set by solve_section: subtracted from front_chainage_m before the consensus.
   double alignment_offset_m = 0.0;
@@ -120,6 +120,9 @@ class CalibrationBook {
   CalibrationMerge merge_;
   std::map<std::string, Entry, std::less<>> entries_;
 };
+
+/// A book with config.calibrate_sections and config.calibration_merge.
+CalibrationBook make_calibration_book(const PipelineConfig& config);
 
 inline constexpr const char* kStatusSolved = "solved";
 inline constexpr const char* kStatusFastPath = "calibrated_fast_path";

@@ -1,0 +1,201 @@
+#include "roadfleet/pipeline/evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "roadfleet/geo/road_network.h"
+#include "roadfleet/pipeline/solve_outputs.h"
+#include "roadfleet/roughness/iri.h"
+#include "roadfleet/signal/band_pass.h"
+
+namespace roadfleet {
+
+namespace {
+
+double iri_in_direction(std::span<const double> chainage_m, std::span<const double> elevation_m, bool reverse) {
+  const std::size_t n = chainage_m.size();
+  std::vector<double> d(n), e(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t k = reverse ? n - 1 - j : j;
+    d[j] = reverse ? chainage_m.back() - chainage_m[k] : chainage_m[k] - chainage_m.front();
+    e[j] = elevation_m[k];
+  }
+  return iri_m_per_km(d, e);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string f;
+  std::istringstream ss(line);
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+double parse_number(const std::string& s, const std::string& where) {
+  try {
+    std::size_t pos = 0;
+    const double v = std::stod(s, &pos);
+    if (pos != s.size()) throw std::invalid_argument(s);
+    return v;
+  } catch (const std::exception&) {
+    throw std::runtime_error(where + ": expected a number, got '" + s + "'");
+  }
+}
+
+}  // namespace
+
+SectionEvaluation evaluate_profile(const std::string& section_id, std::span<const double> chainage_m,
+                                   std::span<const double> elevation_m, const RoadProfile& truth, bool reverse) {
+  SectionEvaluation e;
+  e.section_id = section_id;
+  if (chainage_m.size() < 2 || chainage_m.size() != elevation_m.size())
+    throw std::invalid_argument("evaluate_profile: " + section_id + ": need >= 2 samples of chainage and elevation");
+  e.start_m = chainage_m.front();
+  e.end_m = chainage_m.back();
+  const double h = (e.end_m - e.start_m) / static_cast<double>(chainage_m.size() - 1);
+  std::vector<double> t(chainage_m.size());
+  for (std::size_t j = 0; j < t.size(); ++j) t[j] = truth.at(chainage_m[j]);
+  e.band_error = band_error(elevation_m, t, h);
+  e.band_correlation = band_correlation(elevation_m, t, h);
+  e.iri_estimate_m_per_km = iri_in_direction(chainage_m, elevation_m, reverse);
+  e.iri_true_m_per_km = iri_in_direction(chainage_m, t, reverse);
+  e.iri_error = std::abs(e.iri_estimate_m_per_km - e.iri_true_m_per_km) / e.iri_true_m_per_km;
+  return e;
+}
+
+EvaluationSummary summarise(std::vector<SectionEvaluation> sections) {
+  EvaluationSummary s;
+  std::vector<double> be, bc, ie;
+  for (const auto& e : sections) {
+    if (!std::isfinite(e.band_error)) {
+      ++s.sections_without_profile;
+      continue;
+    }
+    be.push_back(e.band_error);
+    bc.push_back(e.band_correlation);
+    ie.push_back(e.iri_error);
+  }
+  s.sections = std::move(sections);
+  if (!be.empty()) {
+    s.median_band_error = median(be);
+    s.worst_band_error = *std::max_element(be.begin(), be.end());
+    s.median_band_correlation = median(bc);
+    s.worst_band_correlation = *std::min_element(bc.begin(), bc.end());
+    s.median_iri_error = median(ie);
+    s.worst_iri_error = *std::max_element(ie.begin(), ie.end());
+  }
+  return s;
+}
+
+RoadProfile read_profile_csv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path.string() + ": cannot open");
+  std::string line;
+  std::size_t ln = 0;
+  std::vector<double> x, y;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++ln;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    const std::string where = path.string() + ":" + std::to_string(ln);
+    if (!header) {
+      if (line.rfind("chainage_m,elevation_m", 0) != 0)
+        throw std::runtime_error(where + ": header must be chainage_m,elevation_m, got '" + line + "'");
+      header = true;
+      continue;
+    }
+    const auto f = split_csv(line);
+    if (f.size() < 2) throw std::runtime_error(where + ": expected chainage_m,elevation_m");
+    x.push_back(parse_number(f[0], where + ": chainage_m"));
+    y.push_back(parse_number(f[1], where + ": elevation_m"));
+  }
+  if (x.size() < 2) throw std::runtime_error(path.string() + ": fewer than 2 samples");
+  RoadProfile p;
+  p.start_m = x.front();
+  p.spacing_m = (x.back() - x.front()) / static_cast<double>(x.size() - 1);
+  if (!(p.spacing_m > 0)) throw std::runtime_error(path.string() + ": chainage must increase");
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (std::abs(x[i] - p.chainage_m(i)) > 1e-3 * p.spacing_m + 1e-6)
+      throw std::runtime_error(path.string() + ": chainage not uniformly spaced near " + std::to_string(x[i]) + " m");
+  p.elevation_m = std::move(y);
+  return p;
+}
+
+EvaluationSummary evaluate_solve(const std::filesystem::path& solve_dir, const std::filesystem::path& truth_dir,
+                                 bool rev_uses_fwd_truth) {
+  const auto sections_csv = solve_dir / "sections.csv";
+  std::ifstream in(sections_csv);
+  if (!in) throw std::runtime_error(sections_csv.string() + ": cannot open");
+  std::string line;
+  std::size_t ln = 0;
+  std::map<std::string, RoadProfile> truths;
+  std::vector<SectionEvaluation> evals;
+  std::vector<std::string> cols;
+  while (std::getline(in, line)) {
+    ++ln;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    const std::string where = sections_csv.string() + ":" + std::to_string(ln);
+    const auto f = split_csv(line);
+    if (cols.empty()) {
+      cols = f;
+      if (cols.size() < 9 || cols[0] != "section_id") throw std::runtime_error(where + ": not a sections.csv header");
+      continue;
+    }
+    if (f.size() < 9) throw std::runtime_error(where + ": expected at least 9 fields");
+    const std::string& id = f[0];
+    const std::string& road = f[1];
+    const std::string& dir = f[2];
+    std::string status;
+    for (std::size_t c = 9; c < cols.size() && c < f.size(); ++c)
+      if (cols[c] == "status") status = f[c];
+    const auto prof_path = solve_dir / "profiles" / (section_file_stem(id) + ".csv");
+    SectionEvaluation e;
+    e.section_id = id;
+    e.start_m = parse_number(f[3], where + ": start_m");
+    e.end_m = parse_number(f[4], where + ": end_m");
+    e.status = status;
+    std::string truth_dir_name = dir;
+    if (dir == "rev" && rev_uses_fwd_truth) truth_dir_name = "fwd";
+    const auto truth_path = truth_dir / ("profile_" + road + "_" + truth_dir_name + ".csv");
+    if (!std::filesystem::exists(truth_path)) continue;  // no truth for this road/direction
+    if (!std::filesystem::exists(prof_path)) {
+      evals.push_back(e);
+      continue;
+    }
+    auto it = truths.find(truth_path.string());
+    if (it == truths.end()) it = truths.emplace(truth_path.string(), read_profile_csv(truth_path)).first;
+    const RoadProfile est = read_profile_csv(prof_path);
+    const auto x = est.chainages_m();
+    SectionEvaluation full = evaluate_profile(id, x, est.elevation_m, it->second, dir == "rev");
+    full.status = status;
+    evals.push_back(full);
+  }
+  return summarise(std::move(evals));
+}
+
+void write_evaluation_csv(const std::filesystem::path& path, const EvaluationSummary& summary) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+  out << "section_id,start_m,end_m,status,band_error,band_correlation,iri_estimate_m_per_km,iri_true_m_per_km,iri_error\n";
+  out.precision(8);
+  for (const auto& e : summary.sections)
+    out << e.section_id << ',' << e.start_m << ',' << e.end_m << ',' << e.status << ',' << e.band_error << ','
+        << e.band_correlation << ',' << e.iri_estimate_m_per_km << ',' << e.iri_true_m_per_km << ',' << e.iri_error
+        << '\n';
+}
+
+}  // namespace roadfleet
