@@ -418,9 +418,10 @@ int noise(const Common& c, int repeats) {
   const auto iv = t4["initial_values"];
   const HalfCarParameters initial = hc_node(iv, iv["D1"].as<double>(), iv["D2"].as<double>());
   std::ofstream f(c.out / "noise.csv");
-  f << "study,model,snr,fleet_size,repeat,band_error,iri_true_m_per_km,iri_est_m_per_km,iri_error,objective\n";
+  f << "study,model,snr,fleet_size,repeat,band_error,band_error_true_parameters,iri_true_m_per_km,iri_est_m_per_km,iri_error,objective\n";
   auto run = [&](const std::string& study, bool half, double snr, std::size_t n, int rep) {
     std::mt19937_64 rng(c.seed * 7919 + n * 31 + static_cast<std::uint64_t>(rep));
+    std::mt19937_64 rng_copy = rng;
     Sim s;
     ConsensusResult r;
     ConsensusOptions o;
@@ -435,9 +436,22 @@ int noise(const Common& c, int repeats) {
     }
     r = solve_consensus(s.data, o);
     const auto a = accuracy(s, r);
+    // the same data inverted with the true parameters (what calibration could at best give)
+    const FleetObjective obj(s.data);
+    double oracle = NAN;
+    if (half) {
+      const auto fleet = half_car_fleet(hc, n, rng_copy);
+      oracle = accuracy(s, evaluate_consensus(obj, fleet)).band_error;
+    } else {
+      std::vector<double> mk;
+      for (const auto& p : sprung_fleet(sm, n, rng_copy)) mk.push_back(p.m_over_k_s2());
+      oracle = accuracy(s, evaluate_consensus(obj, mk)).band_error;
+    }
     const double iri_err = std::abs(a.iri_est - a.iri_true) / a.iri_true;
     f << study << "," << (half ? "half_car" : "sprung_mass") << "," << snr << "," << n << "," << rep << ","
-      << a.band_error << "," << a.iri_true << "," << a.iri_est << "," << iri_err << "," << r.objective << "\n";
+      << a.band_error << "," << oracle << "," << a.iri_true << "," << a.iri_est << "," << iri_err << "," << r.objective << "\n";
+    std::printf("    %s %s SNR %g n %zu rep %d: band error %.4f (true parameters %.4f), IRI error %.4f\n",
+                study.c_str(), half ? "half_car" : "sprung_mass", snr, n, rep, a.band_error, oracle, iri_err);
     return std::pair{a.band_error, iri_err};
   };
   std::printf("study        model        SNR   fleet  band error (mean of %d)  IRI error\n", repeats);
@@ -471,13 +485,13 @@ int noise(const Common& c, int repeats) {
        "set title 'Consensus error vs SNR, 6 vehicles'\n"
        "plot '" + csv + "' using ($4==6 && strcol(1) eq 'snr' && strcol(2) eq 'sprung_mass' ? ($3>1e30?1e5:$3) : 1/0):6 "
        "with points title 'sprung band', '' using ($4==6 && strcol(1) eq 'snr' && strcol(2) eq 'half_car' ? ($3>1e30?1e5:$3) : 1/0):6 "
-       "with points title 'half-car band', '' using (strcol(1) eq 'snr' && strcol(2) eq 'half_car' ? ($3>1e30?1e5:$3) : 1/0):9 "
+       "with points title 'half-car band', '' using (strcol(1) eq 'snr' && strcol(2) eq 'half_car' ? ($3>1e30?1e5:$3) : 1/0):10 "
        "with points title 'half-car IRI'\n");
   plot(c.out, "noise_fleet_size",
        "set logscale x; set logscale y; set xlabel 'fleet size'; set ylabel 'error'; set title 'SNR 100'\n"
        "plot '" + csv + "' using (strcol(1) eq 'fleet_size' && strcol(2) eq 'sprung_mass' ? $4 : 1/0):6 with points "
        "title 'sprung band', '' using (strcol(1) eq 'fleet_size' && strcol(2) eq 'half_car' ? $4 : 1/0):6 with points "
-       "title 'half-car band', '' using (strcol(1) eq 'fleet_size' && strcol(2) eq 'half_car' ? $4 : 1/0):9 with points "
+       "title 'half-car band', '' using (strcol(1) eq 'fleet_size' && strcol(2) eq 'half_car' ? $4 : 1/0):10 with points "
        "title 'half-car IRI'\n");
   return 0;
 }

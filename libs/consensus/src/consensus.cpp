@@ -225,7 +225,8 @@ struct LmOutcome {
   std::string stop;
 };
 
-LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Eigen::VectorXd x, int max_iter) {
+LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Eigen::VectorXd x, int max_iter,
+                              bool normalised) {
   const FleetData& d = obj.data();
   const std::size_t V = d.vehicle_count(), Gs = d.grid_size;
   const auto G = static_cast<Eigen::Index>(Gs);
@@ -233,17 +234,22 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
   const int n = map.free * NG;
   std::vector<HalfCarParameters> params(V);
   LmOutcome out;
-  auto residual = [&](const Eigen::VectorXd& th, Eigen::MatrixXd& R) {
+  // Minimises J = S / (P N), N = |mean|^2 (the normalised objective, so noise cannot
+  // pull the profiles towards zero): gradient (J^T E - (S / N) M^T mean / P) / (P N),
+  // Gauss-Newton curvature of S as the model; a step is accepted when J decreases.
+  Eigen::VectorXd mean, mean_try;
+  auto residual = [&](const Eigen::VectorXd& th, Eigen::MatrixXd& R, Eigen::VectorXd& mu) {
     map.to_params(th.data(), params.data());
     R = obj.profiles(params);
     obj.detrend_columns(R);
     ++out.evaluations;
-    const Eigen::VectorXd mean = R.rowwise().mean();
-    R.colwise() -= mean;
-    return R.squaredNorm();
+    mu = R.rowwise().mean();
+    R.colwise() -= mu;
+    const double Sv = R.squaredNorm();
+    return normalised ? Sv / mu.squaredNorm() : Sv;
   };
   Eigen::MatrixXd E, Etry;
-  double S = residual(x, E);
+  double S = residual(x, E, mean);
   double lambda = 1e-3;
   const double h = 1e-6;
   std::vector<double> bf(Gs * FleetObjective::kLanes), br(Gs * FleetObjective::kLanes);
@@ -309,6 +315,11 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
         A.block(NG * map.slot[v], NG * map.slot[w], NG, NG) -= M[v].transpose() * M[w] / P;
       }
     }
+    if (normalised) {  // S / N = current ratio; g <- g - (S/N) M^T mean / P
+      const double ratio = S;
+      for (std::size_t v = 0; v < V; ++v)
+        if (map.slot[v] >= 0) g.segment(NG * map.slot[v], NG) -= ratio * M[v].transpose() * mean / P;
+    }
     bool accepted = false;
     for (int tries = 0; tries < 12 && !accepted; ++tries) {
       Eigen::MatrixXd Ad = A;
@@ -316,10 +327,10 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
       const Eigen::VectorXd step = Ad.ldlt().solve(-g);
       Eigen::VectorXd xt = x + step;
       for (int v = 0; v < map.free; ++v) xt(NG * v + NG - 1) = std::clamp(xt(NG * v + NG - 1), 0.05, 0.95);
-      const double St = residual(xt, Etry);
+      const double St = residual(xt, Etry, mean_try);
       if (std::isfinite(St) && St < S) {
         const double rel = (S - St) / S;
-        x = xt, E.swap(Etry), S = St;
+        x = xt, E.swap(Etry), mean.swap(mean_try), S = St;
         lambda = std::max(lambda / 3.0, 1e-9);
         accepted = true;
         if (rel < 1e-10 || step.norm() < 1e-10) {
@@ -394,7 +405,7 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const ConsensusOpti
   }
   int iterations = 0;
   if (o.refine == HalfCarRefine::LevenbergMarquardt) {
-    const auto lm = levenberg_marquardt(obj, map, x, o.refine_max_iterations);
+    const auto lm = levenberg_marquardt(obj, map, x, o.refine_max_iterations, o.objective.normalise);
     x = lm.x;
     iterations = lm.iterations;
     evaluations += lm.evaluations;
