@@ -23,13 +23,13 @@ CREATE TABLE section_revisions (
   updated_unix_ns     INTEGER NOT NULL,
   stored_unix_ns      INTEGER NOT NULL,
   PRIMARY KEY (section_id, revision)
-) WITHOUT ROWID;
+);
 
 CREATE TABLE sections (
   section_id       TEXT    PRIMARY KEY,
   latest_revision  INTEGER NOT NULL,
   FOREIGN KEY (section_id, latest_revision) REFERENCES section_revisions (section_id, revision)
-) WITHOUT ROWID;
+);
 
 CREATE TABLE calibration_revisions (
   vehicle_id            TEXT    NOT NULL,
@@ -42,10 +42,10 @@ CREATE TABLE calibration_revisions (
   updated_unix_ns       INTEGER NOT NULL,
   stored_unix_ns        INTEGER NOT NULL,
   PRIMARY KEY (vehicle_id, revision)
-) WITHOUT ROWID;
+);
 
 CREATE TABLE vehicles (
   vehicle_id       TEXT    PRIMARY KEY,
   latest_revision  INTEGER NOT NULL,
   FOREIGN KEY (vehicle_id, latest_revision) REFERENCES calibration_revisions (vehicle_id, revision)
-) WITHOUT ROWID;
+);

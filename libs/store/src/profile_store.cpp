@@ -3,7 +3,9 @@
 #include <sqlite3.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <bit>
+#include <tuple>
 #include <chrono>
 #include <cstring>
 #include <functional>
@@ -212,11 +214,15 @@ struct ProfileStore::Impl {
     sql += " FROM sections s JOIN section_revisions r ON r.section_id = s.section_id AND r.revision = "
            "s.latest_revision ";
     sql += where_clause;
-    sql += " ORDER BY r.road_id, r.direction, r.start_m, r.section_id";
+    // Sorted here, not by ORDER BY: SQLite's sorter would copy every row with its blobs.
     Stmt q(db, where, sql);
     if (bind) bind(q);
     std::vector<SectionProfileRecord> out;
     while (q.step()) out.push_back(read_section(q));
+    std::sort(out.begin(), out.end(), [](const SectionProfileRecord& a, const SectionProfileRecord& b) {
+      return std::tie(a.road_id, a.direction, a.start_m, a.section_id) <
+             std::tie(b.road_id, b.direction, b.start_m, b.section_id);
+    });
     return out;
   }
 };
@@ -252,6 +258,9 @@ ProfileStore::ProfileStore(const std::filesystem::path& file, const StoreOptions
       spdlog::warn("{}: journal mode is '{}', not WAL", im.where, wal.text(0));
   }
   im.exec("PRAGMA foreign_keys=ON", "enable foreign keys");
+  // WAL + NORMAL: a commit is durable against a process crash; only a power loss can lose
+  // the last commits before a checkpoint (the solver republishes them anyway).
+  if (!options.read_only) im.exec("PRAGMA synchronous=NORMAL", "set synchronous");
   if (options.read_only) {
     if (version != latest)
       throw StoreError(im.where + ": schema version " + std::to_string(version) + " needs migrating to " +
