@@ -360,6 +360,22 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     }
     if (config.alignment.enabled && segs.size() > 1) {
       const FleetData fd0 = prepare_fleet_data(inputs, fdo);
+      // Sprung mass: no usable nominal m/k (the profile x + (m/k) a is dominated by the
+      // second term when m/k is off), so the uncalibrated vehicles take a preliminary
+      // consensus (linear least squares, cheap) before the alignment.
+      if (!hc && n_calibrated < r.n_vehicles && r.n_vehicles >= 2) {
+        ConsensusOptions co = config.consensus;
+        co.mode = ConsensusMode::Improved;
+        co.anchor_m_over_k_s2.assign(r.n_vehicles, std::nullopt);
+        for (std::size_t v = 0; v < r.n_vehicles; ++v)
+          if (calibrated[v]) {
+            const auto& sp = std::get<SprungMassParameters>(current[v].parameters);
+            co.anchor_m_over_k_s2[v] = sp.m_kg / sp.k_N_per_m;
+          }
+        const ConsensusResult pre = solve_consensus(fd0, co);
+        for (std::size_t v = 0; v < r.n_vehicles; ++v)
+          if (!calibrated[v] && pre.m_over_k_s2[v] > 0) current[v].parameters = SprungMassParameters{pre.m_over_k_s2[v], 1.0};
+      }
       FleetObjectiveOptions oo = config.consensus.objective;
       oo.threads = config.threads;
       const FleetObjective obj0(fd0, oo);
@@ -392,15 +408,16 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
         }
         for (std::size_t j = 0; j < sum.size(); ++j) reference[j] = cnt[j] ? sum[j] / cnt[j] : NAN;
       }
-      // Datum: the fleet's mean chainage.
-      double mean_off = 0;
-      std::size_t nv = 0;
+      // Datum: the fleet's median chainage offset (robust to one pass far off).
+      std::vector<double> valid_offsets;
       for (std::size_t p = 0; p < segs.size(); ++p)
-        if (ar[p].valid) {
-          mean_off += offsets[p];
-          ++nv;
-        }
-      if (nv) mean_off /= static_cast<double>(nv);
+        if (ar[p].valid) valid_offsets.push_back(offsets[p]);
+      double mean_off = 0;
+      if (!valid_offsets.empty()) {
+        std::sort(valid_offsets.begin(), valid_offsets.end());
+        const std::size_t m = valid_offsets.size() / 2;
+        mean_off = valid_offsets.size() % 2 ? valid_offsets[m] : 0.5 * (valid_offsets[m - 1] + valid_offsets[m]);
+      }
       for (std::size_t p = 0; p < segs.size(); ++p) {
         if (ar[p].valid) offsets[p] -= mean_off;
         r.alignments[p].offset_m = offsets[p];

@@ -10,7 +10,7 @@
 //     - each segment's profile is inverted with the vehicle's calibration (or the
 //       nominal Table 4 / Figure 3 parameters) and registered against a reference by
 //       cross-correlation (alignment.h): the chainage of the segment is shifted by the
-//       offset found, offsets are re-centred on their mean (the fleet's mean GPS
+//       offset found, offsets are re-centred on their median (the fleet's median GPS
 //       offset is the datum);
 //     - >= min_distinct_vehicles distinct vehicles, not all calibrated: fleet consensus
 //       (consensus.h), calibrated vehicles as anchors; the parameters found for the
@@ -133,7 +133,7 @@ inline constexpr const char* kStatusError = "error";
 struct PassAlignment {
   std::string pass_id;
   std::string vehicle_id;
-  double offset_m = 0.0;      ///< subtracted from the pass's chainage (after re-centring)
+  double offset_m = 0.0;      ///< subtracted from the pass's chainage (after re-centring on the median)
   double correlation = 0.0;   ///< peak normalised correlation (band alignment.band)
   bool valid = false;         ///< false: peak on the window edge / no overlap; offset 0 used
 };

@@ -1,0 +1,51 @@
+# roadfleet section pipeline (fleetctl solve, fleet-solver). Every key is optional; the
+# values below are the defaults. Unknown keys are an error.
+
+grid_spacing_m: 0.05          # consensus / profile grid along the road
+section_margin_m: 20.0        # each section solved on [start - margin, end + margin]; reported on [start, end]
+min_coverage_margin_m: 2.0    # a pass must cover the section plus this on each side (after settling, both axles)
+min_distinct_vehicles: 3      # fewer distinct (uncalibrated) vehicles: section not solved
+shortest_wavelength_m: 1.0    # band limit of the measured signals: cut-off = max speed / this (inverse/band_limit.h)
+settle_time_s: 0.3            # leading inverse samples discarded (unknown initial state)
+drift_cutoff_wavelength_m: 100.0  # remove_drift high-pass: gain 0.9999 at 30 m, keeps the IRI band 1.3-30 m
+default_wheelbase_m: 4.75     # half-car D1 + D2 when the vehicle is not listed below nor known (Table 1)
+wheelbase_m: {}               # per vehicle_id, e.g. {veh-01: 4.6}
+fast_path: true               # sections whose vehicles are all calibrated: direct inverse + mean, no search
+calibration_merge: running_mean   # running_mean | latest
+calibrate_sections: 2         # consensus sections after which a vehicle counts as calibrated
+threads: 1                    # consensus objective threads (0 = all cores)
+
+map_matching:
+  max_lateral_m: 15.0
+  min_fixes: 5
+  min_progress_m: 20.0
+  off_road_fixes_to_split: 3
+  outlier_sigmas: 3.0
+  lateral_outlier_sigmas: 4.0
+  min_sigma_m: 0.5
+  fit_speed_scale: false
+  max_speed_scale_error: 0.1
+
+alignment:                    # cross-correlation registration of the passes (pipeline/alignment.h)
+  enabled: true
+  max_lag_m: 10.0
+  min_wavelength_m: 1.0
+  max_wavelength_m: 30.0
+  iterations: 2               # 1: against the reference pass; more: against the mean of the aligned passes
+
+consensus:
+  mode: improved              # improved | paper
+  refine: levenberg_marquardt # levenberg_marquardt | nelder_mead | none
+  refine_max_iterations: 100
+  improved_ce_generations: 0
+  improved_ce_population: 100
+  detrend: linear             # linear | mean (per-profile detrend in the objective)
+  cross_entropy_population: 500
+  cross_entropy_generations: 1000
+  seed: 1
+
+iri:                          # Sayers / ASTM E1926
+  speed_mps: 22.2222222222
+  initial_slope_length_m: 11.0
+  smoothing: astm             # astm | reference_sample_mean | none
+  moving_average_base_m: 0.25

@@ -1,0 +1,177 @@
+#include "roadfleet/pipeline/pipeline_config.h"
+
+#include <set>
+#include <stdexcept>
+
+namespace roadfleet {
+
+namespace {
+
+struct Reader {
+  std::string source;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw std::runtime_error(source + ": " + key + ": " + what);
+  }
+  void check_keys(const YAML::Node& n, const std::string& prefix, const std::set<std::string>& allowed) const {
+    if (!n.IsMap()) fail(prefix.empty() ? "(top level)" : prefix, "expected a mapping");
+    for (const auto& kv : n) {
+      const std::string k = kv.first.as<std::string>();
+      if (!allowed.count(k)) fail(prefix.empty() ? k : prefix + "." + k, "unknown key");
+    }
+  }
+  template <class T>
+  void get(const YAML::Node& n, const std::string& prefix, const char* key, T& out) const {
+    const YAML::Node v = n[key];
+    if (!v) return;
+    const std::string full = prefix.empty() ? key : prefix + "." + key;
+    try {
+      out = v.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(full, "invalid value '" + v.as<std::string>("?") + "'");
+    }
+  }
+  void positive(const std::string& key, double v) const {
+    if (!(v > 0)) fail(key, "must be > 0");
+  }
+};
+
+}  // namespace
+
+PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& source) {
+  PipelineConfig c;
+  if (!node || node.IsNull()) return c;
+  const Reader r{source};
+  r.check_keys(node, "",
+               {"grid_spacing_m", "section_margin_m", "min_coverage_margin_m", "min_distinct_vehicles",
+                "map_matching", "shortest_wavelength_m", "settle_time_s", "drift_cutoff_wavelength_m", "consensus",
+                "alignment", "iri", "default_wheelbase_m", "wheelbase_m", "fast_path", "calibration_merge",
+                "calibrate_sections", "threads"});
+  r.get(node, "", "grid_spacing_m", c.grid_spacing_m);
+  r.positive("grid_spacing_m", c.grid_spacing_m);
+  r.get(node, "", "section_margin_m", c.section_margin_m);
+  if (c.section_margin_m < 0) r.fail("section_margin_m", "must be >= 0");
+  r.get(node, "", "min_coverage_margin_m", c.min_coverage_margin_m);
+  r.get(node, "", "min_distinct_vehicles", c.min_distinct_vehicles);
+  if (c.min_distinct_vehicles < 1) r.fail("min_distinct_vehicles", "must be >= 1");
+  r.get(node, "", "shortest_wavelength_m", c.shortest_wavelength_m);
+  r.positive("shortest_wavelength_m", c.shortest_wavelength_m);
+  r.get(node, "", "settle_time_s", c.settle_time_s);
+  if (c.settle_time_s < 0) r.fail("settle_time_s", "must be >= 0");
+  r.get(node, "", "drift_cutoff_wavelength_m", c.drift_cutoff_wavelength_m);
+  r.positive("drift_cutoff_wavelength_m", c.drift_cutoff_wavelength_m);
+  r.get(node, "", "default_wheelbase_m", c.default_wheelbase_m);
+  r.positive("default_wheelbase_m", c.default_wheelbase_m);
+  r.get(node, "", "fast_path", c.fast_path);
+  r.get(node, "", "calibrate_sections", c.calibrate_sections);
+  r.get(node, "", "threads", c.threads);
+  if (const auto m = node["calibration_merge"]) {
+    const std::string s = m.as<std::string>("");
+    if (s == "running_mean") c.calibration_merge = CalibrationMerge::running_mean;
+    else if (s == "latest") c.calibration_merge = CalibrationMerge::latest;
+    else r.fail("calibration_merge", "expected running_mean or latest, got '" + s + "'");
+  }
+  if (const auto w = node["wheelbase_m"]) {
+    if (!w.IsMap()) r.fail("wheelbase_m", "expected a mapping vehicle_id: metres");
+    for (const auto& kv : w) {
+      const std::string id = kv.first.as<std::string>();
+      double v = 0;
+      try {
+        v = kv.second.as<double>();
+      } catch (const YAML::Exception&) {
+        r.fail("wheelbase_m." + id, "must be a number");
+      }
+      r.positive("wheelbase_m." + id, v);
+      c.wheelbase_m[id] = v;
+    }
+  }
+  if (const auto m = node["map_matching"]) {
+    r.check_keys(m, "map_matching",
+                 {"max_lateral_m", "min_fixes", "min_progress_m", "off_road_fixes_to_split", "outlier_sigmas",
+                  "lateral_outlier_sigmas", "min_sigma_m", "fit_speed_scale", "max_speed_scale_error"});
+    auto& o = c.map_matching;
+    r.get(m, "map_matching", "max_lateral_m", o.max_lateral_m);
+    r.get(m, "map_matching", "min_fixes", o.min_fixes);
+    r.get(m, "map_matching", "min_progress_m", o.min_progress_m);
+    r.get(m, "map_matching", "off_road_fixes_to_split", o.off_road_fixes_to_split);
+    r.get(m, "map_matching", "outlier_sigmas", o.outlier_sigmas);
+    r.get(m, "map_matching", "lateral_outlier_sigmas", o.lateral_outlier_sigmas);
+    r.get(m, "map_matching", "min_sigma_m", o.min_sigma_m);
+    r.get(m, "map_matching", "fit_speed_scale", o.fit_speed_scale);
+    r.get(m, "map_matching", "max_speed_scale_error", o.max_speed_scale_error);
+  }
+  if (const auto a = node["alignment"]) {
+    r.check_keys(a, "alignment", {"enabled", "max_lag_m", "min_wavelength_m", "max_wavelength_m", "iterations"});
+    auto& o = c.alignment;
+    r.get(a, "alignment", "enabled", o.enabled);
+    r.get(a, "alignment", "max_lag_m", o.max_lag_m);
+    r.get(a, "alignment", "min_wavelength_m", o.min_wavelength_m);
+    r.get(a, "alignment", "max_wavelength_m", o.max_wavelength_m);
+    r.get(a, "alignment", "iterations", o.iterations);
+    r.positive("alignment.max_lag_m", o.max_lag_m);
+    if (!(o.max_wavelength_m > o.min_wavelength_m) || !(o.min_wavelength_m > 0))
+      r.fail("alignment.min_wavelength_m", "need 0 < min_wavelength_m < max_wavelength_m");
+  }
+  if (const auto i = node["iri"]) {
+    r.check_keys(i, "iri", {"speed_mps", "initial_slope_length_m", "smoothing", "moving_average_base_m"});
+    r.get(i, "iri", "speed_mps", c.iri.speed_mps);
+    r.get(i, "iri", "initial_slope_length_m", c.iri.initial_slope_length_m);
+    r.get(i, "iri", "moving_average_base_m", c.iri.moving_average_base_m);
+    if (const auto s = i["smoothing"]) {
+      const std::string v = s.as<std::string>("");
+      if (v == "astm") c.iri.smoothing = IriSmoothing::Astm;
+      else if (v == "reference_sample_mean") c.iri.smoothing = IriSmoothing::ReferenceSampleMean;
+      else if (v == "none") c.iri.smoothing = IriSmoothing::None;
+      else r.fail("iri.smoothing", "expected astm, reference_sample_mean or none, got '" + v + "'");
+    }
+  }
+  if (const auto k = node["consensus"]) {
+    r.check_keys(k, "consensus",
+                 {"mode", "refine", "refine_max_iterations", "improved_ce_generations", "improved_ce_population",
+                  "detrend", "cross_entropy_population", "cross_entropy_generations", "seed"});
+    auto& o = c.consensus;
+    if (const auto m = k["mode"]) {
+      const std::string v = m.as<std::string>("");
+      if (v == "improved") o.mode = ConsensusMode::Improved;
+      else if (v == "paper") o.mode = ConsensusMode::PaperCrossEntropy;
+      else r.fail("consensus.mode", "expected improved or paper, got '" + v + "'");
+    }
+    if (const auto m = k["refine"]) {
+      const std::string v = m.as<std::string>("");
+      if (v == "levenberg_marquardt") o.refine = HalfCarRefine::LevenbergMarquardt;
+      else if (v == "nelder_mead") o.refine = HalfCarRefine::NelderMead;
+      else if (v == "none") o.refine = HalfCarRefine::None;
+      else r.fail("consensus.refine", "expected levenberg_marquardt, nelder_mead or none, got '" + v + "'");
+    }
+    if (const auto m = k["detrend"]) {
+      const std::string v = m.as<std::string>("");
+      if (v == "linear") o.objective.detrend = ProfileDetrend::Linear;
+      else if (v == "mean") o.objective.detrend = ProfileDetrend::Mean;
+      else r.fail("consensus.detrend", "expected linear or mean, got '" + v + "'");
+    }
+    r.get(k, "consensus", "refine_max_iterations", o.refine_max_iterations);
+    r.get(k, "consensus", "improved_ce_generations", o.improved_ce_generations);
+    r.get(k, "consensus", "improved_ce_population", o.improved_ce_population);
+    r.get(k, "consensus", "cross_entropy_population", o.cross_entropy.population);
+    r.get(k, "consensus", "cross_entropy_generations", o.cross_entropy.max_generations);
+    r.get(k, "consensus", "seed", o.cross_entropy.seed);
+  }
+  return c;
+}
+
+PipelineConfig load_pipeline_config(const std::filesystem::path& path) {
+  YAML::Node node;
+  try {
+    node = YAML::LoadFile(path.string());
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path.string() + ": " + e.what());
+  }
+  return parse_pipeline_config(node, path.string());
+}
+
+double wheelbase_for(const PipelineConfig& c, const std::string& id) {
+  const auto it = c.wheelbase_m.find(id);
+  return it == c.wheelbase_m.end() ? c.default_wheelbase_m : it->second;
+}
+
+}  // namespace roadfleet

@@ -1,0 +1,216 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "roadfleet/pipeline/alignment.h"
+#include "roadfleet/pipeline/evaluation.h"
+#include "roadfleet/pipeline/pipeline_config.h"
+#include "roadfleet/pipeline/section_solver.h"
+#include "roadfleet/pipeline/solve_outputs.h"
+#include "roadfleet/pipeline/svg_plot.h"
+#include "roadfleet/road/iso8608.h"
+#include "roadfleet/scenario/scenario.h"
+
+namespace roadfleet {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(PipelineConfig, DefaultFileMatchesDefaults) {
+  const PipelineConfig c = load_pipeline_config(fs::path(ROADFLEET_SOURCE_DIR) / "config/pipeline.yaml");
+  const PipelineConfig d;
+  EXPECT_EQ(c.grid_spacing_m, d.grid_spacing_m);
+  EXPECT_EQ(c.section_margin_m, d.section_margin_m);
+  EXPECT_EQ(c.min_distinct_vehicles, d.min_distinct_vehicles);
+  EXPECT_EQ(c.shortest_wavelength_m, d.shortest_wavelength_m);
+  EXPECT_EQ(c.drift_cutoff_wavelength_m, d.drift_cutoff_wavelength_m);
+  EXPECT_EQ(c.alignment.max_lag_m, d.alignment.max_lag_m);
+  EXPECT_EQ(c.calibrate_sections, d.calibrate_sections);
+  EXPECT_NEAR(c.iri.speed_mps, d.iri.speed_mps, 1e-9);
+  EXPECT_EQ(c.consensus.refine, d.consensus.refine);
+}
+
+TEST(PipelineConfig, ErrorsNameFileAndKey) {
+  try {
+    parse_pipeline_config(YAML::Load("alignment: {max_lagg_m: 3}"), "cfg.yaml");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cfg.yaml: alignment.max_lagg_m: unknown key"), std::string::npos) << e.what();
+  }
+  try {
+    parse_pipeline_config(YAML::Load("grid_spacing_m: abc"), "cfg.yaml");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cfg.yaml: grid_spacing_m"), std::string::npos) << e.what();
+  }
+  const auto c = parse_pipeline_config(YAML::Load("wheelbase_m: {veh-01: 4.1}\nmin_distinct_vehicles: 2"), "x");
+  EXPECT_EQ(wheelbase_for(c, "veh-01"), 4.1);
+  EXPECT_EQ(wheelbase_for(c, "veh-02"), 4.75);
+  EXPECT_EQ(c.min_distinct_vehicles, 2u);
+}
+
+TEST(Alignment, ProfileShiftedBy8mIsFound) {
+  const double h = 0.05;
+  Iso8608Options o;
+  o.start_m = -20;
+  const RoadProfile road = generate_iso8608_profile(Iso8608Class::B, 180.0, h, 7, o);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0, 1e-4);
+  const std::size_t n = 2000;  // 100 m from chainage 0
+  std::vector<double> ref(n), mov(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const double x = static_cast<double>(j) * h;
+    ref[j] = road.at(x) + noise(rng);
+    mov[j] = road.at(x - 8.0 + 0.013) + noise(rng);  // moving's chainage too large by 7.987 m
+  }
+  const AlignmentResult r = align_profiles(ref, mov, h, 10.0);
+  EXPECT_TRUE(r.valid);
+  EXPECT_NEAR(r.offset_m, 7.987, 0.02);
+  EXPECT_GT(r.correlation, 0.9);
+  const AlignmentResult none = align_profiles(ref, mov, h, 5.0);  // outside the window
+  EXPECT_FALSE(none.valid);
+}
+
+TEST(SvgPlot, NiceTicksAndDocument) {
+  const auto t = nice_ticks(0.0, 100.0, 5);
+  ASSERT_EQ(t.size(), 6u);
+  EXPECT_DOUBLE_EQ(t[1], 20.0);
+  const auto u = nice_ticks(-3.2, 4.9, 6);
+  EXPECT_DOUBLE_EQ(u.front(), -2.0);
+  EXPECT_DOUBLE_EQ(u[1] - u[0], 2.0);
+  SvgPlot p;
+  p.title = "a < b";
+  p.series.push_back({{0, 1, 2}, {0, 1, NAN}, "#000", 1, 1, "line"});
+  const std::string svg = render_svg(p);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("a &lt; b"), std::string::npos);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+}
+
+// A small campaign: 400 m road, sprung-mass vehicles (fast consensus).
+ScenarioConfig small_scenario(VehicleModel model, std::size_t vehicles) {
+  ScenarioConfig sc;
+  sc.road_length_m = 400;
+  sc.turn_deg = 30;
+  sc.max_start_offset_m = 10;
+  sc.model = model;
+  sc.vehicles = vehicles;
+  sc.passes_per_vehicle = 1;
+  sc.seed = 11;
+  return sc;
+}
+
+TEST(SectionSolver, SegmentsCoverSectionsWithMargins) {
+  const Scenario s = simulate_scenario(small_scenario(VehicleModel::sprung_mass, 1));
+  PipelineConfig pc;
+  std::vector<std::string> warnings;
+  const auto segs = segment_pass(s.network.network, s.passes[0], pc, &warnings);
+  ASSERT_GE(segs.size(), 2u);
+  for (const auto& g : segs) {
+    const Section sec = *s.network.network.find_section(g.section_id);
+    EXPECT_LE(g.front_chainage_m.front(), sec.start_m - pc.min_coverage_margin_m);
+    EXPECT_GE(g.front_chainage_m.back(), sec.end_m + pc.min_coverage_margin_m);
+    EXPECT_GE(g.front_chainage_m.front(), sec.start_m - pc.section_margin_m - 0.1);
+    EXPECT_EQ(g.accel_mps2.size(), g.front_chainage_m.size());
+    EXPECT_TRUE(g.pitch_rate_radps.empty());
+  }
+}
+
+TEST(SectionSolver, PassShifted8mIsRealigned) {
+  const Scenario s = simulate_scenario(small_scenario(VehicleModel::sprung_mass, 4));
+  PipelineConfig pc;
+  const auto& net = s.network.network;
+  std::vector<PassSegment> segs;
+  for (const auto& p : s.passes)
+    for (auto& g : segment_pass(net, p, pc)) segs.push_back(std::move(g));
+  const std::string id = "R1/fwd/2";
+  std::vector<PassSegment> sec_segs;
+  for (auto& g : segs)
+    if (g.section_id == id) sec_segs.push_back(g);
+  ASSERT_EQ(sec_segs.size(), 4u);
+  const Section sec = *net.find_section(id);
+  CalibrationBook book0 = make_calibration_book(pc);
+  const SectionResult r0 = solve_section(sec, sec_segs, book0, pc);
+  ASSERT_TRUE(r0.has_profile()) << r0.message;
+  for (double& c : sec_segs[1].front_chainage_m) c += 8.0;  // GPS 8 m off
+  CalibrationBook book = make_calibration_book(pc);
+  const SectionResult r = solve_section(sec, sec_segs, book, pc);
+  ASSERT_TRUE(r.has_profile()) << r.message;
+  ASSERT_EQ(r.alignments.size(), 4u);
+  for (const auto& a : r.alignments) EXPECT_TRUE(a.valid);
+  // Relative to the unshifted solve: the shifted pass moves by 8 m, the others stay.
+  const double d1 = r.alignments[1].offset_m - r0.alignments[1].offset_m;
+  const double d0 = r.alignments[0].offset_m - r0.alignments[0].offset_m;
+  EXPECT_NEAR(d1 - d0, 8.0, 0.2);
+  std::printf("offsets unshifted/shifted:");
+  for (std::size_t k = 0; k < 4; ++k) std::printf(" %.3f/%.3f", r0.alignments[k].offset_m, r.alignments[k].offset_m);
+  std::printf("\n");
+  const auto e0 = evaluate_profile(id, r0.chainage_m, r0.elevation_m, s.true_profile);
+  const auto e = evaluate_profile(id, r.chainage_m, r.elevation_m, s.true_profile);
+  EXPECT_NEAR(e.band_error, e0.band_error, 0.05);
+}
+
+TEST(SectionSolver, InsufficientVehiclesAndFastPathCarry) {
+  const Scenario s = simulate_scenario(small_scenario(VehicleModel::sprung_mass, 3));
+  PipelineConfig pc;
+  pc.calibrate_sections = 1;
+  CalibrationBook book = make_calibration_book(pc);
+  const SolveReport rep = solve_offline(s.network.network, s.passes, pc, book);
+  std::size_t solved = 0, fast = 0;
+  for (const auto& r : rep.sections) {
+    solved += r.status == std::string(kStatusSolved);
+    fast += r.status == std::string(kStatusFastPath);
+    ASSERT_TRUE(r.has_profile()) << r.section.section_id << ": " << r.message;
+    const auto e = evaluate_profile(r.section.section_id, r.chainage_m, r.elevation_m, s.true_profile);
+    std::printf("%s %s band err %.3f IRI err %.1f %%\n", r.section.section_id.c_str(), r.status.c_str(), e.band_error,
+                100 * e.iri_error);
+    EXPECT_GT(e.band_correlation, 0.9);
+  }
+  EXPECT_EQ(solved, 1u);  // the first section calibrates everyone ...
+  EXPECT_GE(fast, 1u);    // ... the others go the fast path
+  EXPECT_EQ(book.size(), 3u);
+  for (const auto& c : book.all()) EXPECT_TRUE(book.is_calibrated(c.vehicle_id));
+  // Calibrated m/k close to the truth.
+  for (const auto& v : s.vehicles) {
+    const auto* c = book.find(v.vehicle_id);
+    ASSERT_NE(c, nullptr);
+    const auto& t = std::get<SprungMassParameters>(v.parameters);
+    const auto& f = std::get<SprungMassParameters>(c->parameters.parameters);
+    EXPECT_NEAR(f.m_kg / f.k_N_per_m, t.m_kg / t.k_N_per_m, 0.05 * t.m_kg / t.k_N_per_m);
+  }
+
+  // Two vehicles, none calibrated: insufficient.
+  const Scenario s2 = simulate_scenario(small_scenario(VehicleModel::sprung_mass, 2));
+  CalibrationBook empty = make_calibration_book(pc);
+  const SolveReport rep2 = solve_offline(s2.network.network, s2.passes, pc, empty);
+  ASSERT_FALSE(rep2.sections.empty());
+  for (const auto& r : rep2.sections) EXPECT_EQ(r.status, kStatusInsufficientVehicles);
+  // Same two vehicles known: fast path.
+  CalibrationBook known = make_calibration_book(pc);
+  for (const auto& v : s2.vehicles) known.add_known(v);
+  const SolveReport rep3 = solve_offline(s2.network.network, s2.passes, pc, known);
+  for (const auto& r : rep3.sections) EXPECT_EQ(r.status, kStatusFastPath);
+
+  // Outputs.
+  const fs::path out = fs::temp_directory_path() / ("pipeline_outputs_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  write_solve_outputs(out, s.network.network, rep, book);
+  std::ifstream in(out / "sections.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("section_id,road_id,direction,start_m,end_m,n_passes,n_vehicles,iri_m_per_km,iso8608_class", 0),
+            0u);
+  EXPECT_TRUE(fs::exists(out / "profiles" / "R1_fwd_1.csv"));
+  EXPECT_TRUE(fs::exists(out / "plots" / "R1_fwd_1.svg"));
+  EXPECT_TRUE(fs::exists(out / "vehicles.csv"));
+  EXPECT_TRUE(fs::exists(out / "sections.geojson"));
+  const RoadProfile p = read_profile_csv(out / "profiles" / "R1_fwd_1.csv");
+  EXPECT_NEAR(p.start_m, 100.0, 1e-6);
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace roadfleet
