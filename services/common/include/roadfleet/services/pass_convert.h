@@ -1,0 +1,75 @@
+#pragma once
+// roadfleet::Pass (libs/passfile) <-> fleet::Pass (IDL), with chunking of long passes.
+//
+// Time: fleet::Pass carries start_utc (the pass's ISO 8601 start) and start_unix_ns of
+// the chunk's first sample; sample k of a chunk is at start_unix_ns + k * sample_interval_s.
+// Converting back, t_s[i] = (start_unix_ns(chunk 0) - unix_ns(start_utc)) / 1e9 + i * dt,
+// i.e. the file's t_s up to its 1 us rounding (dt is the pass's nominal interval).
+//
+// Chunking (idl/roadfleet.idl): chunk c of count holds samples [c*N, min((c+1)*N, n)),
+// repeats every header field, and its fixes' sample_index are relative to the chunk.
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "roadfleet.h"  // fastddsgen types (fleet::Pass, ...)
+#include "roadfleet/passfile/pass.h"
+
+namespace roadfleet::services {
+
+/// A fleet::Pass (or chunk) that cannot be converted; what() says why (used as ack reason).
+class PassConvertError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// `YYYY-MM-DDTHH:MM:SS[.fff]Z` -> Unix nanoseconds; throws PassConvertError otherwise.
+std::int64_t utc_to_unix_ns(const std::string& iso8601);
+/// Wall clock now, Unix nanoseconds.
+std::int64_t unix_now_ns();
+
+/// Pass id used on the wire: Pass::pass_id() (`<vehicle_id>@<start_utc>`).
+std::string dds_pass_id(const Pass& pass);
+
+/// Splits `pass` into ceil(n / max_samples_per_chunk) chunks (one when it fits).
+/// Throws std::invalid_argument if max_samples_per_chunk is 0 or the pass is empty.
+std::vector<fleet::Pass> to_dds_chunks(const Pass& pass, const std::string& agent_id,
+                                       std::size_t max_samples_per_chunk);
+
+/// A complete (chunk_count == 1) fleet::Pass back to a Pass. Throws PassConvertError on
+/// an unknown model, inconsistent sizes, fix indices out of range, a non-positive
+/// interval or a malformed start_utc.
+Pass from_dds(const fleet::Pass& pass);
+
+/// Reassembles chunks by pass_id (any arrival order; duplicates ignored).
+class PassReassembler {
+ public:
+  struct Complete {
+    std::string pass_id;
+    fleet::Pass pass;  ///< all chunks concatenated, chunk_index 0, chunk_count 1
+  };
+  /// Adds one chunk; returns the whole pass when its last missing chunk arrived.
+  /// Throws PassConvertError when the chunk contradicts the ones held for its pass_id
+  /// (count, header fields) or has chunk_index >= chunk_count; the partial pass is dropped.
+  std::optional<Complete> add(const fleet::Pass& chunk);
+  /// Passes waiting for chunks.
+  std::size_t pending() const { return partial_.size(); }
+  /// Drops partial passes whose first chunk arrived more than `max_age` before `now`;
+  /// returns their ids (the agent resends them whole).
+  std::vector<std::string> expire(std::chrono::steady_clock::time_point now, std::chrono::seconds max_age);
+
+ private:
+  struct Partial {
+    std::vector<std::optional<fleet::Pass>> chunks;
+    std::size_t received = 0;
+    std::chrono::steady_clock::time_point first_seen;
+  };
+  std::map<std::string, Partial> partial_;
+};
+
+}  // namespace roadfleet::services

@@ -1,0 +1,81 @@
+#include "roadfleet/services/section_result_convert.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace roadfleet::services {
+
+std::vector<std::string> parameter_names(VehicleModel model) {
+  if (model == VehicleModel::half_car) return {kHalfCarParameterNames.begin(), kHalfCarParameterNames.end()};
+  return {"m_kg", "k_N_per_m"};
+}
+
+fleet::SectionProfile to_dds(const SectionResult& r, std::uint32_t revision, std::int64_t updated_unix_ns) {
+  fleet::SectionProfile s;
+  s.section_id(r.section.section_id);
+  s.road_id(r.section.road_id);
+  s.direction(std::string(to_string(r.section.direction)));
+  s.start_m(r.chainage_m.empty() ? r.section.start_m : r.chainage_m.front());
+  s.end_m(r.section.end_m);
+  s.spacing_m(r.spacing_m);
+  s.elevations_m(r.elevation_m);
+  s.band_spread_m(r.spread_m);
+  double ss = 0.0;
+  std::size_t n = 0;
+  for (double v : r.spread_m)
+    if (std::isfinite(v)) ss += v * v, ++n;
+  s.band_uncertainty_m(n ? std::sqrt(ss / static_cast<double>(n)) : 0.0);
+  s.iri_m_per_km(r.iri_m_per_km);
+  s.iso8608_class(to_string(r.iso_class));
+  s.n_vehicles(static_cast<std::uint32_t>(r.n_vehicles));
+  s.n_passes(static_cast<std::uint32_t>(r.n_passes));
+  s.vehicle_ids(r.vehicle_ids);
+  s.revision(revision);
+  s.updated_unix_ns(updated_unix_ns);
+  return s;
+}
+
+fleet::VehicleCalibration to_dds(const VehicleCalibration& c, std::uint32_t revision, std::int64_t updated_unix_ns) {
+  fleet::VehicleCalibration v;
+  v.vehicle_id(c.vehicle_id);
+  v.model(std::string(to_string(c.model)));
+  v.parameter_names(parameter_names(c.model));
+  std::vector<double> values;
+  if (const auto* h = std::get_if<HalfCarParameters>(&c.parameters.parameters)) {
+    const auto a = to_array(*h);
+    values.assign(a.begin(), a.end());
+  } else if (const auto* m = std::get_if<SprungMassParameters>(&c.parameters.parameters)) {
+    values = {m->m_kg, m->k_N_per_m};
+  }
+  v.parameters(values);
+  v.n_sections(static_cast<std::uint32_t>(c.n_sections));
+  v.objective(c.objective);
+  v.revision(revision);
+  v.updated_unix_ns(updated_unix_ns);
+  return v;
+}
+
+VehicleCalibration from_dds(const fleet::VehicleCalibration& v) {
+  const auto model = parse_vehicle_model(v.model());
+  if (!model) throw std::invalid_argument("calibration of " + v.vehicle_id() + ": unknown model '" + v.model() + "'");
+  if (v.parameter_names() != parameter_names(*model))
+    throw std::invalid_argument("calibration of " + v.vehicle_id() + ": parameter names do not match " + v.model());
+  if (v.parameters().size() != v.parameter_names().size())
+    throw std::invalid_argument("calibration of " + v.vehicle_id() + ": parameter count mismatch");
+  VehicleCalibration c;
+  c.vehicle_id = v.vehicle_id();
+  c.model = *model;
+  c.parameters.vehicle_id = v.vehicle_id();
+  if (*model == VehicleModel::half_car) {
+    std::array<double, kHalfCarParameterCount> a{};
+    std::copy(v.parameters().begin(), v.parameters().end(), a.begin());
+    c.parameters.parameters = half_car_from_array(a);
+  } else {
+    c.parameters.parameters = SprungMassParameters{v.parameters()[0], v.parameters()[1]};
+  }
+  c.n_sections = v.n_sections();
+  c.objective = v.objective();
+  return c;
+}
+
+}  // namespace roadfleet::services
