@@ -1,7 +1,7 @@
 # fleetctl: the operators' CLI. Offline commands always; DDS commands when the
 # transport is built.
 set(FLEETCTL_SOURCES src/main.cpp src/invert_command.cpp src/simulate_command.cpp)
-foreach(extra solve_command.cpp)
+foreach(extra solve_command.cpp evaluate_command.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${extra})
     list(APPEND FLEETCTL_SOURCES src/${extra})
     string(REPLACE ".cpp" "" flag ${extra})

@@ -505,7 +505,11 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     }
     r.iri_m_per_km = iri_m_per_km(dist, elev, config.iri);
     try {
-      const Iso8608Estimate est = estimate_iso8608_class(r.elevation_m, h, config.iso8608);
+      // Fit only where the band limit left the spectrum intact (gain ~1 below half the
+      // cut-off wavenumber 1 / shortest_wavelength).
+      Iso8608FitOptions io = config.iso8608;
+      io.max_frequency_cycles_per_m = std::min(io.max_frequency_cycles_per_m, 0.5 / config.shortest_wavelength_m);
+      const Iso8608Estimate est = estimate_iso8608_class(r.elevation_m, h, io);
       r.gd_n0_m3 = est.gd_n0_m3;
       r.iso_class = est.iso_class;
     } catch (const std::exception& e) {

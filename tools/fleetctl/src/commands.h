@@ -15,5 +15,6 @@ struct InputError : std::runtime_error {
 void add_invert_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_solve_command(CLI::App& app);
+void add_evaluate_command(CLI::App& app);
 
 }  // namespace fleetctl

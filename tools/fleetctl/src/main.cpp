@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
 #ifdef FLEETCTL_HAS_SOLVE_COMMAND
   fleetctl::add_solve_command(app);
 #endif
+#ifdef FLEETCTL_HAS_EVALUATE_COMMAND
+  fleetctl::add_evaluate_command(app);
+#endif
   app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
   try {
     app.parse(argc, argv);

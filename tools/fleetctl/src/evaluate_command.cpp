@@ -1,0 +1,47 @@
+// fleetctl evaluate: accuracy of a solve against a simulated truth (DESIGN.md measures).
+#include <cstdio>
+
+#include "commands.h"
+#include "roadfleet/pipeline/evaluation.h"
+
+namespace fleetctl {
+namespace {
+
+struct EvaluateArgs {
+  std::string solve, truth, out;
+};
+
+void run_evaluate(const EvaluateArgs& a) {
+  using namespace roadfleet;
+  EvaluationSummary s;
+  try {
+    s = evaluate_solve(a.solve, a.truth);
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  std::printf("%-16s %-22s %9s %9s %9s %9s %8s\n", "section", "status", "band err", "band corr", "IRI est", "IRI true",
+              "IRI err");
+  for (const auto& e : s.sections)
+    std::printf("%-16s %-22s %9.3f %9.3f %9.3f %9.3f %7.1f%%\n", e.section_id.c_str(), e.status.c_str(), e.band_error,
+                e.band_correlation, e.iri_estimate_m_per_km, e.iri_true_m_per_km, 100 * e.iri_error);
+  std::printf("median: band err %.3f, band corr %.3f, IRI err %.1f %%\n", s.median_band_error,
+              s.median_band_correlation, 100 * s.median_iri_error);
+  std::printf("worst:  band err %.3f, band corr %.3f, IRI err %.1f %%  (%zu section(s) without profile)\n",
+              s.worst_band_error, s.worst_band_correlation, 100 * s.worst_iri_error, s.sections_without_profile);
+  if (!a.out.empty()) write_evaluation_csv(a.out, s);
+}
+
+}  // namespace
+
+void add_evaluate_command(CLI::App& app) {
+  auto a = std::make_shared<EvaluateArgs>();
+  CLI::App* cmd = app.add_subcommand("evaluate", "Compare a solve with the truth of a simulated campaign");
+  cmd->add_option("--solve", a->solve, "output directory of fleetctl solve")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--truth", a->truth, "truth directory of fleetctl simulate (DIR/truth)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--out", a->out, "write the per-section table as CSV");
+  cmd->callback([a] { run_evaluate(*a); });
+}
+
+}  // namespace fleetctl
