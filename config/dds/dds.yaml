@@ -3,7 +3,8 @@
 dds:
   domain_id: 42                                  # 0..232; tests use pid % 230
   # rf_participant_udp_loopback (UDP on 127.0.0.1 only; default, Cyclone-compatible) or
-  # rf_participant_shm_udp (16 MiB shared memory + UDP discovery; same host, same user).
+  # rf_participant_shm_udp (16 MiB shared memory + UDP discovery; same host, same user), or
+  # rf_participant_shm_only (shared memory only, unfragmented 1 MB passes; fastest).
   # Every participant of a domain must use the same one.
   participant_profile: rf_participant_udp_loopback
   qos_file: qos_profiles.xml                     # relative to this file

@@ -39,6 +39,15 @@
         <segment_size>16777216</segment_size>
         <port_queue_capacity>1024</port_queue_capacity>
       </transport_descriptor>
+      <!-- Shared memory only, 16 MiB segment, 4 MiB messages: a 1 MB pass is one SHM buffer
+           (with UDP in the same participant every sample is cut to 64 kB fragments). -->
+      <transport_descriptor>
+        <transport_id>rf_shm_only_transport</transport_id>
+        <type>SHM</type>
+        <segment_size>16777216</segment_size>
+        <maxMessageSize>4194304</maxMessageSize>
+        <port_queue_capacity>512</port_queue_capacity>
+      </transport_descriptor>
     </transport_descriptors>
 
     <!-- ================= participants ================= -->
@@ -102,6 +111,28 @@
         <userTransports>
           <transport_id>rf_shm_16mib_transport</transport_id>
           <transport_id>rf_udp_loopback_transport</transport_id>
+        </userTransports>
+      </rtps>
+    </participant>
+
+    <!-- Shared memory only (discovery too, over SHM). Same host and same user only; fastest
+         for large samples. Every participant of the domain must use this profile. -->
+    <participant profile_name="rf_participant_shm_only">
+      <rtps>
+        <name>roadfleet</name>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><sec>2</sec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>10</count>
+              <period><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>rf_shm_only_transport</transport_id>
         </userTransports>
       </rtps>
     </participant>

@@ -1,6 +1,6 @@
 // Raw Fast DDS throughput of Pass-sized samples between two processes, per participant
 // profile. Usage: transport_bench [--seconds 60] [--rate 1000] [--count 200]
-//                                 [--profile udp|shm|both] [--qos FILE] [--domain D]
+//                                 [--profile udp|shm|shm_only|both] [--qos FILE] [--domain D]
 // Pass payload = seconds * rate samples x 2 channels (double) + GPS fixes at 10 Hz.
 // The reader runs in a child process (--role reader); the writer times first write ->
 // all samples acknowledged, so the figure includes delivery.
@@ -170,5 +170,7 @@ int main(int argc, char** argv) {
   int rc = 0;
   if (o.profile == "udp" || o.profile == "both") rc |= run_profile(o, profiles::kParticipantUdpLoopback, domain);
   if (o.profile == "shm" || o.profile == "both") rc |= run_profile(o, profiles::kParticipantShmUdp, (domain + 1) % 230);
+  if (o.profile == "shm_only" || o.profile == "both")
+    rc |= run_profile(o, profiles::kParticipantShmOnly, (domain + 2) % 230);
   return rc;
 }

@@ -105,7 +105,9 @@ class TransportPass : public ::testing::TestWithParam<std::string_view> {};
 // A 10 s pass at 1 kHz (10 000 samples x 2 channels, ~160 kB, fragmented) flows reliably
 // and bit-exactly, three times in a row, over each participant profile.
 TEST_P(TransportPass, TenSecondPassFlowsReliably) {
-  const int domain = test_domain_id(GetParam() == profiles::kParticipantShmUdp ? 3 : 2);
+  const int domain = test_domain_id(GetParam() == profiles::kParticipantShmUdp    ? 3
+                                    : GetParam() == profiles::kParticipantShmOnly ? 7
+                                                                                  : 2);
   Participant a(kQos, GetParam(), domain);
   Participant b(kQos, GetParam(), domain);
   std::mutex m;
@@ -162,10 +164,12 @@ TEST_P(TransportPass, TenSecondPassFlowsReliably) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Profiles, TransportPass,
-                         ::testing::Values(profiles::kParticipantUdpLoopback, profiles::kParticipantShmUdp),
+                         ::testing::Values(profiles::kParticipantUdpLoopback, profiles::kParticipantShmUdp,
+                                           profiles::kParticipantShmOnly),
                          [](const auto& info) {
-                           return info.param == profiles::kParticipantUdpLoopback ? std::string("UdpLoopback")
-                                                                                  : std::string("ShmUdp");
+                           if (info.param == profiles::kParticipantUdpLoopback) return std::string("UdpLoopback");
+                           if (info.param == profiles::kParticipantShmUdp) return std::string("ShmUdp");
+                           return std::string("ShmOnly");
                          });
 
 // Request/reply over two topics, matched by the correlation id in the payload.

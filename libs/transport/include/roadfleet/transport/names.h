@@ -18,6 +18,9 @@ namespace profiles {
 inline constexpr std::string_view kParticipantUdpLoopback = "rf_participant_udp_loopback";
 /// Shared memory (16 MiB segment) for data + UDP loopback for discovery. Same host only.
 inline constexpr std::string_view kParticipantShmUdp = "rf_participant_shm_udp";
+/// Shared memory only (discovery too), 4 MiB messages so 1 MB passes are not fragmented.
+/// Same host and user only; fastest for large samples.
+inline constexpr std::string_view kParticipantShmOnly = "rf_participant_shm_only";
 }  // namespace profiles
 
 namespace topics {
