@@ -76,6 +76,17 @@ TEST(PipelineAcceptance, Slow_HalfCar1kmSixVehicles) {
               sum.worst_band_correlation >= 0.9 ? "met" : "NOT met");
 }
 
+TEST(PipelineAcceptance, Slow_SprungMass1kmSixVehicles) {
+  ScenarioConfig sc;
+  sc.model = VehicleModel::sprung_mass;
+  PipelineConfig pc;
+  const auto sum = run(sc, pc);
+  EXPECT_EQ(sum.sections_without_profile, 0u);
+  EXPECT_LE(sum.median_iri_error, 0.05);  // issue 4 targets, met for sprung mass
+  EXPECT_LE(sum.worst_iri_error, 0.10);
+  EXPECT_GE(sum.worst_band_correlation, 0.9);
+}
+
 }  // namespace
 }  // namespace roadfleet
 
