@@ -5,7 +5,7 @@ if(sources)
   add_library(roadfleet_service_common STATIC ${sources})
   add_library(roadfleet::service_common ALIAS roadfleet_service_common)
   target_include_directories(roadfleet_service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(roadfleet_service_common PUBLIC roadfleet::transport roadfleet::pipeline roadfleet::passfile
+  target_link_libraries(roadfleet_service_common PUBLIC roadfleet::transport roadfleet::pipeline roadfleet::passfile roadfleet::store
                         roadfleet::vehicle yaml-cpp spdlog::spdlog)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
   if(test_sources)

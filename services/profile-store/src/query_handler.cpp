@@ -1,0 +1,149 @@
+#include "roadfleet/profile_store/query_handler.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "roadfleet/services/store_records.h"
+
+namespace roadfleet::profile_store {
+namespace {
+
+struct BadRequest {
+  std::string message;
+};
+
+// Arguments by name; rejects duplicates and names the kind does not take.
+std::map<std::string, std::string> arguments(const fleet::Query& q, std::initializer_list<const char*> allowed) {
+  const std::set<std::string> ok(allowed.begin(), allowed.end());
+  std::map<std::string, std::string> out;
+  for (const auto& a : q.arguments()) {
+    if (!ok.count(a.name())) {
+      std::string list;
+      for (const auto* n : allowed) list += (list.empty() ? "" : ", ") + std::string(n);
+      throw BadRequest{"argument '" + a.name() + "': unknown for kind '" + q.kind() + "' (expected " +
+                       (list.empty() ? std::string("none") : list) + ")"};
+    }
+    if (!out.emplace(a.name(), a.value()).second) throw BadRequest{"argument '" + a.name() + "': given twice"};
+  }
+  return out;
+}
+
+std::string required(const std::map<std::string, std::string>& args, const std::string& name) {
+  const auto it = args.find(name);
+  if (it == args.end()) throw BadRequest{"argument '" + name + "': missing"};
+  if (it->second.empty()) throw BadRequest{"argument '" + name + "': empty"};
+  return it->second;
+}
+
+double number(const std::map<std::string, std::string>& args, const std::string& name) {
+  const std::string text = required(args, name);
+  std::size_t used = 0;
+  double v = NAN;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(v)) throw BadRequest{"argument '" + name + "': not a number ('" + text + "')"};
+  return v;
+}
+
+void set_profiles(fleet::QueryReply& reply, const std::vector<SectionProfileRecord>& records) {
+  std::vector<fleet::SectionProfile> v;
+  v.reserve(records.size());
+  for (const auto& r : records) v.push_back(services::to_dds(r));
+  reply.profiles(std::move(v));
+}
+
+}  // namespace
+
+bool answered_elsewhere(std::string_view kind) { return kind == "resolve"; }
+
+std::optional<fleet::QueryReply> answer_query(const ProfileStore& store, const fleet::Query& q) {
+  if (answered_elsewhere(q.kind())) return std::nullopt;
+  fleet::QueryReply reply;
+  reply.correlation_id(q.correlation_id());
+  reply.client_id(q.client_id());
+  reply.status(kOk);
+  const auto& kind = q.kind();
+  try {
+    if (kind == "section" || kind == "history") {
+      const auto id = required(arguments(q, {"section_id"}), "section_id");
+      if (kind == "section") {
+        if (auto r = store.section(id)) set_profiles(reply, {*r});
+      } else {
+        set_profiles(reply, store.history(id));
+      }
+      if (reply.profiles().empty()) {
+        reply.status(kNotFound);
+        reply.error("section '" + id + "': not stored");
+      }
+    } else if (kind == "road") {
+      set_profiles(reply, store.sections_by_road(required(arguments(q, {"road_id"}), "road_id")));
+    } else if (kind == "bbox") {
+      const auto args = arguments(q, {"min_lat", "min_lon", "max_lat", "max_lon"});
+      const LatLonBox b{number(args, "min_lat"), number(args, "min_lon"), number(args, "max_lat"),
+                        number(args, "max_lon")};
+      if (b.min_lat_deg < -90 || b.max_lat_deg > 90 || b.min_lat_deg > b.max_lat_deg)
+        throw BadRequest{"argument 'min_lat'/'max_lat': need -90 <= min_lat <= max_lat <= 90"};
+      if (b.min_lon_deg < -180 || b.max_lon_deg > 180 || b.min_lon_deg > b.max_lon_deg)
+        throw BadRequest{"argument 'min_lon'/'max_lon': need -180 <= min_lon <= max_lon <= 180"};
+      set_profiles(reply, store.sections_in_bbox(b));
+    } else if (kind == "iri_above") {
+      set_profiles(reply, store.sections_iri_above(number(arguments(q, {"iri_m_per_km"}), "iri_m_per_km")));
+    } else if (kind == "sections") {
+      arguments(q, {});
+      set_profiles(reply, store.sections());
+    } else if (kind == "vehicles") {
+      const auto args = arguments(q, {"vehicle_id"});
+      std::vector<fleet::VehicleCalibration> v;
+      if (args.count("vehicle_id")) {
+        const auto id = required(args, "vehicle_id");
+        if (auto c = store.calibration(id)) {
+          v.push_back(services::to_dds(*c));
+        } else {
+          reply.status(kNotFound);
+          reply.error("vehicle '" + id + "': no calibration stored");
+        }
+      } else {
+        for (const auto& c : store.calibrations()) v.push_back(services::to_dds(c));
+      }
+      reply.calibrations(std::move(v));
+    } else {
+      throw BadRequest{"kind: unknown '" + kind +
+                       "' (expected section, history, road, bbox, iri_above, sections, vehicles)"};
+    }
+  } catch (const BadRequest& e) {
+    reply.status(kBadRequest);
+    reply.error(e.message);
+    reply.profiles({});
+    reply.calibrations({});
+  } catch (const std::exception& e) {
+    reply.status(kInternalError);
+    reply.error(std::string("store: ") + e.what());
+    reply.profiles({});
+    reply.calibrations({});
+  }
+  return reply;
+}
+
+std::optional<LatLonBox> section_bbox(const RoadNetwork& network, std::string_view section_id) {
+  const auto s = network.find_section(section_id);
+  if (!s) return std::nullopt;
+  const Road* road = network.find(s->road_id);
+  if (!road) return std::nullopt;
+  const auto pts = road_polyline(*road, s->start_m, s->end_m);
+  if (pts.empty()) return std::nullopt;
+  LatLonBox b{pts[0].lat_deg, pts[0].lon_deg, pts[0].lat_deg, pts[0].lon_deg};
+  for (const auto& p : pts) {
+    b.min_lat_deg = std::min(b.min_lat_deg, p.lat_deg);
+    b.max_lat_deg = std::max(b.max_lat_deg, p.lat_deg);
+    b.min_lon_deg = std::min(b.min_lon_deg, p.lon_deg);
+    b.max_lon_deg = std::max(b.max_lon_deg, p.lon_deg);
+  }
+  return b;
+}
+
+}  // namespace roadfleet::profile_store
