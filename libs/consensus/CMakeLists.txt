@@ -4,7 +4,7 @@ if(TARGET roadfleet_consensus)
   # The batched kernels are written for the auto-vectoriser (lanes = trials).
   target_compile_options(roadfleet_consensus PRIVATE -O3)
 endif()
-roadfleet_tests(consensus DEPS roadfleet::simulation roadfleet::road yaml-cpp)
+roadfleet_tests(consensus DEPS roadfleet::simulation roadfleet::road roadfleet::roughness yaml-cpp)
 roadfleet_benchmark(consensus DEPS roadfleet::simulation roadfleet::road yaml-cpp)
 foreach(t consensus_tests consensus_bench)
   if(TARGET ${t})

@@ -1,0 +1,65 @@
+// Two-band consensus (fleet_consensus.h) against single-band calibration, with sensor
+// noise, on the Table 4 half-car fleet at varying speed: the noise-induced bias.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "roadfleet/consensus/fleet_consensus.h"
+#include "roadfleet/consensus/fleet_simulation.h"
+#include "roadfleet/inverse/drift_removal.h"
+#include "roadfleet/roughness/iri.h"
+#include "roadfleet/signal/band_pass.h"
+
+namespace roadfleet {
+namespace {
+
+std::vector<HalfCarParameters> table4_fleet() {
+  const auto y = YAML::LoadFile(std::string(ROADFLEET_SHARED_DIR) + "/config/paper/keenahan2019.yaml");
+  const double d = y["half_car_table1"]["D1_m"].as<double>();
+  std::vector<HalfCarParameters> v;
+  for (const auto& n : y["half_car_fleet_table4"]["vehicles"])
+    v.push_back({n["ms"].as<double>(), n["Is"].as<double>(), n["mu1"].as<double>(), n["mu2"].as<double>(),
+                 n["Ks1"].as<double>(), n["Ks2"].as<double>(), n["Cs1"].as<double>(), n["Cs2"].as<double>(),
+                 n["Kt1"].as<double>(), n["Kt2"].as<double>(), d, d});
+  return v;
+}
+
+TEST(FleetConsensus, CalibrationBandRemovesNoiseBias) {
+  const auto fleet = table4_fleet();
+  const RoadProfile road = testing::paper_road(11, 260, 0.01, Iso8608Class::B);
+  std::vector<FleetPassInput> passes;
+  for (std::size_t v = 0; v < fleet.size(); ++v) {
+    testing::PassSimulation s;
+    s.speed_mps = 18.5;
+    s.speed_variation = 0.33;  // 12-25 m/s
+    s.recorded_m = 200;
+    s.snr = 100;
+    s.noise_seed = v + 1;
+    passes.push_back(testing::simulate_pass(road, "veh-" + std::to_string(v), &fleet[v], nullptr, s));
+  }
+  const auto iri_error = [&](double calibration_wavelength_m, double* band) {
+    FleetConsensusOptions o;
+    o.consensus.half_car_initial = fleet[0];  // a nominal vehicle of the class, not the truth of the others
+    o.calibration_shortest_wavelength_m = calibration_wavelength_m;
+    const ConsensusResult r = solve_fleet_consensus(passes, o);
+    const double spacing = o.grid_spacing_m;
+    std::vector<double> truth;
+    for (double x : r.grid_m) truth.push_back(road.at(x));
+    *band = band_error(r.consensus_m, remove_drift(truth, spacing), spacing);
+    const double iri_true = iri_m_per_km(r.grid_m, truth);
+    return (iri_m_per_km(r.grid_m, r.consensus_m) - iri_true) / iri_true;
+  };
+  double band_single = 0, band_two = 0;
+  const double single = iri_error(1.0, &band_single), two = iri_error(2.0, &band_two);
+  std::printf("SNR 100, 6 half-cars, 12-25 m/s: calibrated at 1 m: IRI error %+.3f band error %.3f; "
+              "at 2 m: IRI error %+.3f band error %.3f\n",
+              single, band_single, two, band_two);
+  EXPECT_GT(single, 0.15) << "single-band calibration is biased towards noise-damping parameters";
+  EXPECT_LT(std::abs(two), 0.05);
+  EXPECT_LT(band_two, 0.8 * band_single);
+}
+
+}  // namespace
+}  // namespace roadfleet
