@@ -15,6 +15,8 @@ struct InputError : std::runtime_error {
 void add_invert_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_solve_command(CLI::App& app);
+/// status, sections, show, vehicles, export, resolve (DDS; dds_commands.cpp).
+void add_dds_commands(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 
 }  // namespace fleetctl

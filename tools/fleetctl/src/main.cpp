@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
 #ifdef FLEETCTL_HAS_SOLVE_COMMAND
   fleetctl::add_solve_command(app);
 #endif
+#ifdef FLEETCTL_HAS_DDS_COMMANDS
+  fleetctl::add_dds_commands(app);
+#endif
 #ifdef FLEETCTL_HAS_EVALUATE_COMMAND
   fleetctl::add_evaluate_command(app);
 #endif

@@ -1,0 +1,593 @@
+// fleetctl DDS commands: status, sections, show, vehicles, export, resolve.
+// Queries go to the profile store over fleet/queries -> fleet/query_replies (correlation
+// id in the payload); status listens to fleet/health. Human tables by default, --json for
+// scripts. Timeouts and "not found" exit with kFailed and a message.
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <optional>
+#include <thread>
+
+#include "commands.h"
+#include "roadfleet.h"
+#include "roadfleet/geo/road_network.h"
+#include "roadfleet/pipeline/svg_plot.h"
+#include "roadfleet/transport/config.h"
+#include "roadfleet/transport/endpoint.h"
+#include "roadfleet/transport/names.h"
+#include "roadfleet/transport/participant.h"
+
+namespace fleetctl {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+struct DdsOptions {
+  std::string dds_file;
+  double timeout_s = 5.0;
+  bool json = false;
+};
+
+/// config/dds/dds.yaml next to the executable (walking up from its directory: installed
+/// trees and build trees), else the source tree's (transport's default_qos_file folder).
+fs::path default_dds_config() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec)
+    for (fs::path d = exe.parent_path(); !d.empty(); d = d.parent_path()) {
+      for (const auto& rel : {fs::path("config/dds/dds.yaml"), fs::path("share/roadfleet/config/dds/dds.yaml")})
+        if (fs::is_regular_file(d / rel)) return d / rel;
+      if (d == d.root_path()) break;
+    }
+  return roadfleet::transport::default_qos_file().parent_path() / "dds.yaml";
+}
+
+roadfleet::transport::DdsConfig load_dds(const DdsOptions& o) {
+  const fs::path file = o.dds_file.empty() ? default_dds_config() : fs::path(o.dds_file);
+  try {
+    auto cfg = roadfleet::transport::DdsConfig::load(file);
+    cfg.apply_env_overrides();
+    return cfg;
+  } catch (const roadfleet::transport::ConfigError& e) {
+    throw InputError(e.what());
+  }
+}
+
+std::chrono::milliseconds timeout_of(const DdsOptions& o) {
+  return std::chrono::milliseconds(static_cast<long long>(o.timeout_s * 1000.0));
+}
+
+void add_dds_options(CLI::App* cmd, DdsOptions& o, double default_timeout_s) {
+  o.timeout_s = default_timeout_s;
+  cmd->add_option("--dds", o.dds_file, "DDS config YAML (default: config/dds/dds.yaml of this installation)");
+  cmd->add_option("--timeout", o.timeout_s, "seconds to wait for services")->capture_default_str()->check(
+      CLI::PositiveNumber);
+  cmd->add_flag("--json", o.json, "JSON output for scripts");
+}
+
+// ---------------------------------------------------------------- query client
+
+class QueryClient {
+ public:
+  explicit QueryClient(const roadfleet::transport::DdsConfig& cfg)
+      : cfg_(cfg),
+        participant_(cfg),
+        client_id_("fleetctl-" + std::to_string(::getpid())),
+        replies_(participant_, roadfleet::transport::topics::kQueryReplies,
+                 [this](const fleet::QueryReply& r) {
+                   if (r.client_id() != client_id_) return;
+                   std::lock_guard lk(mu_);
+                   replies_by_id_.emplace(r.correlation_id(), r);
+                   cv_.notify_all();
+                 }),
+        queries_(participant_, roadfleet::transport::topics::kQueries) {}
+
+  /// Sends the query (again every second) until a reply arrives; throws on timeout.
+  fleet::QueryReply ask(const std::string& kind, const std::vector<std::pair<std::string, std::string>>& args,
+                        std::chrono::milliseconds timeout, const std::string& who = "profile store") {
+    const auto deadline = Clock::now() + timeout;
+    if (!queries_.wait_for_matched(1, timeout) ||
+        !replies_.wait_for_matched(1, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now())))
+      throw std::runtime_error("no " + who + " on DDS domain " + std::to_string(cfg_.domain_id) + " within " +
+                               fmt_seconds(timeout));
+    fleet::Query q;
+    q.correlation_id(client_id_ + "-" + std::to_string(++counter_) + "-" +
+                     std::to_string(Clock::now().time_since_epoch().count()));
+    q.client_id(client_id_);
+    q.kind(kind);
+    std::vector<fleet::Argument> a;
+    for (const auto& [n, v] : args) {
+      fleet::Argument x;
+      x.name(n);
+      x.value(v);
+      a.push_back(x);
+    }
+    q.arguments(a);
+    // The replier may match our reply reader a moment after we matched it: resend.
+    while (Clock::now() < deadline) {
+      if (!queries_.write(q)) spdlog::warn("query write failed");
+      std::unique_lock lk(mu_);
+      const auto until = std::min(deadline, Clock::now() + 1s);
+      if (cv_.wait_until(lk, until, [&] { return replies_by_id_.count(q.correlation_id()) > 0; }))
+        return replies_by_id_.at(q.correlation_id());
+    }
+    throw std::runtime_error("no reply from the " + who + " to '" + kind + "' within " + fmt_seconds(timeout));
+  }
+
+  static std::string fmt_seconds(std::chrono::milliseconds t) {
+    std::ostringstream os;
+    os << static_cast<double>(t.count()) / 1000.0 << " s";
+    return os.str();
+  }
+
+ private:
+  roadfleet::transport::DdsConfig cfg_;
+  roadfleet::transport::Participant participant_;
+  std::string client_id_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::map<std::string, fleet::QueryReply> replies_by_id_;
+  roadfleet::transport::Subscriber<fleet::QueryReply> replies_;
+  roadfleet::transport::Publisher<fleet::Query> queries_;
+  int counter_ = 0;
+};
+
+/// Reply status -> exception (2 not found, others failed), message from the reply.
+void check_reply(const fleet::QueryReply& r) {
+  if (r.status() == 0) return;
+  const char* what = r.status() == 1 ? "bad request" : r.status() == 2 ? "not found" : "store error";
+  throw std::runtime_error(std::string(what) + ": " + r.error());
+}
+
+// ---------------------------------------------------------------- formatting
+
+json profile_json(const fleet::SectionProfile& s, bool with_samples) {
+  json j{{"section_id", s.section_id()},
+         {"road_id", s.road_id()},
+         {"direction", s.direction()},
+         {"start_m", s.start_m()},
+         {"end_m", s.end_m()},
+         {"spacing_m", s.spacing_m()},
+         {"n_samples", s.elevations_m().size()},
+         {"band_uncertainty_m", s.band_uncertainty_m()},
+         {"iri_m_per_km", s.iri_m_per_km()},
+         {"iso8608_class", s.iso8608_class()},
+         {"n_vehicles", s.n_vehicles()},
+         {"n_passes", s.n_passes()},
+         {"vehicle_ids", s.vehicle_ids()},
+         {"revision", s.revision()},
+         {"updated_unix_ns", s.updated_unix_ns()}};
+  if (with_samples) {
+    j["elevations_m"] = s.elevations_m();
+    j["band_spread_m"] = s.band_spread_m();
+  }
+  return j;
+}
+
+json calibration_json(const fleet::VehicleCalibration& c) {
+  json params = json::object();
+  for (std::size_t i = 0; i < c.parameter_names().size() && i < c.parameters().size(); ++i)
+    params[c.parameter_names()[i]] = c.parameters()[i];
+  return {{"vehicle_id", c.vehicle_id()}, {"model", c.model()},         {"parameters", params},
+          {"n_sections", c.n_sections()}, {"objective", c.objective()}, {"revision", c.revision()},
+          {"updated_unix_ns", c.updated_unix_ns()}};
+}
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+/// Left-aligned text table.
+void print_table(const std::vector<std::string>& head, const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> w(head.size());
+  for (std::size_t i = 0; i < head.size(); ++i) w[i] = head[i].size();
+  for (const auto& r : rows)
+    for (std::size_t i = 0; i < r.size() && i < w.size(); ++i) w[i] = std::max(w[i], r[i].size());
+  auto line = [&](const std::vector<std::string>& r) {
+    std::string s;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      s += r[i];
+      if (i + 1 < r.size()) s += std::string(w[i] - r[i].size() + 2, ' ');
+    }
+    std::cout << s << "\n";
+  };
+  line(head);
+  for (const auto& r : rows) line(r);
+}
+
+void print_sections(const std::vector<fleet::SectionProfile>& v) {
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& s : v)
+    rows.push_back({s.section_id(), fmt("%.1f", s.start_m()), fmt("%.1f", s.end_m()), fmt("%.3f", s.iri_m_per_km()),
+                    s.iso8608_class(), std::to_string(s.n_vehicles()), std::to_string(s.n_passes()),
+                    std::to_string(s.revision())});
+  print_table({"section_id", "start_m", "end_m", "iri_m_per_km", "class", "vehicles", "passes", "revision"}, rows);
+  std::cout << v.size() << " section(s)\n";
+}
+
+// "a,b,c,d" -> four numbers.
+std::vector<std::string> parse_bbox(const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  for (std::string p; std::getline(ss, p, ',');) parts.push_back(p);
+  if (parts.size() != 4) throw CLI::ValidationError("--bbox", "expected min_lat,min_lon,max_lat,max_lon");
+  for (const auto& p : parts) {
+    std::size_t used = 0;
+    try {
+      (void)std::stod(p, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != p.size() || p.empty()) throw CLI::ValidationError("--bbox", "'" + p + "' is not a number");
+  }
+  return parts;
+}
+
+std::string file_stem(std::string id) {
+  std::replace(id.begin(), id.end(), '/', '_');
+  return id;
+}
+
+// ---------------------------------------------------------------- commands
+
+void run_status(const DdsOptions& o) {
+  const auto cfg = load_dds(o);
+  roadfleet::transport::Participant p(cfg);
+  std::mutex mu;
+  std::map<std::string, fleet::Health> seen;
+  roadfleet::transport::Subscriber<fleet::Health> sub(p, roadfleet::transport::topics::kHealth,
+                                                      [&](const fleet::Health& h) {
+                                                        std::lock_guard lk(mu);
+                                                        seen[h.service_id()] = h;
+                                                      });
+  std::this_thread::sleep_for(timeout_of(o));
+  std::lock_guard lk(mu);
+  const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::system_clock::now().time_since_epoch())
+                          .count();
+  if (seen.empty())
+    throw std::runtime_error("no services seen on DDS domain " + std::to_string(cfg.domain_id) + " within " +
+                             QueryClient::fmt_seconds(timeout_of(o)));
+  if (o.json) {
+    json arr = json::array();
+    for (const auto& [id, h] : seen) {
+      json counters = json::object();
+      for (const auto& c : h.counters()) counters[c.name()] = c.value();
+      arr.push_back({{"service_id", id},
+                     {"service_kind", h.service_kind()},
+                     {"state", h.state()},
+                     {"pid", h.pid()},
+                     {"age_s", static_cast<double>(now_ns - h.unix_ns()) * 1e-9},
+                     {"counters", counters}});
+    }
+    std::cout << arr.dump(2) << "\n";
+    return;
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& [id, h] : seen) {
+    std::string counters;
+    for (const auto& c : h.counters()) {
+      if (!counters.empty()) counters += ' ';
+      counters += c.name() + "=" + fmt("%g", c.value());
+    }
+    rows.push_back({id, h.service_kind(), h.state(), std::to_string(h.pid()),
+                    fmt("%.1f", static_cast<double>(now_ns - h.unix_ns()) * 1e-9), counters});
+  }
+  print_table({"service_id", "kind", "state", "pid", "age_s", "counters"}, rows);
+}
+
+struct SectionsOptions {
+  DdsOptions dds;
+  std::string road, bbox;
+  double iri_above = NAN;
+};
+
+void run_sections(const SectionsOptions& o) {
+  std::vector<std::pair<std::string, std::string>> args;
+  std::string kind = "sections";
+  if (!o.bbox.empty()) {
+    const auto b = parse_bbox(o.bbox);
+    kind = "bbox";
+    args = {{"min_lat", b[0]}, {"min_lon", b[1]}, {"max_lat", b[2]}, {"max_lon", b[3]}};
+  } else if (!o.road.empty()) {
+    kind = "road";
+    args = {{"road_id", o.road}};
+  } else if (!std::isnan(o.iri_above)) {
+    kind = "iri_above";
+    args = {{"iri_m_per_km", fmt("%.17g", o.iri_above)}};
+  }
+  QueryClient client(load_dds(o.dds));
+  const auto reply = client.ask(kind, args, timeout_of(o.dds));
+  check_reply(reply);
+  // Filters the store did not apply (one server-side filter per query).
+  std::vector<fleet::SectionProfile> v;
+  for (const auto& s : reply.profiles()) {
+    if (!o.road.empty() && s.road_id() != o.road) continue;
+    if (!std::isnan(o.iri_above) && !(s.iri_m_per_km() > o.iri_above)) continue;
+    v.push_back(s);
+  }
+  if (o.dds.json) {
+    json arr = json::array();
+    for (const auto& s : v) arr.push_back(profile_json(s, false));
+    std::cout << arr.dump(2) << "\n";
+  } else {
+    print_sections(v);
+  }
+}
+
+struct ShowOptions {
+  DdsOptions dds;
+  std::string section_id;
+  bool history = false;
+};
+
+void run_show(const ShowOptions& o) {
+  QueryClient client(load_dds(o.dds));
+  const auto reply = client.ask(o.history ? "history" : "section", {{"section_id", o.section_id}}, timeout_of(o.dds));
+  check_reply(reply);
+  if (o.dds.json) {
+    if (o.history) {
+      json arr = json::array();
+      for (const auto& s : reply.profiles()) arr.push_back(profile_json(s, true));
+      std::cout << arr.dump(2) << "\n";
+    } else {
+      std::cout << profile_json(reply.profiles().at(0), true).dump(2) << "\n";
+    }
+    return;
+  }
+  if (o.history) {
+    print_sections(reply.profiles());
+    return;
+  }
+  const auto& s = reply.profiles().at(0);
+  const auto& z = s.elevations_m();
+  const auto [lo, hi] = z.empty() ? std::pair{0.0, 0.0} : std::pair{*std::min_element(z.begin(), z.end()),
+                                                                      *std::max_element(z.begin(), z.end())};
+  std::string vehicles;
+  for (const auto& v : s.vehicle_ids()) vehicles += (vehicles.empty() ? "" : ", ") + v;
+  std::cout << "section        " << s.section_id() << "\n"
+            << "road           " << s.road_id() << " (" << s.direction() << ")\n"
+            << "chainage       " << fmt("%.2f", s.start_m()) << " .. " << fmt("%.2f", s.end_m()) << " m\n"
+            << "IRI            " << fmt("%.3f", s.iri_m_per_km()) << " m/km, ISO 8608 class " << s.iso8608_class()
+            << "\n"
+            << "profile        " << z.size() << " samples every " << fmt("%.3f", s.spacing_m()) << " m, "
+            << fmt("%.2f", lo * 1e3) << " .. " << fmt("%.2f", hi * 1e3) << " mm\n"
+            << "uncertainty    " << fmt("%.2f", s.band_uncertainty_m() * 1e3) << " mm RMS spread\n"
+            << "vehicles       " << s.n_vehicles() << " (" << vehicles << "), " << s.n_passes() << " passes\n"
+            << "revision       " << s.revision() << "\n";
+}
+
+void run_vehicles(const DdsOptions& o) {
+  QueryClient client(load_dds(o));
+  const auto reply = client.ask("vehicles", {}, timeout_of(o));
+  check_reply(reply);
+  if (o.json) {
+    json arr = json::array();
+    for (const auto& c : reply.calibrations()) arr.push_back(calibration_json(c));
+    std::cout << arr.dump(2) << "\n";
+    return;
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& c : reply.calibrations()) {
+    std::string params;
+    for (std::size_t i = 0; i < c.parameter_names().size() && i < c.parameters().size(); ++i)
+      params += (params.empty() ? "" : " ") + c.parameter_names()[i] + "=" + fmt("%.4g", c.parameters()[i]);
+    rows.push_back({c.vehicle_id(), c.model(), std::to_string(c.revision()), std::to_string(c.n_sections()),
+                    fmt("%.4g", c.objective()), params});
+  }
+  print_table({"vehicle_id", "model", "revision", "sections", "objective", "parameters"}, rows);
+  std::cout << reply.calibrations().size() << " vehicle(s)\n";
+}
+
+struct ExportOptions {
+  DdsOptions dds;
+  std::string out, roads;
+};
+
+std::string section_svg(const fleet::SectionProfile& s) {
+  roadfleet::SvgPlot plot;
+  plot.title = s.section_id() + "  IRI " + fmt("%.2f", s.iri_m_per_km()) + " m/km, class " + s.iso8608_class() +
+               ", " + std::to_string(s.n_vehicles()) + " vehicles";
+  plot.x_label = "chainage (m)";
+  plot.y_label = "elevation (mm)";
+  roadfleet::SvgSeries line;
+  line.label = "consensus";
+  roadfleet::SvgBand band;
+  band.label = "spread";
+  for (std::size_t k = 0; k < s.elevations_m().size(); ++k) {
+    const double x = s.start_m() + s.spacing_m() * static_cast<double>(k), z = s.elevations_m()[k] * 1e3;
+    line.x.push_back(x);
+    line.y.push_back(z);
+    if (s.band_spread_m().size() == s.elevations_m().size()) {
+      band.x.push_back(x);
+      band.lower.push_back(z - s.band_spread_m()[k] * 1e3);
+      band.upper.push_back(z + s.band_spread_m()[k] * 1e3);
+    }
+  }
+  if (!band.x.empty()) plot.bands.push_back(band);
+  plot.series.push_back(line);
+  return roadfleet::render_svg(plot);
+}
+
+void run_export(const ExportOptions& o) {
+  std::optional<roadfleet::RoadNetwork> net;
+  if (!o.roads.empty()) {
+    try {
+      net = roadfleet::load_road_network(o.roads);
+    } catch (const std::exception& e) {
+      throw InputError(e.what());
+    }
+  }
+  QueryClient client(load_dds(o.dds));
+  const auto sections = client.ask("sections", {}, timeout_of(o.dds));
+  check_reply(sections);
+  const auto vehicles = client.ask("vehicles", {}, timeout_of(o.dds));
+  check_reply(vehicles);
+
+  const fs::path out(o.out);
+  fs::create_directories(out / "profiles");
+  {
+    std::ofstream f(out / "sections.csv");
+    f << "section_id,road_id,direction,start_m,end_m,n_passes,n_vehicles,iri_m_per_km,iso8608_class,revision,"
+         "band_uncertainty_m,updated_unix_ns\n";
+    for (const auto& s : sections.profiles())
+      f << s.section_id() << ',' << s.road_id() << ',' << s.direction() << ',' << fmt("%.3f", s.start_m()) << ','
+        << fmt("%.3f", s.end_m()) << ',' << s.n_passes() << ',' << s.n_vehicles() << ','
+        << fmt("%.6g", s.iri_m_per_km()) << ',' << s.iso8608_class() << ',' << s.revision() << ','
+        << fmt("%.6g", s.band_uncertainty_m()) << ',' << s.updated_unix_ns() << '\n';
+  }
+  for (const auto& s : sections.profiles()) {
+    std::ofstream f(out / "profiles" / (file_stem(s.section_id()) + ".csv"));
+    f << "chainage_m,elevation_m\n";
+    for (std::size_t k = 0; k < s.elevations_m().size(); ++k)
+      f << fmt("%.4f", s.start_m() + s.spacing_m() * static_cast<double>(k)) << ','
+        << fmt("%.9e", s.elevations_m()[k]) << '\n';
+  }
+  {
+    std::vector<std::string> cols;  // union of parameter names, first-seen order
+    for (const auto& c : vehicles.calibrations())
+      for (const auto& n : c.parameter_names())
+        if (std::find(cols.begin(), cols.end(), n) == cols.end()) cols.push_back(n);
+    std::ofstream f(out / "vehicles.csv");
+    f << "vehicle_id,model";
+    for (const auto& n : cols) f << ',' << n;
+    f << ",n_sections,objective,revision\n";
+    for (const auto& c : vehicles.calibrations()) {
+      f << c.vehicle_id() << ',' << c.model();
+      for (const auto& n : cols) {
+        f << ',';
+        const auto it = std::find(c.parameter_names().begin(), c.parameter_names().end(), n);
+        const auto i = static_cast<std::size_t>(it - c.parameter_names().begin());
+        if (it != c.parameter_names().end() && i < c.parameters().size()) f << fmt("%.9g", c.parameters()[i]);
+      }
+      f << ',' << c.n_sections() << ',' << fmt("%.9g", c.objective()) << ',' << c.revision() << '\n';
+    }
+  }
+  std::size_t n_geo = 0;
+  if (net) {
+    std::vector<roadfleet::SectionFeature> features;
+    for (const auto& s : sections.profiles()) {
+      const auto sec = net->find_section(s.section_id());
+      if (!sec) {
+        spdlog::warn("export: section {} is not in {}", s.section_id(), o.roads);
+        continue;
+      }
+      features.push_back({*sec, json{{"iri_m_per_km", s.iri_m_per_km()},
+                                     {"iso8608_class", s.iso8608_class()},
+                                     {"n_passes", s.n_passes()},
+                                     {"n_vehicles", s.n_vehicles()},
+                                     {"revision", s.revision()}}});
+    }
+    roadfleet::write_sections_geojson(out / "sections.geojson", *net, features);
+    n_geo = features.size();
+  }
+  std::size_t n_plots = 0;
+  try {
+    for (const auto& s : sections.profiles()) {
+      if (s.elevations_m().empty()) continue;
+      const auto svg = section_svg(s);
+      fs::create_directories(out / "plots");
+      std::ofstream(out / "plots" / (file_stem(s.section_id()) + ".svg")) << svg;
+      ++n_plots;
+    }
+  } catch (const std::exception& e) {
+    spdlog::warn("export: no plots ({})", e.what());
+  }
+  if (o.dds.json) {
+    std::cout << json{{"out", out.string()},
+                      {"sections", sections.profiles().size()},
+                      {"vehicles", vehicles.calibrations().size()},
+                      {"geojson_sections", n_geo},
+                      {"plots", n_plots}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::cout << "wrote " << sections.profiles().size() << " sections, " << vehicles.calibrations().size()
+              << " vehicles, " << n_plots << " plots" << (net ? ", sections.geojson" : "") << " to " << out.string()
+              << "\n";
+  }
+}
+
+void run_resolve(const ShowOptions& o) {
+  QueryClient client(load_dds(o.dds));
+  const auto reply = client.ask("resolve", {{"section_id", o.section_id}}, timeout_of(o.dds), "fleet solver");
+  if (o.dds.json) {
+    json profiles = json::array();
+    for (const auto& s : reply.profiles()) profiles.push_back(profile_json(s, false));
+    std::cout << json{{"status", reply.status()}, {"error", reply.error()}, {"profiles", profiles}}.dump(2) << "\n";
+  } else {
+    std::cout << "resolve " << o.section_id << ": status " << reply.status()
+              << (reply.error().empty() ? "" : " (" + reply.error() + ")") << "\n";
+    if (!reply.profiles().empty()) print_sections(reply.profiles());
+  }
+  check_reply(reply);
+}
+
+}  // namespace
+
+void add_dds_commands(CLI::App& app) {
+  {
+    auto o = std::make_shared<DdsOptions>();
+    auto* cmd = app.add_subcommand("status", "services seen on fleet/health: id, kind, state, counters, age");
+    add_dds_options(cmd, *o, 2.0);
+    cmd->callback([o] { run_status(*o); });
+  }
+  {
+    auto o = std::make_shared<SectionsOptions>();
+    auto* cmd = app.add_subcommand("sections", "stored sections (latest revision) from the profile store");
+    add_dds_options(cmd, o->dds, 5.0);
+    cmd->add_option("--road", o->road, "only this road_id");
+    cmd->add_option("--iri-above", o->iri_above, "only IRI above this (m/km)");
+    cmd->add_option("--bbox", o->bbox, "min_lat,min_lon,max_lat,max_lon (degrees)");
+    cmd->callback([o] { run_sections(*o); });
+  }
+  {
+    auto o = std::make_shared<ShowOptions>();
+    auto* cmd = app.add_subcommand("show", "one section's latest profile (or its revision history)");
+    add_dds_options(cmd, o->dds, 5.0);
+    cmd->add_option("section_id", o->section_id, "e.g. R1/fwd/3")->required();
+    cmd->add_flag("--history", o->history, "every stored revision");
+    cmd->callback([o] { run_show(*o); });
+  }
+  {
+    auto o = std::make_shared<DdsOptions>();
+    auto* cmd = app.add_subcommand("vehicles", "calibrated vehicles from the profile store");
+    add_dds_options(cmd, *o, 5.0);
+    cmd->callback([o] { run_vehicles(*o); });
+  }
+  {
+    auto o = std::make_shared<ExportOptions>();
+    auto* cmd = app.add_subcommand("export", "write sections.csv, profiles/, vehicles.csv, sections.geojson, plots/");
+    add_dds_options(cmd, o->dds, 10.0);
+    cmd->add_option("--out", o->out, "output directory")->required();
+    cmd->add_option("--roads", o->roads, "road network GeoJSON (for sections.geojson)")->check(CLI::ExistingFile);
+    cmd->callback([o] { run_export(*o); });
+  }
+  {
+    auto o = std::make_shared<ShowOptions>();
+    auto* cmd = app.add_subcommand("resolve", "ask the fleet solver to solve a section again now");
+    add_dds_options(cmd, o->dds, 10.0);
+    cmd->add_option("section_id", o->section_id, "e.g. R1/fwd/3")->required();
+    cmd->callback([o] { run_resolve(*o); });
+  }
+}
+
+}  // namespace fleetctl
