@@ -119,11 +119,14 @@ class QueryClient {
       a.push_back(x);
     }
     q.arguments(a);
-    // The replier may match our reply reader a moment after we matched it: resend.
+    // The replier may match our reply reader a moment after we matched it (its reply is
+    // then lost): resend with back-off, 150 ms doubling up to 1 s.
+    std::chrono::milliseconds wait = 150ms;
     while (Clock::now() < deadline) {
       if (!queries_.write(q)) spdlog::warn("query write failed");
       std::unique_lock lk(mu_);
-      const auto until = std::min(deadline, Clock::now() + 1s);
+      const auto until = std::min(deadline, Clock::now() + wait);
+      wait = std::min<std::chrono::milliseconds>(2 * wait, 1000ms);
       if (cv_.wait_until(lk, until, [&] { return replies_by_id_.count(q.correlation_id()) > 0; }))
         return replies_by_id_.at(q.correlation_id());
     }
