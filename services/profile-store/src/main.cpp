@@ -87,7 +87,13 @@ int run(const Options& opt) {
   if (db.has_parent_path()) fs::create_directories(db.parent_path());
   ProfileStore store(db);
   std::optional<RoadNetwork> network;
-  if (!roads_file.empty()) network = load_road_network(roads_file);
+  if (!roads_file.empty()) {
+    try {
+      network = load_road_network(roads_file);
+    } catch (const std::exception& e) {
+      throw services::ServiceConfigError(ctx.config_path.string() + ": profile_store.roads: " + e.what());
+    }
+  }
   const auto c0 = store.counts();
   spdlog::info("{}: store {} (schema v{}): {} sections, {} revisions, {} vehicles; roads: {}", service_id,
                db.string(), store.schema_version(), c0.sections, c0.section_revisions, c0.vehicles,
@@ -207,7 +213,6 @@ int main(int argc, char** argv) {
   try {
     return run(opt);
   } catch (const std::exception& e) {
-    spdlog::critical("profile-store: {}", e.what());
     std::cerr << "profile-store: " << e.what() << "\n";
     return 1;
   }

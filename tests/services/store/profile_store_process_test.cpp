@@ -407,3 +407,37 @@ TEST_F(ProfileStoreProcess, DISABLED_IngestAndQueryFigures) {
                 secs(a, b), secs(c, d));
   }
 }
+
+// Configuration errors stop the store at once with exit 1 and a message naming the key or file.
+TEST_F(ProfileStoreProcess, BadConfigurationIsAClearError) {
+  auto run = [&](const std::string& yaml, const std::vector<std::string>& extra = {}) {
+    std::ofstream(dir_ / "bad.yaml") << "dds_config: " << (kSource / "config/dds/dds.yaml").string() << "\n" << yaml;
+    std::string cmd = quote(PROFILE_STORE_EXE) + " --config " + quote((dir_ / "bad.yaml").string());
+    for (const auto& e : extra) cmd += " " + quote(e);
+    cmd += " 2>&1";
+    CmdResult r;
+    FILE* p = ::popen(cmd.c_str(), "r");
+    char buf[4096];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) r.out.append(buf, n);
+    const int st = ::pclose(p);
+    r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return r;
+  };
+  auto r = run("profile_store:\n  db_pth: x.sqlite\n");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.out.find("profile_store.db_pth: unknown key"), std::string::npos) << r.out;
+  r = run("profile_store:\n  roads: \"\"\n");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.out.find("db_path: missing"), std::string::npos) << r.out;
+  r = run("log_level: loud\nprofile_store:\n  db_path: x.sqlite\n");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.out.find("log_level 'loud'"), std::string::npos) << r.out;
+  r = run("profile_store:\n  db_path: x.sqlite\n  roads: nowhere.geojson\n");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.out.find("nowhere.geojson"), std::string::npos) << r.out;
+  // A file that is not a database.
+  std::ofstream(dir_ / "junk.sqlite") << std::string(5000, 'x');
+  r = run("profile_store:\n  db_path: junk.sqlite\n");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.out.find("not a roadfleet profile store"), std::string::npos) << r.out;
+}
