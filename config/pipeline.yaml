@@ -6,6 +6,7 @@ section_margin_m: 20.0        # each section solved on [start - margin, end + ma
 min_coverage_margin_m: 2.0    # a pass must cover the section plus this on each side (after settling, both axles)
 min_distinct_vehicles: 3      # fewer distinct (uncalibrated) vehicles: section not solved
 shortest_wavelength_m: 1.0    # band limit of the measured signals: cut-off = max speed / this (inverse/band_limit.h)
+calibration_shortest_wavelength_m: 2.0  # vehicle parameters searched on >= 2 m only: no noise bias (consensus/fleet_consensus.h)
 settle_time_s: 0.3            # leading inverse samples discarded (unknown initial state)
 drift_cutoff_wavelength_m: 100.0  # remove_drift high-pass: gain 0.9999 at 30 m, keeps the IRI band 1.3-30 m
 default_wheelbase_m: 4.75     # half-car D1 + D2 when the vehicle is not listed below nor known (Table 1)
@@ -32,8 +33,18 @@ alignment:                    # cross-correlation registration of the passes (pi
   min_wavelength_m: 1.0
   max_wavelength_m: 30.0
   iterations: 2               # 1: against the reference pass; more: against the mean of the aligned passes
+  window_m: 25.0              # then a residual offset varying along the pass, from windows of this length (0: off)
+  window_step_m: 8.0
+  window_max_lag_m: 1.5
+  window_min_correlation: 0.6
 
 consensus:
+  # The fleet's nominal vehicle, where the search starts (vehicle YAML names). Default:
+  # the paper's Table 1 truck / Figure 3 sprung mass (vehicle/reference_vehicles.h).
+  half_car_initial: {ms_kg: 16200, Is_kgm2: 93457, mu1_kg: 700, mu2_kg: 1100,
+                     Ks1_N_per_m: 4.0e5, Ks2_N_per_m: 1.0e6, Cs1_Ns_per_m: 1.0e4, Cs2_Ns_per_m: 2.0e4,
+                     Kt1_N_per_m: 1.75e6, Kt2_N_per_m: 3.5e6, D1_m: 2.375, D2_m: 2.375}
+  sprung_initial: {m_kg: 15000, k_N_per_m: 3.5e6}
   mode: improved              # improved | paper
   refine: levenberg_marquardt # levenberg_marquardt | nelder_mead | none
   refine_max_iterations: 100

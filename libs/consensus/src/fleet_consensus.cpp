@@ -8,6 +8,22 @@
 
 namespace roadfleet {
 
+ConsensusResult solve_consensus_two_band(const FleetData& profile_data, const FleetData& calibration_data,
+                                         const ConsensusOptions& options) {
+  const ConsensusResult calibrated = solve_consensus(calibration_data, options);
+  const FleetObjective objective(profile_data, options.objective);
+  ConsensusResult r = profile_data.model == VehicleModel::half_car
+                          ? evaluate_consensus(objective, calibrated.half_car)
+                          : evaluate_consensus(objective, calibrated.m_over_k_s2);
+  r.sprung = calibrated.sprung;
+  r.generations = calibrated.generations;
+  r.evaluations = calibrated.evaluations;
+  r.refine_iterations = calibrated.refine_iterations;
+  r.design_rank = calibrated.design_rank;
+  r.stop_reason = calibrated.stop_reason;
+  return r;
+}
+
 double max_speed_mps(std::span<const FleetPassInput> passes) {
   double v = 0.0;
   for (const auto& p : passes)
@@ -32,19 +48,9 @@ ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, co
       o.calibration_shortest_wavelength_m == o.profile_shortest_wavelength_m)
     return solve_consensus(profile_data, o.consensus);
 
-  const FleetData calibration_data = prepare_fleet_data(passes, data_options(o.calibration_shortest_wavelength_m));
-  const ConsensusResult calibrated = solve_consensus(calibration_data, o.consensus);
-  const FleetObjective objective(profile_data);
-  ConsensusResult r = profile_data.model == VehicleModel::half_car
-                          ? evaluate_consensus(objective, calibrated.half_car)
-                          : evaluate_consensus(objective, calibrated.m_over_k_s2);
-  r.sprung = calibrated.sprung;
-  r.generations = calibrated.generations;
-  r.evaluations = calibrated.evaluations;
-  r.refine_iterations = calibrated.refine_iterations;
-  r.design_rank = calibrated.design_rank;
-  r.stop_reason = calibrated.stop_reason;
-  return r;
+  return solve_consensus_two_band(profile_data,
+                                  prepare_fleet_data(passes, data_options(o.calibration_shortest_wavelength_m)),
+                                  o.consensus);
 }
 
 }  // namespace roadfleet

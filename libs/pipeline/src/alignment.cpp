@@ -1,5 +1,6 @@
 #include "roadfleet/pipeline/alignment.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -71,6 +72,47 @@ AlignmentResult align_profiles(std::span<const double> reference_m, std::span<co
   r.correlation = c[best];
   r.valid = interior;
   return r;
+}
+
+std::vector<double> align_profiles_windowed(std::span<const double> reference_m, std::span<const double> moving_m,
+                                            double spacing_m, const WindowedAlignmentOptions& o) {
+  const std::size_t n = std::min(reference_m.size(), moving_m.size());
+  std::vector<double> out(n, 0.0);
+  if (!(o.window_m > 0) || !(o.step_m > 0) || n < 8) return out;
+  std::size_t a0, a1, b0, b1;
+  finite_run(reference_m.first(n), a0, a1);
+  finite_run(moving_m.first(n), b0, b1);
+  const std::size_t lo = std::max(a0, b0), hi = std::min(a1, b1);
+  const auto half = static_cast<std::size_t>(0.5 * o.window_m / spacing_m);
+  const auto step = std::max<std::size_t>(1, static_cast<std::size_t>(o.step_m / spacing_m));
+  if (hi <= lo + 2 * half) return out;
+  std::vector<double> centre, offset;
+  for (std::size_t c = lo + half; c + half <= hi; c += step) {
+    const AlignmentResult w = align_profiles(reference_m.subspan(c - half, 2 * half), moving_m.subspan(c - half, 2 * half),
+                                             spacing_m, o.max_lag_m, o.min_wavelength_m, o.window_m / 3.0);
+    if (w.valid && w.correlation >= o.min_correlation) {
+      centre.push_back(static_cast<double>(c));
+      offset.push_back(w.offset_m);
+    }
+  }
+  if (centre.size() < 2) return out;
+  std::vector<double> smooth = offset;
+  for (std::size_t k = 1; k + 1 < offset.size(); ++k) {
+    double t[3] = {offset[k - 1], offset[k], offset[k + 1]};
+    std::sort(t, t + 3);
+    smooth[k] = t[1];
+  }
+  for (std::size_t j = 0; j < n; ++j) {
+    const double x = static_cast<double>(j);
+    if (x <= centre.front()) out[j] = smooth.front();
+    else if (x >= centre.back()) out[j] = smooth.back();
+    else {
+      const std::size_t k = static_cast<std::size_t>(std::upper_bound(centre.begin(), centre.end(), x) - centre.begin());
+      const double w = (x - centre[k - 1]) / (centre[k] - centre[k - 1]);
+      out[j] = smooth[k - 1] + w * (smooth[k] - smooth[k - 1]);
+    }
+  }
+  return out;
 }
 
 }  // namespace roadfleet

@@ -1,6 +1,8 @@
 #include "roadfleet/pipeline/pipeline_config.h"
 
 #include <set>
+
+#include "roadfleet/vehicle/reference_vehicles.h"
 #include <stdexcept>
 
 namespace roadfleet {
@@ -38,13 +40,20 @@ struct Reader {
 
 }  // namespace
 
+ConsensusOptions nominal_consensus_options() {
+  ConsensusOptions o;
+  o.half_car_initial = kTable1HalfCar;
+  o.sprung_initial = kFigure3SprungMass;
+  return o;
+}
+
 PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& source) {
   PipelineConfig c;
   if (!node || node.IsNull()) return c;
   const Reader r{source};
   r.check_keys(node, "",
                {"grid_spacing_m", "section_margin_m", "min_coverage_margin_m", "min_distinct_vehicles",
-                "map_matching", "shortest_wavelength_m", "settle_time_s", "drift_cutoff_wavelength_m", "consensus",
+                "map_matching", "shortest_wavelength_m", "calibration_shortest_wavelength_m", "settle_time_s", "drift_cutoff_wavelength_m", "consensus",
                 "alignment", "iri", "default_wheelbase_m", "wheelbase_m", "fast_path", "calibration_merge",
                 "calibrate_sections", "threads"});
   r.get(node, "", "grid_spacing_m", c.grid_spacing_m);
@@ -56,6 +65,8 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   if (c.min_distinct_vehicles < 1) r.fail("min_distinct_vehicles", "must be >= 1");
   r.get(node, "", "shortest_wavelength_m", c.shortest_wavelength_m);
   r.positive("shortest_wavelength_m", c.shortest_wavelength_m);
+  r.get(node, "", "calibration_shortest_wavelength_m", c.calibration_shortest_wavelength_m);
+  if (c.calibration_shortest_wavelength_m < 0) r.fail("calibration_shortest_wavelength_m", "must be >= 0");
   r.get(node, "", "settle_time_s", c.settle_time_s);
   if (c.settle_time_s < 0) r.fail("settle_time_s", "must be >= 0");
   r.get(node, "", "drift_cutoff_wavelength_m", c.drift_cutoff_wavelength_m);
@@ -101,7 +112,14 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
     r.get(m, "map_matching", "max_speed_scale_error", o.max_speed_scale_error);
   }
   if (const auto a = node["alignment"]) {
-    r.check_keys(a, "alignment", {"enabled", "max_lag_m", "min_wavelength_m", "max_wavelength_m", "iterations"});
+    r.check_keys(a, "alignment",
+                 {"enabled", "max_lag_m", "min_wavelength_m", "max_wavelength_m", "iterations", "window_m",
+                  "window_step_m", "window_max_lag_m", "window_min_correlation"});
+    r.get(a, "alignment", "window_m", c.alignment.windowed.window_m);
+    r.get(a, "alignment", "window_step_m", c.alignment.windowed.step_m);
+    r.get(a, "alignment", "window_max_lag_m", c.alignment.windowed.max_lag_m);
+    r.get(a, "alignment", "window_min_correlation", c.alignment.windowed.min_correlation);
+    if (c.alignment.windowed.window_m < 0) r.fail("alignment.window_m", "must be >= 0 (0: off)");
     auto& o = c.alignment;
     r.get(a, "alignment", "enabled", o.enabled);
     r.get(a, "alignment", "max_lag_m", o.max_lag_m);
@@ -128,8 +146,34 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   if (const auto k = node["consensus"]) {
     r.check_keys(k, "consensus",
                  {"mode", "refine", "refine_max_iterations", "improved_ce_generations", "improved_ce_population",
-                  "detrend", "cross_entropy_population", "cross_entropy_generations", "seed"});
+                  "detrend", "cross_entropy_population", "cross_entropy_generations", "seed", "half_car_initial",
+                  "sprung_initial"});
     auto& o = c.consensus;
+    // Starting point of the search: the nominal vehicle of the fleet's class, with the
+    // parameter names of the vehicle YAML (DESIGN.md).
+    if (const auto n = k["half_car_initial"]) {
+      r.check_keys(n, "consensus.half_car_initial",
+                   std::set<std::string>(kHalfCarParameterNames.begin(), kHalfCarParameterNames.end()));
+      auto a = to_array(o.half_car_initial);
+      for (std::size_t i = 0; i < a.size(); ++i)
+        r.get(n, "consensus.half_car_initial", std::string(kHalfCarParameterNames[i]).c_str(), a[i]);
+      o.half_car_initial = half_car_from_array(a);
+      try {
+        validate(o.half_car_initial);
+      } catch (const std::invalid_argument& e) {
+        r.fail("consensus.half_car_initial", e.what());
+      }
+    }
+    if (const auto n = k["sprung_initial"]) {
+      r.check_keys(n, "consensus.sprung_initial", {"m_kg", "k_N_per_m"});
+      r.get(n, "consensus.sprung_initial", "m_kg", o.sprung_initial.m_kg);
+      r.get(n, "consensus.sprung_initial", "k_N_per_m", o.sprung_initial.k_N_per_m);
+      try {
+        validate(o.sprung_initial);
+      } catch (const std::invalid_argument& e) {
+        r.fail("consensus.sprung_initial", e.what());
+      }
+    }
     if (const auto m = k["mode"]) {
       const std::string v = m.as<std::string>("");
       if (v == "improved") o.mode = ConsensusMode::Improved;

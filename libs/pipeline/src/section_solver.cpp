@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "roadfleet/consensus/consensus.h"
+#include "roadfleet/consensus/fleet_consensus.h"
 #include "roadfleet/consensus/fleet_data.h"
 #include "roadfleet/consensus/fleet_objective.h"
 #include "roadfleet/inverse/chainage_mapping.h"
@@ -419,11 +420,21 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
         mean_off = valid_offsets.size() % 2 ? valid_offsets[m] : 0.5 * (valid_offsets[m - 1] + valid_offsets[m]);
       }
       for (std::size_t p = 0; p < segs.size(); ++p) {
+        // Residual offset along the pass against the mean of the aligned passes, in the
+        // aligned frame x = c - offset; then the datum.
+        const std::vector<double> residual =
+            align_profiles_windowed(reference, shifted(prof[p], h, offsets[p]), h, config.alignment.windowed);
+        const double grid0 = fd0.grid_start_m;
+        for (double& c : inputs[p].front_chainage_m) {
+          const double x = c - offsets[p];
+          const auto j = static_cast<std::ptrdiff_t>(std::lround((x - grid0) / h));
+          const double rj = residual.empty() ? 0.0 : residual[std::clamp<std::ptrdiff_t>(j, 0, static_cast<std::ptrdiff_t>(residual.size()) - 1)];
+          c = x - rj + (ar[p].valid ? mean_off : 0.0);
+        }
         if (ar[p].valid) offsets[p] -= mean_off;
         r.alignments[p].offset_m = offsets[p];
         r.alignments[p].correlation = ar[p].correlation;
         r.alignments[p].valid = ar[p].valid;
-        for (double& c : inputs[p].front_chainage_m) c -= offsets[p];
       }
     }
 
@@ -449,7 +460,15 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
           co.anchor_m_over_k_s2[v] = sp.m_kg / sp.k_N_per_m;
         }
       }
-      cr = solve_consensus(fd, co);
+      if (config.calibration_shortest_wavelength_m > 0 &&
+          config.calibration_shortest_wavelength_m != config.shortest_wavelength_m) {
+        FleetDataOptions calibration = fdo;
+        calibration.inverse.band_limit_cutoff_hz =
+            band_limit_cutoff_hz(vmax * 1.05, config.calibration_shortest_wavelength_m);
+        cr = solve_consensus_two_band(fd, prepare_fleet_data(inputs, calibration), co);
+      } else {
+        cr = solve_consensus(fd, co);
+      }
       r.status = kStatusSolved;
       for (std::size_t v = 0; v < r.n_vehicles; ++v) {
         if (calibrated[v]) continue;

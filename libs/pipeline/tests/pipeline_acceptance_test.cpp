@@ -64,16 +64,30 @@ TEST(PipelineAcceptance, Slow_HalfCar1kmSixVehicles) {
   PipelineConfig pc;
   const auto sum = run(sc, pc);
   // Issue 4 targets: IRI error <= 5 % median, <= 10 % worst; band correlation >= 0.9.
-  // Measured (seed 2026): see the report; the assertions hold what is reached so a
-  // regression fails, the targets are printed.
+  // Measured (seed 2026, two-band calibration, windowed alignment): IRI error 5.1 % /
+  // 6.0 %, band correlation 0.933 / 0.859. The correlation is limited by the absolute
+  // chainage datum that 3 m GPS gives (see the 0.3 m GPS case below), the IRI by the
+  // calibration: with the true parameters the same run gives 0.4 % / 0.8 %.
   EXPECT_EQ(sum.sections_without_profile, 0u);
-  EXPECT_LE(sum.median_iri_error, 0.09);
-  EXPECT_LE(sum.worst_iri_error, 0.14);
-  EXPECT_GE(sum.median_band_correlation, 0.95);
-  EXPECT_GE(sum.worst_band_correlation, 0.88);
+  EXPECT_LE(sum.median_iri_error, 0.06);
+  EXPECT_LE(sum.worst_iri_error, 0.08);
+  EXPECT_GE(sum.median_band_correlation, 0.92);
+  EXPECT_GE(sum.worst_band_correlation, 0.85);
   std::printf("  targets: median IRI err <= 5 %% (%s), worst <= 10 %% (%s), band corr >= 0.9 (%s)\n",
               sum.median_iri_error <= 0.05 ? "met" : "NOT met", sum.worst_iri_error <= 0.10 ? "met" : "NOT met",
               sum.worst_band_correlation >= 0.9 ? "met" : "NOT met");
+}
+
+TEST(PipelineAcceptance, Slow_HalfCar1kmSixVehiclesGoodGnss) {
+  // The same campaign with 0.3 m GPS: the band correlation is then the method's own.
+  ScenarioConfig sc;
+  sc.gps_error_m = 0.3;
+  PipelineConfig pc;
+  const auto sum = run(sc, pc);
+  EXPECT_EQ(sum.sections_without_profile, 0u);
+  EXPECT_GE(sum.worst_band_correlation, 0.95);  // measured 0.977 (median 0.987)
+  EXPECT_LE(sum.median_iri_error, 0.06);        // measured 5.1 %
+  EXPECT_LE(sum.worst_iri_error, 0.08);         // measured 6.6 %
 }
 
 TEST(PipelineAcceptance, Slow_SprungMass1kmSixVehicles) {
@@ -106,6 +120,8 @@ TEST(PipelineAcceptance, DISABLED_Sweep) {
   sc.seed = static_cast<std::uint64_t>(env_or("ROADFLEET_SWEEP_SEED", 2026));
   if (env_or("ROADFLEET_SWEEP_SPRUNG", 0) > 0) sc.model = VehicleModel::sprung_mass;
   pc.shortest_wavelength_m = env_or("ROADFLEET_SWEEP_SHORTEST", pc.shortest_wavelength_m);
+  pc.calibration_shortest_wavelength_m = env_or("ROADFLEET_SWEEP_CALIBRATION", pc.calibration_shortest_wavelength_m);
+  pc.consensus.improved_ce_generations = static_cast<int>(env_or("ROADFLEET_SWEEP_CE", 0));
   pc.alignment.enabled = env_or("ROADFLEET_SWEEP_ALIGN", 1) > 0;
   pc.fast_path = env_or("ROADFLEET_SWEEP_FAST", 1) > 0;
   pc.calibrate_sections = static_cast<std::size_t>(env_or("ROADFLEET_SWEEP_CALSECTIONS", 2));

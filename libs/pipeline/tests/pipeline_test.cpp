@@ -31,6 +31,9 @@ TEST(PipelineConfig, DefaultFileMatchesDefaults) {
   EXPECT_EQ(c.calibrate_sections, d.calibrate_sections);
   EXPECT_NEAR(c.iri.speed_mps, d.iri.speed_mps, 1e-9);
   EXPECT_EQ(c.consensus.refine, d.consensus.refine);
+  EXPECT_EQ(c.calibration_shortest_wavelength_m, d.calibration_shortest_wavelength_m);
+  EXPECT_EQ(c.consensus.half_car_initial, d.consensus.half_car_initial);
+  EXPECT_EQ(c.consensus.sprung_initial, d.consensus.sprung_initial);
 }
 
 TEST(PipelineConfig, ErrorsNameFileAndKey) {
@@ -72,6 +75,27 @@ TEST(Alignment, ProfileShiftedBy8mIsFound) {
   EXPECT_GT(r.correlation, 0.9);
   const AlignmentResult none = align_profiles(ref, mov, h, 5.0);  // outside the window
   EXPECT_FALSE(none.valid);
+}
+
+TEST(Alignment, WindowedFollowsAChainageStretch) {
+  // A pass whose chainage runs 0.5 % long (speed read high): offset grows along it.
+  const double h = 0.05;
+  Iso8608Options o;
+  o.start_m = -20;
+  const RoadProfile road = generate_iso8608_profile(Iso8608Class::B, 200.0, h, 9, o);
+  const std::size_t n = 2800;  // 140 m
+  std::vector<double> ref(n), mov(n), truth(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const double x = static_cast<double>(j) * h;
+    truth[j] = 0.005 * (x - 70.0);  // moving reads x + truth at road point x
+    ref[j] = road.at(x);
+    mov[j] = road.at(x - truth[j]);
+  }
+  const std::vector<double> off = align_profiles_windowed(ref, mov, h, {});
+  double worst = 0;
+  for (std::size_t j = 400; j + 400 < n; ++j) worst = std::max(worst, std::abs(off[j] - truth[j]));
+  std::printf("windowed alignment of a 0.5 %% stretch (+-0.35 m): worst error %.3f m\n", worst);
+  EXPECT_LT(worst, 0.05);
 }
 
 TEST(SvgPlot, NiceTicksAndDocument) {

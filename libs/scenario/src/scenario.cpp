@@ -12,7 +12,7 @@
 
 #include "roadfleet/passfile/pass_csv.h"
 #include "roadfleet/road/tyre_patch.h"
-#include "roadfleet/scenario/reference_vehicles.h"
+#include "roadfleet/vehicle/reference_vehicles.h"
 #include "roadfleet/simulation/axle_road.h"
 #include "roadfleet/simulation/exact_forward.h"
 #include "roadfleet/simulation/measurement_noise.h"

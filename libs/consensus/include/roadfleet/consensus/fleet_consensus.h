@@ -36,6 +36,11 @@ struct FleetConsensusOptions {
 /// Highest speed of any pass, from its chainage per sample.
 double max_speed_mps(std::span<const FleetPassInput> passes);
 
+/// The core: search on `calibration_data`, consensus profile and statistics on
+/// `profile_data` (the same passes prepared with a different band limit).
+ConsensusResult solve_consensus_two_band(const FleetData& profile_data, const FleetData& calibration_data,
+                                         const ConsensusOptions& options);
+
 /// Search on the calibration band, profile on the profile band. The result's search
 /// statistics (generations, evaluations, stop reason) are those of the calibration.
 ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, const FleetConsensusOptions& options);

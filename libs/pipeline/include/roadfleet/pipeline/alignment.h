@@ -12,6 +12,7 @@
 // neighbours (sub-sample). offset = k* h: b(x + offset) matches a(x), i.e. subtract
 // `offset` from b's chainage to align it with a.
 #include <span>
+#include <vector>
 
 namespace roadfleet {
 
@@ -25,5 +26,25 @@ struct AlignmentResult {
 /// finite overlap counts.
 AlignmentResult align_profiles(std::span<const double> reference_m, std::span<const double> moving_m, double spacing_m,
                                double max_lag_m, double min_wavelength_m = 1.0, double max_wavelength_m = 30.0);
+
+/// Residual alignment along a profile: chainage errors are not a constant offset (GPS
+/// speed noise integrates to a random walk of ~0.3 m over a 140 m segment, enough to
+/// blur the 1-3 m wavelengths IRI weighs most when passes are averaged). align_profiles
+/// over windows of window_m every step_m, with lags up to max_lag_m and the band
+/// [min_wavelength, window_m / 3]; each window's offset is kept when its peak is valid
+/// and its correlation >= min_correlation, the kept offsets are smoothed by a running
+/// median of three and interpolated linearly (held constant beyond the first and last
+/// window). Returns the offset (m, subtract from the moving chainage) at every grid
+/// point; zero everywhere when fewer than two windows are kept.
+struct WindowedAlignmentOptions {
+  double window_m = 25.0;    ///< 0 disables the windowed refinement
+  double step_m = 8.0;
+  double max_lag_m = 1.5;
+  double min_wavelength_m = 0.7;
+  double min_correlation = 0.6;
+};
+
+std::vector<double> align_profiles_windowed(std::span<const double> reference_m, std::span<const double> moving_m,
+                                            double spacing_m, const WindowedAlignmentOptions& options);
 
 }  // namespace roadfleet

@@ -13,6 +13,7 @@
 
 #include "roadfleet/consensus/consensus.h"
 #include "roadfleet/geo/map_matching.h"
+#include "roadfleet/pipeline/alignment.h"
 #include "roadfleet/inverse/band_limit.h"
 #include "roadfleet/inverse/drift_removal.h"
 #include "roadfleet/roughness/iri.h"
@@ -30,6 +31,8 @@ struct AlignmentOptions {
   /// Refinement rounds: round 1 aligns to the reference pass, later rounds to the mean of
   /// the aligned passes.
   int iterations = 2;
+  /// Then a chainage-varying residual offset per pass (alignment.h).
+  WindowedAlignmentOptions windowed{};
 };
 
 /// How a vehicle's calibration from a new section merges with what is known (CalibrationBook).
@@ -39,6 +42,9 @@ enum class CalibrationMerge {
   running_mean,
   latest,  ///< the latest section's values replace the previous ones
 };
+
+/// ConsensusOptions starting from the reference vehicles (vehicle/reference_vehicles.h).
+ConsensusOptions nominal_consensus_options();
 
 struct PipelineConfig {
   double grid_spacing_m = 0.05;       ///< consensus grid
@@ -52,10 +58,18 @@ struct PipelineConfig {
   MapMatchingOptions map_matching{};
   /// Band limit of the measured signals: cut-off = max speed of the pass / this (band_limit.h).
   double shortest_wavelength_m = kShortestWavelength_m;
+  /// The consensus searches the vehicle parameters on data band-limited at max speed /
+  /// this, where sensor noise does not bias them (consensus/fleet_consensus.h); 0 uses
+  /// shortest_wavelength_m.
+  double calibration_shortest_wavelength_m = 2.0;
   double settle_time_s = 0.3;         ///< InverseOptions::settle_time_s
   /// remove_drift cut-off (drift_removal.h): 100 m keeps the IRI band 1.3-30 m (gain 0.9999 at 30 m).
   double drift_cutoff_wavelength_m = kDriftCutoffWavelength_m;
-  ConsensusOptions consensus{};
+  /// The search starts from the nominal vehicle of the fleet's class (YAML
+  /// consensus.half_car_initial / sprung_initial); by default the paper's reference
+  /// vehicles (Table 1 truck, Figure 3 sprung mass), not the far Table 4 start the
+  /// paper uses to stress its search.
+  ConsensusOptions consensus = nominal_consensus_options();
   AlignmentOptions alignment{};
   IriOptions iri{};
   Iso8608FitOptions iso8608{};
