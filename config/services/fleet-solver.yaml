@@ -1,0 +1,15 @@
+# fleet-solver service (services/fleet-solver). Relative paths are relative to this file.
+dds_config: ../dds/dds.yaml      # DDS domain and QoS; env ROADFLEET_DDS_DOMAIN etc. override
+log_level: info                  # trace|debug|info|warn|error|critical|off
+health_period_s: 2               # fleet/health period
+fleet_solver:
+  service_id: fleet-solver-1     # fleet/health key and PassAck.solver_id
+  roads: ""                      # road network GeoJSON (required; --roads overrides)
+  pipeline_config: ../pipeline.yaml   # the same pipeline settings as `fleetctl solve --config`
+  vehicles: ""                   # operator-known vehicles YAML (optional; fixed calibrations)
+  state_db: ../../var/fleet-solver.sqlite   # accepted passes, sections, calibrations (WAL); --state overrides
+  debounce_s: 1.0                # a section is solved this long after its last new pass
+  chunk_timeout_s: 600           # partial (chunked) passes dropped after this; the agent resends
+  min_rate_hz: 100               # accepted sample rates (fleet-pass/1: 100 Hz - 5 kHz)
+  max_rate_hz: 5000
+  max_samples: 10000000          # largest pass accepted

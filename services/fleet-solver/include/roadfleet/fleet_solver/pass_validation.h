@@ -1,0 +1,26 @@
+#pragma once
+// Checks a reassembled pass before the fleet-solver accepts it. The reason returned is
+// sent in the PassAck, so it names the field and the value.
+#include <cstddef>
+#include <map>
+#include <string>
+
+#include "roadfleet/passfile/pass.h"
+
+namespace roadfleet::services {
+
+struct PassLimits {
+  double min_rate_hz = 100.0;      ///< DESIGN.md fleet-pass/1: 100 Hz .. 5 kHz
+  double max_rate_hz = 5000.0;
+  std::size_t min_samples = 100;
+  std::size_t max_samples = 10'000'000;
+  std::size_t min_fixes = 5;       ///< map matching needs this many (PipelineConfig.map_matching.min_fixes)
+};
+
+/// Empty string when the pass is acceptable, else why not: vehicle id, sizes, rate,
+/// non-finite samples, fixes (count, order, range), and the model against `known_models`
+/// (vehicles whose model is already known to the solver).
+std::string validate_pass(const Pass& pass, const PassLimits& limits,
+                          const std::map<std::string, VehicleModel, std::less<>>& known_models);
+
+}  // namespace roadfleet::services

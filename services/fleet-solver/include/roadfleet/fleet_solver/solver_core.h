@@ -1,0 +1,140 @@
+#pragma once
+// The fleet-solver's logic without DDS (services/fleet-solver/src/main.cpp wires it):
+//
+//  on_chunk (any thread, cheap) -> ingest thread: reassemble chunks (PassReassembler),
+//    validate (pass_validation.h), map match and cut (segment_pass), store the pass and
+//    its sections in the state DB in one transaction, THEN ack (accepted or rejected,
+//    with the reason). Every pass is acked; a pass id seen before is acked again with
+//    the stored verdict (agents resend after reconnects).
+//  solve thread: a section becomes due `debounce_s` after its last new pass; it is
+//    solved (solve_section, same code as `fleetctl solve`) when it has at least
+//    min_distinct_vehicles distinct vehicles, or all its vehicles are calibrated and
+//    fast_path is on. Due sections are taken most-distinct-vehicles first so the
+//    CalibrationBook fills on the best covered sections. A solved section gets revision+1
+//    and is published with the calibrations it produced. Query "resolve" {section_id}
+//    re-solves now and replies.
+//
+// State DB (SQLite, WAL): passes (accepted with their fleet-pass/1 text, rejected with
+// the reason), pass_sections, sections (revision, dirty), calibrations. On start the
+// accepted passes are segmented again, the book restored and dirty sections re-queued:
+// nothing acked is lost.
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "roadfleet.h"
+#include "roadfleet/fleet_solver/pass_validation.h"
+#include "roadfleet/fleet_solver/sqlite_db.h"
+#include "roadfleet/geo/map_matching.h"
+#include "roadfleet/geo/road_network.h"
+#include "roadfleet/pipeline/section_solver.h"
+#include "roadfleet/services/pass_convert.h"
+
+namespace roadfleet::services {
+
+struct SolverSettings {
+  std::filesystem::path state_db;
+  std::string solver_id = "fleet-solver-1";
+  double debounce_s = 1.0;
+  std::chrono::seconds chunk_timeout{600};
+  PassLimits limits{};
+};
+
+/// Where results go (DDS writers in the service, vectors in tests). Called from the
+/// solver's threads; must be thread-safe.
+struct SolverOutputs {
+  std::function<void(const fleet::PassAck&)> ack;
+  std::function<void(const fleet::SectionProfile&)> profile;
+  std::function<void(const fleet::VehicleCalibration&)> calibration;
+  std::function<void(const fleet::QueryReply&)> reply;
+};
+
+struct SolverStats {
+  std::uint64_t chunks_received = 0;
+  std::uint64_t passes_received = 0;   ///< complete passes (first time)
+  std::uint64_t passes_accepted = 0;
+  std::uint64_t passes_rejected = 0;
+  std::uint64_t passes_duplicate = 0;
+  std::uint64_t sections_solved = 0;   ///< solves that produced a profile
+  std::uint64_t solves = 0;
+  double solve_seconds_total = 0.0;
+  std::size_t queue_length = 0;        ///< chunks waiting + sections due or dirty
+  std::size_t partial_passes = 0;
+  std::size_t sections_with_data = 0;
+  std::size_t stored_passes = 0;       ///< accepted passes in the state DB
+};
+
+class SolverCore {
+ public:
+  SolverCore(RoadNetwork network, PipelineConfig config, std::vector<Vehicle> known_vehicles, SolverSettings settings,
+             SolverOutputs outputs);
+  ~SolverCore();
+  SolverCore(const SolverCore&) = delete;
+  SolverCore& operator=(const SolverCore&) = delete;
+
+  void on_chunk(const fleet::Pass& chunk);
+  void on_query(const fleet::Query& query);
+  /// Publishes every calibration of the book (e.g. on start-up).
+  void publish_calibrations();
+
+  /// True when nothing is queued, due, dirty-and-solvable or running, within `timeout`.
+  bool wait_idle(std::chrono::milliseconds timeout);
+  SolverStats stats() const;
+  const RoadNetwork& network() const { return net_; }
+
+ private:
+  struct Request {
+    std::string section_id;
+    std::optional<fleet::Query> query;  ///< set for "resolve"
+  };
+  void ingest_loop();
+  void solve_loop();
+  void handle_chunk(const fleet::Pass& chunk);
+  void ack(const std::string& pass_id, const std::string& vehicle_id, bool accepted, const std::string& reason);
+  void restore();
+  bool solvable_locked(const std::string& section_id) const;
+  std::size_t distinct_vehicles_locked(const std::string& section_id) const;
+  void solve_one(const Request& request);
+  void reply_error(const fleet::Query& q, int status, const std::string& error);
+
+  RoadNetwork net_;
+  NetworkProjector projector_;
+  PipelineConfig config_;
+  SolverSettings settings_;
+  SolverOutputs out_;
+  sql::Database db_;
+  std::mutex db_mu_;
+
+  mutable std::mutex mu_;
+  std::condition_variable cv_;       // ingest queue / solve work / idle
+  std::deque<fleet::Pass> chunks_;
+  bool ingest_busy_ = false, solve_busy_ = false, stop_ = false;
+  PassReassembler reassembler_;
+  std::map<std::string, std::vector<PassSegment>> segments_;      // by section
+  std::map<std::string, std::chrono::steady_clock::time_point> dirty_;  // section -> last change
+  std::set<std::string> waiting_;   // dirty but not solvable yet (too few vehicles)
+  std::deque<Request> requests_;    // resolve queries
+  std::map<std::string, bool> verdicts_;            // pass_id -> accepted
+  std::map<std::string, std::string> reasons_;      // pass_id -> rejection reason
+  std::map<std::string, VehicleModel, std::less<>> models_;
+  std::map<std::string, std::uint32_t> revisions_;
+  std::map<std::string, std::uint32_t> calibration_revisions_;
+  CalibrationBook book_;            // solve thread (and restore) only, plus book_mu_ for readers
+  mutable std::mutex book_mu_;
+  SolverStats stats_;
+
+  std::thread ingest_thread_, solve_thread_;
+};
+
+}  // namespace roadfleet::services
