@@ -19,6 +19,7 @@
 #include <random>
 
 #include "roadfleet/consensus/consensus.h"
+#include "roadfleet/consensus/fleet_consensus.h"
 #include "roadfleet/consensus/fleet_simulation.h"
 #include "roadfleet/inverse/band_limit.h"
 #include "roadfleet/inverse/drift_removal.h"
@@ -67,12 +68,15 @@ void plot(const fs::path& dir, const std::string& name, const std::string& scrip
 struct Sim {
   RoadProfile road;
   FleetData data;
+  /// The same passes band-limited at v / 2 m, where the vehicle parameters are searched
+  /// when there is sensor noise (consensus/fleet_consensus.h).
+  FleetData calibration_data;
 };
 
 // Passes at 20, 21, 22 m/s in turn (the exact model, recorded mid-road).
 Sim simulate(std::uint64_t road_seed, const std::vector<HalfCarParameters>* hc,
              const std::vector<SprungMassParameters>* sm, double snr, std::uint64_t noise_seed) {
-  Sim s{testing::paper_road(road_seed), {}};
+  Sim s{testing::paper_road(road_seed), {}, {}};
   std::vector<FleetPassInput> passes;
   const std::size_t n = hc ? hc->size() : sm->size();
   for (std::size_t v = 0; v < n; ++v) {
@@ -86,6 +90,9 @@ Sim simulate(std::uint64_t road_seed, const std::vector<HalfCarParameters>* hc,
   FleetDataOptions o;
   if (std::isfinite(snr)) o.inverse.band_limit_cutoff_hz = band_limit_cutoff_hz(22.0);  // keep >= 1 m
   s.data = prepare_fleet_data(passes, o);
+  FleetDataOptions calibration = o;
+  calibration.inverse.band_limit_cutoff_hz = band_limit_cutoff_hz(22.0, 2.0);
+  s.calibration_data = prepare_fleet_data(passes, calibration);
   return s;
 }
 
@@ -434,7 +441,7 @@ int noise(const Common& c, int repeats) {
       const auto fleet = sprung_fleet(sm, n, rng);
       s = simulate(c.seed + static_cast<std::uint64_t>(rep), nullptr, &fleet, snr, 17 + static_cast<std::uint64_t>(rep));
     }
-    r = solve_consensus(s.data, o);
+    r = std::isfinite(snr) ? solve_consensus_two_band(s.data, s.calibration_data, o) : solve_consensus(s.data, o);
     const auto a = accuracy(s, r);
     // the same data inverted with the true parameters (what calibration could at best give)
     const FleetObjective obj(s.data);
