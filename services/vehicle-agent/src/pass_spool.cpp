@@ -98,7 +98,7 @@ std::vector<Pass> load_source_passes(const std::string& source, const std::strin
   std::vector<Pass> mine;
   for (auto& p : all)
     if (p.vehicle_id == vehicle_id) mine.push_back(std::move(p));
-  if (mine.empty()) throw std::runtime_error("source '" + source + "' has no pass of vehicle " + vehicle_id);
+  if (mine.empty()) spdlog::warn("source '{}' has no pass of vehicle {} (only the spool is sent)", source, vehicle_id);
   return mine;
 }
 

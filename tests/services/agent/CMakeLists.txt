@@ -1,0 +1,8 @@
+if(NOT TARGET roadfleet_vehicle_agent_core)
+  return()
+endif()
+file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(vehicle_agent_tests ${_sources})
+target_link_libraries(vehicle_agent_tests PRIVATE roadfleet_vehicle_agent_core GTest::gtest_main)
+target_compile_definitions(vehicle_agent_tests PRIVATE ROADFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(vehicle_agent_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS services TIMEOUT 60)

@@ -1,0 +1,8 @@
+if(NOT TARGET roadfleet_fleet_solver_core)
+  return()
+endif()
+file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(fleet_solver_tests ${_sources})
+target_link_libraries(fleet_solver_tests PRIVATE roadfleet_fleet_solver_core roadfleet::scenario GTest::gtest_main)
+target_compile_definitions(fleet_solver_tests PRIVATE ROADFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(fleet_solver_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS services TIMEOUT 120)

@@ -1,0 +1,185 @@
+// fleet-solver core without DDS: validation, chunk reassembly, acks, persistence across
+// a restart, resolve queries. Small simulated campaign: 500 m road, 4 half-cars, 500 Hz.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <mutex>
+
+#include "roadfleet/fleet_solver/solver_core.h"
+#include "roadfleet/pipeline/pipeline_config.h"
+#include "roadfleet/scenario/scenario.h"
+#include "roadfleet/services/pass_convert.h"
+
+using namespace roadfleet;
+using namespace roadfleet::services;
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+namespace {
+
+const Scenario& scenario() {
+  static const Scenario s = simulate_scenario(load_scenario_config(fs::path(ROADFLEET_SOURCE_DIR) /
+                                                                   "tests/services/e2e/small_scenario.yaml"));
+  return s;
+}
+
+struct Recorder {
+  std::mutex mu;
+  std::vector<fleet::PassAck> acks;
+  std::vector<fleet::SectionProfile> profiles;
+  std::vector<fleet::VehicleCalibration> calibrations;
+  std::vector<fleet::QueryReply> replies;
+  SolverOutputs outputs() {
+    SolverOutputs o;
+    o.ack = [this](const fleet::PassAck& a) { std::lock_guard lk(mu); acks.push_back(a); };
+    o.profile = [this](const fleet::SectionProfile& p) { std::lock_guard lk(mu); profiles.push_back(p); };
+    o.calibration = [this](const fleet::VehicleCalibration& c) { std::lock_guard lk(mu); calibrations.push_back(c); };
+    o.reply = [this](const fleet::QueryReply& r) { std::lock_guard lk(mu); replies.push_back(r); };
+    return o;
+  }
+};
+
+class SolverCoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("rf_solver_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::unique_ptr<SolverCore> make(Recorder& r) {
+    SolverSettings s;
+    s.state_db = dir_ / "state.sqlite";
+    s.debounce_s = 0.05;
+    PipelineConfig cfg = load_pipeline_config(fs::path(ROADFLEET_SOURCE_DIR) / "config/pipeline.yaml");
+    return std::make_unique<SolverCore>(scenario().network.network, cfg, std::vector<Vehicle>{}, s, r.outputs());
+  }
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(SolverCoreTest, RejectsInvalidPassesWithReasons) {
+  Recorder rec;
+  auto core = make(rec);
+  Pass slow = scenario().passes[0];
+  slow.start_utc = "2026-12-01T11:00:00Z";
+  for (std::size_t i = 0; i < slow.t_s.size(); ++i) slow.t_s[i] = 0.02 * static_cast<double>(i);  // 50 Hz
+  Pass few = scenario().passes[1];
+  few.start_utc = "2026-12-01T12:00:00Z";
+  few.fixes.resize(2);
+  Pass wrong_model = scenario().passes[2];
+  wrong_model.start_utc = "2026-12-01T13:00:00Z";
+  fleet::Pass broken = to_dds_chunks(scenario().passes[3], "t", 100000)[0];
+  broken.pass_id("broken");
+  broken.model("unicycle");
+  core->on_chunk(to_dds_chunks(slow, "t", 100000)[0]);
+  core->on_chunk(to_dds_chunks(few, "t", 100000)[0]);
+  core->on_chunk(broken);
+  core->on_chunk(to_dds_chunks(scenario().passes[2], "t", 100000)[0]);  // accepted: veh-03 is half_car
+  wrong_model.model = VehicleModel::sprung_mass;
+  wrong_model.pitch_rate_radps.clear();
+  core->on_chunk(to_dds_chunks(wrong_model, "t", 100000)[0]);
+  ASSERT_TRUE(core->wait_idle(20s));
+  ASSERT_EQ(rec.acks.size(), 5u);
+  EXPECT_FALSE(rec.acks[0].accepted());
+  EXPECT_NE(rec.acks[0].reason().find("sample rate"), std::string::npos) << rec.acks[0].reason();
+  EXPECT_FALSE(rec.acks[1].accepted());
+  EXPECT_NE(rec.acks[1].reason().find("fixes"), std::string::npos) << rec.acks[1].reason();
+  EXPECT_FALSE(rec.acks[2].accepted());
+  EXPECT_NE(rec.acks[2].reason().find("model"), std::string::npos) << rec.acks[2].reason();
+  EXPECT_TRUE(rec.acks[3].accepted()) << rec.acks[3].reason();
+  EXPECT_FALSE(rec.acks[4].accepted());
+  EXPECT_NE(rec.acks[4].reason().find("known as half_car"), std::string::npos) << rec.acks[4].reason();
+  const auto st = core->stats();
+  EXPECT_EQ(st.passes_accepted, 1u);
+  EXPECT_EQ(st.passes_rejected, 4u);
+  EXPECT_TRUE(rec.profiles.empty());  // one vehicle: nothing solvable
+}
+
+TEST_F(SolverCoreTest, ChunkedPassesOutOfOrderAreSolvedOnce) {
+  Recorder rec;
+  auto core = make(rec);
+  std::vector<fleet::Pass> all;
+  for (const Pass& p : scenario().passes)
+    for (auto& c : to_dds_chunks(p, "t", 4000)) all.push_back(std::move(c));
+  ASSERT_GT(all.size(), 12u);  // ~15000 samples per pass -> 4 chunks each
+  std::reverse(all.begin(), all.end());
+  for (const auto& c : all) core->on_chunk(c);
+  ASSERT_TRUE(core->wait_idle(60s));
+  ASSERT_EQ(rec.acks.size(), 4u);
+  for (const auto& a : rec.acks) EXPECT_TRUE(a.accepted()) << a.pass_id() << ": " << a.reason();
+  ASSERT_EQ(rec.profiles.size(), 3u);  // R1/fwd/1..3 fully covered
+  for (const auto& p : rec.profiles) {
+    EXPECT_EQ(p.revision(), 1u);
+    EXPECT_EQ(p.n_vehicles(), 4u);
+    EXPECT_GT(p.iri_m_per_km(), 2.0);
+    EXPECT_LT(p.iri_m_per_km(), 8.0);
+    EXPECT_EQ(p.elevations_m().size(), 2001u);  // 100 m at 0.05 m
+  }
+  EXPECT_EQ(rec.calibrations.size() >= 4, true);
+  EXPECT_EQ(core->stats().sections_solved, 3u);
+}
+
+TEST_F(SolverCoreTest, StateSurvivesRestartAndResolveIncrementsRevision) {
+  const auto& passes = scenario().passes;
+  {
+    Recorder rec;
+    auto core = make(rec);
+    core->on_chunk(to_dds_chunks(passes[0], "t", 100000)[0]);
+    core->on_chunk(to_dds_chunks(passes[1], "t", 100000)[0]);
+    ASSERT_TRUE(core->wait_idle(20s));
+    ASSERT_EQ(rec.acks.size(), 2u);
+    EXPECT_TRUE(rec.profiles.empty());  // 2 vehicles < min_distinct_vehicles 3
+  }
+  Recorder rec;
+  auto core = make(rec);
+  EXPECT_EQ(core->stats().stored_passes, 2u);
+  core->on_chunk(to_dds_chunks(passes[0], "t", 100000)[0]);  // resent after restart: re-acked, not re-added
+  ASSERT_TRUE(core->wait_idle(20s));
+  ASSERT_EQ(rec.acks.size(), 1u);
+  EXPECT_TRUE(rec.acks[0].accepted());
+  EXPECT_EQ(core->stats().passes_duplicate, 1u);
+  core->on_chunk(to_dds_chunks(passes[2], "t", 100000)[0]);
+  ASSERT_TRUE(core->wait_idle(60s));
+  ASSERT_EQ(rec.profiles.size(), 3u);
+  for (const auto& p : rec.profiles) EXPECT_EQ(p.n_vehicles(), 3u);
+
+  fleet::Query q;
+  q.correlation_id("c-1");
+  q.client_id("test");
+  q.kind("resolve");
+  fleet::Argument a;
+  a.name("section_id");
+  a.value("R1/fwd/2");
+  q.arguments({a});
+  core->on_query(q);
+  fleet::Query unknown = q;
+  unknown.correlation_id("c-2");
+  unknown.arguments()[0].value("R9/fwd/0");
+  core->on_query(unknown);
+  ASSERT_TRUE(core->wait_idle(60s));
+  ASSERT_EQ(rec.replies.size(), 2u);
+  const auto& ok = rec.replies[0].correlation_id() == "c-1" ? rec.replies[0] : rec.replies[1];
+  const auto& bad = rec.replies[0].correlation_id() == "c-1" ? rec.replies[1] : rec.replies[0];
+  EXPECT_EQ(ok.status(), 0);
+  ASSERT_EQ(ok.profiles().size(), 1u);
+  EXPECT_EQ(ok.profiles()[0].section_id(), "R1/fwd/2");
+  EXPECT_EQ(ok.profiles()[0].revision(), 2u);
+  EXPECT_EQ(bad.status(), 2);
+
+  // A third start sees the revision and the calibrations.
+  core.reset();
+  Recorder rec3;
+  auto core3 = make(rec3);
+  core3->publish_calibrations();
+  EXPECT_GE(rec3.calibrations.size(), 3u);
+  core3->on_query(q);
+  ASSERT_TRUE(core3->wait_idle(60s));
+  ASSERT_EQ(rec3.replies.size(), 1u);
+  ASSERT_EQ(rec3.replies[0].profiles().size(), 1u);
+  EXPECT_EQ(rec3.replies[0].profiles()[0].revision(), 3u);
+}
