@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "roadfleet/vehicle/reference_vehicles.h"
 #include "roadfleet/inverse/band_limit.h"
 #include "roadfleet/inverse/invert_half_car.h"
 #include "roadfleet/inverse/invert_sprung_mass.h"
@@ -14,7 +15,7 @@
 namespace roadfleet {
 namespace {
 
-const HalfCarParameters kTable1{16200, 93457, 700, 1100, 4.0e5, 1.0e6, 1.0e4, 2.0e4, 1.75e6, 3.5e6, 2.375, 2.375};
+constexpr HalfCarParameters kTable1 = kTable1HalfCar;
 constexpr std::size_t kSamples = 5000;
 constexpr double kDt = 0.001;
 

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <random>
 
+#include "roadfleet/vehicle/reference_vehicles.h"
 #include "roadfleet/inverse/band_limit.h"
 #include "roadfleet/inverse/chainage_mapping.h"
 #include "roadfleet/inverse/drift_removal.h"
@@ -25,8 +26,8 @@
 namespace roadfleet {
 namespace {
 
-const SprungMassParameters kFigure3{15000, 3.5e6};
-const HalfCarParameters kTable1{16200, 93457, 700, 1100, 4.0e5, 1.0e6, 1.0e4, 2.0e4, 1.75e6, 3.5e6, 2.375, 2.375};
+constexpr SprungMassParameters kFigure3 = kFigure3SprungMass;
+constexpr HalfCarParameters kTable1 = kTable1HalfCar;
 
 // Smooth class-A-like random road: cosines with random phases and ISO 8608 amplitudes
 // (Gd(n) = 16e-6 (n / 0.1)^-2 m^3), 0.02-2 cycles/m. Test-local so this file does not

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "roadfleet/vehicle/reference_vehicles.h"
 #include "roadfleet/signal/statistics.h"
 #include "roadfleet/simulation/axle_road.h"
 #include "roadfleet/simulation/exact_forward.h"
@@ -12,7 +13,7 @@
 namespace roadfleet {
 namespace {
 
-const HalfCarParameters kTable1{16200, 93457, 700, 1100, 4.0e5, 1.0e6, 1.0e4, 2.0e4, 1.75e6, 3.5e6, 2.375, 2.375};
+constexpr HalfCarParameters kTable1 = kTable1HalfCar;
 
 AxleRoadInputs sine_road(std::size_t n, double dt, double speed, double wavelength) {
   std::vector<double> c = chainage_from_speed(std::vector<double>(n, speed), dt, 10.0);

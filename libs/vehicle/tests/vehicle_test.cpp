@@ -4,14 +4,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include "roadfleet/vehicle/reference_vehicles.h"
 #include "roadfleet/vehicle/vehicle_yaml.h"
 
 namespace roadfleet {
 namespace {
 
-HalfCarParameters table1() {
-  return {16200, 93457, 700, 1100, 4.0e5, 1.0e6, 1.0e4, 2.0e4, 1.75e6, 3.5e6, 2.375, 2.375};
-}
+HalfCarParameters table1() { return kTable1HalfCar; }
 
 TEST(HalfCar, MatricesSymmetricPositiveDefinite) {
   const auto m = half_car_matrices(table1());
