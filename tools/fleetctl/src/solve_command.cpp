@@ -65,7 +65,17 @@ void run_solve(const SolveArgs& a) {
   SolveProgress progress;
   if (!a.no_progress) progress = [&](std::size_t d, std::size_t t, const std::string& id) { bar.update(d, t, id); };
   const SolveReport rep = solve_offline(net, passes, config, book, progress);
-  for (const auto& w : rep.warnings) spdlog::warn("{}", w);
+  // Passes start and end mid-section as a matter of course: those notes are detail.
+  std::size_t partial = 0;
+  for (const auto& w : rep.warnings) {
+    if (w.find("only partly covered") != std::string::npos) {
+      ++partial;
+      spdlog::debug("{}", w);
+    } else {
+      spdlog::warn("{}", w);
+    }
+  }
+  if (partial) spdlog::info("{} pass/section pairs only partly covered were skipped (--log-level debug lists them)", partial);
   write_solve_outputs(a.out, net, rep, book);
 
   std::printf("%-16s %-22s %6s %4s %9s %5s %10s %7s\n", "section", "status", "passes", "veh", "IRI m/km", "class",
