@@ -88,7 +88,11 @@ void add_invert_command(CLI::App& app) {
   cmd->add_option("--vehicle", args->vehicle_file, "vehicle parameter YAML (one vehicle or a vehicles: list)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", args->out_file, "output CSV: t_s,distance_m,axle1_elevation_m,axle2_elevation_m")->required();
+  cmd->add_option("--out", args->out_file,
+                  "output CSV: t_s,distance_m,axle1_elevation_m,axle2_elevation_m; distance_m is the front\n"
+                  "axle's from 0 at the first sample (speed integrated), axle 2 is the road one wheelbase\n"
+                  "behind (empty for a sprung mass); empty while the inverse settles")
+      ->required();
   cmd->add_option("--shortest-wavelength", args->shortest_wavelength_m,
                   "band limit of the measured signals in metres of road (0: none)")
       ->capture_default_str();
