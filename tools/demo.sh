@@ -1,28 +1,112 @@
 #!/usr/bin/env bash
-# README's main command: a fleet demo on the embedded default scenario.
-# Sets up, builds, simulates a campaign (curved 1 km road, six half-cars of unknown
-# parameters, two passes each, GPS 3 m, SNR 100), solves it and prints the sections.
+# README's main command: the fleet demo as the deployed system.
+# Sets up, builds, then on loopback (UDP loopback profile, a DDS domain derived from the
+# pid) starts profile-store, fleet-solver and one vehicle-agent per vehicle of
+# config/scenario/demo.yaml as separate processes; each agent drives the simulated route
+# (curved 1 km road, six half-cars of unknown parameters, two passes each, GPS 3 m, SNR
+# 100) and publishes its passes; waits until the profiles are stored, prints the section
+# table, writes the map (GeoJSON) and plots (fleetctl export), compares with the truth,
+# and shuts everything down (SIGTERM, exit codes checked; also on Ctrl-C).
+# If profile-store or fleetctl's DDS commands are not built, falls back to `fleetctl solve`.
 # Outputs land in ${ROADFLEET_DEMO_DIR:-out/demo}.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
 "$root/tools/build.sh"
-bin=${ROADFLEET_BUILD_DIR:-$root/build}/tools/fleetctl/fleetctl
+build=${ROADFLEET_BUILD_DIR:-$root/build}
+fleetctl=$build/tools/fleetctl/fleetctl
+store=$build/services/profile-store/profile-store
+solver=$build/services/fleet-solver/fleet-solver
+agent=$build/services/vehicle-agent/vehicle-agent
+scenario=$root/config/scenario/demo.yaml
 out=${ROADFLEET_DEMO_DIR:-$root/out/demo}
+timeout_s=${ROADFLEET_DEMO_TIMEOUT_S:-300}
 rm -rf "$out"
-mkdir -p "$out"
-"$bin" simulate --out "$out/scenario" --config "$root/config/scenario/demo.yaml"
-if "$bin" solve --help >/dev/null 2>&1; then
-  "$bin" solve --roads "$out/scenario/roads.geojson" --passes "$out/scenario/passes" --out "$out/solve" \
-    --config "$root/config/pipeline.yaml"
-  if "$bin" evaluate --help >/dev/null 2>&1; then
-    "$bin" evaluate --solve "$out/solve" --truth "$out/scenario/truth" --out "$out/evaluation.csv"
-  fi
-else
-  # Until the section pipeline lands: invert every pass with the true parameters.
-  for pass in "$out/scenario/passes"/*.csv; do
-    "$bin" invert --pass "$pass" --vehicle "$out/scenario/truth/vehicles.yaml" \
-      --out "$out/$(basename "$pass" .csv)_profile.csv"
+mkdir -p "$out/logs" "$out/var"
+
+"$fleetctl" simulate --out "$out/scenario" --config "$scenario" > "$out/logs/simulate.log" 2>&1
+echo "scenario: roads and truth in $out/scenario"
+
+offline() {
+  echo "$1: running the same pipeline offline (fleetctl solve) instead of the services"
+  "$fleetctl" solve --roads "$out/scenario/roads.geojson" --passes "$out/scenario/passes" --out "$out/solve" \
+    --config "$root/config/pipeline.yaml" 2> "$out/logs/solve.log"
+  "$fleetctl" evaluate --solve "$out/solve" --truth "$out/scenario/truth" --out "$out/evaluation.csv"
+  echo "demo outputs in $out (offline fallback)"
+  exit 0
+}
+[[ -x $store ]] || offline "profile-store is not built"
+[[ -x $solver && -x $agent ]] || offline "fleet-solver / vehicle-agent are not built"
+"$fleetctl" sections --help > /dev/null 2>&1 || offline "fleetctl has no DDS commands"
+
+export ROADFLEET_DDS_DOMAIN=$(( $$ % 230 ))
+export ROADFLEET_DDS_PROFILE=rf_participant_udp_loopback
+names=() pids=()
+shutdown() {  # SIGTERM every service still running, wait, report exit codes
+  local failed=0 i rc
+  for i in "${!pids[@]}"; do kill -TERM "${pids[$i]}" 2>/dev/null || true; done
+  for i in "${!pids[@]}"; do
+    rc=0; wait "${pids[$i]}" 2>/dev/null || rc=$?
+    if [[ $rc != 0 && $rc != 127 ]]; then echo "  ${names[$i]} exited with $rc (log: $out/logs/${names[$i]}.log)"; failed=1; fi
   done
-fi
+  pids=() names=()
+  return $failed
+}
+trap 'echo; echo "interrupted: stopping the services"; shutdown || true; exit 130' INT TERM
+trap 'shutdown > /dev/null 2>&1 || true' EXIT
+start() {  # start NAME CMD...
+  local name=$1; shift
+  "$@" > "$out/logs/$name.log" 2>&1 &
+  pids+=($!) names+=("$name")
+}
+
+echo "DDS domain $ROADFLEET_DDS_DOMAIN (UDP loopback); logs in $out/logs"
+start profile-store "$store" --config "$root/config/services/profile-store.yaml" --db "$out/var/profile-store.sqlite" \
+  --roads "$out/scenario/roads.geojson"
+start fleet-solver "$solver" --config "$root/config/services/fleet-solver.yaml" --roads "$out/scenario/roads.geojson" \
+  --state "$out/var/fleet-solver.sqlite"
+vehicles=$(ls "$out/scenario/passes" | sed 's/_.*//' | sort -u)
+agent_pids=()
+for v in $vehicles; do
+  "$agent" --config "$root/config/services/vehicle-agent.yaml" --vehicle-id "$v" --source simulate \
+    --scenario "$scenario" --spool "$out/var/agent-$v.sqlite" --exit-when-done > "$out/logs/agent-$v.log" 2>&1 &
+  agent_pids+=($!)
+done
+echo "started profile-store, fleet-solver and $(echo $vehicles | wc -w) vehicle agents: $(echo $vehicles)"
+t0=$SECONDS
+for p in "${agent_pids[@]}"; do
+  rc=0; wait "$p" || rc=$?
+  [[ $rc == 0 ]] || { echo "a vehicle agent failed ($rc); see $out/logs"; exit 1; }
+done
+echo "every pass published and acked by the solver ($((SECONDS - t0)) s)"
+
+# Wait until the solver is idle (queue empty twice in a row) and the store holds a
+# profile for every section the solver has data for.
+printf "waiting for the profiles"
+stable=0 last=-1
+while :; do
+  if (( SECONDS - t0 > timeout_s )); then echo; echo "timeout after $timeout_s s"; exit 1; fi
+  sleep 2; printf "."
+  status=$("$fleetctl" status --json --timeout 3 2>/dev/null) || continue
+  # (plain grep on the JSON: no jq/python needed on a fresh machine)
+  queue=$(grep -o '"queue_length": *[0-9.]*' <<< "$status" | head -n 1 | sed 's/.*: *//; s/\..*//')
+  with_data=$(grep -o '"sections_with_data": *[0-9.]*' <<< "$status" | head -n 1 | sed 's/.*: *//; s/\..*//')
+  queue=${queue:--1} with_data=${with_data:-0}
+  stored=$("$fleetctl" sections --json --timeout 3 2>/dev/null | grep -c '"section_id"') || continue
+  if [[ $queue == 0 && $stored -ge 1 && $stored == "$last" ]]; then stable=$((stable + 1)); else stable=0; fi
+  last=$stored
+  if (( stable >= 2 )) && (( stored >= with_data || stable >= 4 )); then break; fi
+done
+echo " $stored section(s) stored ($((SECONDS - t0)) s after the agents started)"
+echo
+"$fleetctl" sections --timeout 5
+echo
+"$fleetctl" export --out "$out/export" --roads "$out/scenario/roads.geojson" --timeout 10 > "$out/logs/export.log" 2>&1
+echo "map: $out/export/sections.geojson; plots: $out/export/plots/; CSV: $out/export/sections.csv"
+echo "accuracy against the simulated truth:"
+"$fleetctl" evaluate --solve "$out/export" --truth "$out/scenario/truth" --out "$out/evaluation.csv" | tail -n 2
+echo
+"$fleetctl" status --timeout 3 || true
+echo "stopping the services"
+if shutdown; then echo "all services stopped cleanly"; else echo "a service did not stop cleanly"; exit 1; fi
 echo "demo outputs in $out"

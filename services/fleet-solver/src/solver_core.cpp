@@ -500,7 +500,7 @@ bool SolverCore::wait_idle(std::chrono::milliseconds timeout) {
 SolverStats SolverCore::stats() const {
   std::lock_guard lk(mu_);
   SolverStats s = stats_;
-  s.queue_length = chunks_.size() + dirty_.size() + requests_.size();
+  s.queue_length = chunks_.size() + dirty_.size() + requests_.size() + (ingest_busy_ ? 1 : 0) + (solve_busy_ ? 1 : 0);
   return s;
 }
 

@@ -80,7 +80,7 @@ echo "agent restart: spooled pass resent from the spool and acked"
 ok=0
 for _ in $(seq 1 60); do
   if "$fleetctl" sections --json --timeout 3 > "$work/sections.json" 2> "$work/fleetctl.log"; then
-    n=$(jq '[.[] | select(.n_vehicles == 4)] | length' "$work/sections.json")
+    n=$(python3 -c 'import json,sys; print(sum(s["n_vehicles"] == 4 for s in json.load(open(sys.argv[1]))))' "$work/sections.json")
     [[ $n -ge 3 ]] && { ok=1; break; }
   fi
   sleep 1
@@ -105,7 +105,7 @@ PY
 # 4. Cyclone DDS late joiner vs fleetctl.
 if [[ -n ${cyclone:-} ]]; then
   CYCLONEDDS_URI="file://$src/tests/interop/cyclonedds_loopback.xml" "$cyclone" "$ROADFLEET_DDS_DOMAIN" \
-    "$(jq length "$work/sections.json")" 30 > "$work/cyclone.txt" || fail "Cyclone late joiner: $(cat "$work/cyclone.txt")"
+    "$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))))' "$work/sections.json")" 30 > "$work/cyclone.txt" || fail "Cyclone late joiner: $(cat "$work/cyclone.txt")"
   python3 - "$work/sections.json" "$work/cyclone.txt" <<'PY' || fail "Cyclone values differ from fleetctl's"
 import json, sys
 stored = {s["section_id"]: s for s in json.load(open(sys.argv[1]))}

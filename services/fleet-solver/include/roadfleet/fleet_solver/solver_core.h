@@ -69,7 +69,7 @@ struct SolverStats {
   std::uint64_t sections_solved = 0;   ///< solves that produced a profile
   std::uint64_t solves = 0;
   double solve_seconds_total = 0.0;
-  std::size_t queue_length = 0;        ///< chunks waiting + sections due or dirty
+  std::size_t queue_length = 0;        ///< chunks waiting + sections dirty + requests + work in progress
   std::size_t partial_passes = 0;
   std::size_t sections_with_data = 0;
   std::size_t stored_passes = 0;       ///< accepted passes in the state DB
