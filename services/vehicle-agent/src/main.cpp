@@ -2,7 +2,7 @@
 // SQLite spool until the fleet-solver acks it on fleet/pass_acks.
 //   vehicle-agent --config config/services/vehicle-agent.yaml [--vehicle-id ID]
 //                 [--source DIR|FILE|simulate] [--scenario YAML] [--realtime] [--spool PATH]
-//                 [--exit-when-done]
+//                 [--exit-when-done] [--all-vehicles]
 // Resends every unacked pass when a (new) solver reader matches, and any pass unacked
 // for resend_interval_s. Exit codes: 0 done / clean shutdown, 1 runtime failure, 2 bad
 // command line, 3 bad configuration or source.
@@ -38,9 +38,10 @@ int main(int argc, char** argv) {
   CLI::App app{"roadfleet vehicle-agent"};
   fs::path config_file, spool_path, scenario;
   std::string vehicle_id, source;
-  bool realtime = false, exit_when_done = false;
+  bool realtime = false, exit_when_done = false, all_vehicles = false;
   app.add_option("--config", config_file, "service YAML")->required();
   app.add_option("--vehicle-id", vehicle_id, "this agent's vehicle (passes of other vehicles are ignored)");
+  app.add_flag("--all-vehicles", all_vehicles, "publish the passes of every vehicle of the source (replay/bench)");
   app.add_option("--source", source, "fleet-pass/1 file, directory, or 'simulate'");
   app.add_option("--scenario", scenario, "scenario YAML for --source simulate");
   app.add_flag("--realtime", realtime, "publish each pass only after its duration elapsed");
@@ -62,7 +63,8 @@ int main(int argc, char** argv) {
     ctx = load_service_context(config_file, "vehicle_agent");
     ctx.check_keys({"vehicle_id", "source", "scenario", "spool", "realtime", "exit_when_done", "max_chunk_samples",
                     "resend_interval_s", "service_id"});
-    if (vehicle_id.empty()) vehicle_id = ctx.get_string("vehicle_id", "");
+    if (vehicle_id.empty() && !all_vehicles) vehicle_id = ctx.get_string("vehicle_id", "");
+    if (all_vehicles) vehicle_id.clear();
     if (source.empty()) source = ctx.get_string("source", "simulate");
     if (source != "simulate" && !source.empty() && fs::path(source).is_relative() && !fs::exists(source))
       source = (ctx.config_path.parent_path() / source).string();
@@ -157,7 +159,7 @@ int main(int argc, char** argv) {
             spdlog::warn("pass {}: write failed, retrying later", id);
             break;
           }
-          if (it != sent.end()) spdlog::info("pass {} resent", id);
+          spdlog::info("pass {} {} ({} samples)", id, it != sent.end() ? "resent" : "published", pass->size());
           sent[id] = {epoch, Clock::now()};
           ++published;
         }
