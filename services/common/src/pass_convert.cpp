@@ -126,6 +126,8 @@ std::optional<PassReassembler::Complete> PassReassembler::add(const fleet::Pass&
   if (id.empty()) throw PassConvertError("pass_id is empty");
   const std::uint32_t count = chunk.chunk_count();
   if (count == 0) throw PassConvertError("chunk_count is 0");
+  if (count > kMaxChunkCount)
+    throw PassConvertError("chunk_count " + std::to_string(count) + " above " + std::to_string(kMaxChunkCount));
   if (chunk.chunk_index() >= count)
     throw PassConvertError("chunk_index " + std::to_string(chunk.chunk_index()) + " >= chunk_count " +
                            std::to_string(count));

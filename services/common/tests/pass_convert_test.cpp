@@ -99,6 +99,9 @@ TEST(PassConvert, MissingChunkStaysPendingAndExpires) {
 TEST(PassConvert, BadChunksRejected) {
   auto chunks = to_dds_chunks(make_pass(2500), "agent-1", 1000);
   PassReassembler r;
+  fleet::Pass huge = chunks[1];
+  huge.chunk_count(4000000000u);
+  EXPECT_THROW(r.add(huge), PassConvertError);
   fleet::Pass bad = chunks[1];
   bad.chunk_index(3);
   EXPECT_THROW(r.add(bad), PassConvertError);

@@ -46,6 +46,9 @@ std::vector<fleet::Pass> to_dds_chunks(const Pass& pass, const std::string& agen
 /// interval or a malformed start_utc.
 Pass from_dds(const fleet::Pass& pass);
 
+/// Largest chunk_count accepted (bounds the memory a malformed chunk can reserve).
+inline constexpr std::uint32_t kMaxChunkCount = 10000;
+
 /// Reassembles chunks by pass_id (any arrival order; duplicates ignored).
 class PassReassembler {
  public:
