@@ -16,21 +16,26 @@ void detrend_polynomial_in_place(std::span<double> x, int degree) {
   using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDetrendDegree + 1, kMaxDetrendDegree + 1>;
   using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDetrendDegree + 1, 1>;
   const int m = degree + 1;
-  Small gram = Small::Zero(m, m);
-  SmallVec rhs = SmallVec::Zero(m);
+  // Power sums: the Gram matrix of the monomial basis is Hankel, G(r, c) = sum s^(r+c).
+  double power_sum[2 * kMaxDetrendDegree + 1] = {};
+  double moment[kMaxDetrendDegree + 1] = {};
   const double scale = n > 1 ? 2.0 / static_cast<double>(n - 1) : 0.0;
   const double shift = n > 1 ? 1.0 : 0.0;
-  double basis[kMaxDetrendDegree + 1];
   for (std::size_t i = 0; i < n; ++i) {
     const double s = scale * static_cast<double>(i) - shift;
     double p = 1.0;
-    for (int d = 0; d < m; ++d, p *= s) basis[d] = p;
-    for (int r = 0; r < m; ++r) {
-      rhs(r) += x[i] * basis[r];
-      for (int c = 0; c <= r; ++c) gram(r, c) += basis[r] * basis[c];
+    for (int d = 0; d < 2 * m - 1; ++d, p *= s) {
+      power_sum[d] += p;
+      if (d < m) moment[d] += x[i] * p;
     }
   }
-  const SmallVec coeff = gram.selfadjointView<Eigen::Lower>().ldlt().solve(rhs);
+  Small gram(m, m);
+  SmallVec rhs(m);
+  for (int r = 0; r < m; ++r) {
+    rhs(r) = moment[r];
+    for (int c = 0; c < m; ++c) gram(r, c) = power_sum[r + c];
+  }
+  const SmallVec coeff = gram.ldlt().solve(rhs);
   for (std::size_t i = 0; i < n; ++i) {
     const double s = scale * static_cast<double>(i) - shift;
     double fit = 0.0;

@@ -1,5 +1,7 @@
 #include "roadfleet/services/service_main.h"
 
+#include <malloc.h>
+
 #include <unistd.h>
 
 #include <set>
@@ -192,6 +194,11 @@ void HealthPublisher::run() {
     lk.lock();
     cv_.wait_for(lk, period_, [this] { return stop_; });
   }
+}
+
+void keep_freed_memory_for_reuse() {
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
 }
 
 }  // namespace roadfleet::services

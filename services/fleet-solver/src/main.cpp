@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   SolverSettings settings;
   try {
     ctx = load_service_context(config_file, "fleet_solver");
+    keep_freed_memory_for_reuse();
     ctx.check_keys({"service_id", "roads", "pipeline_config", "vehicles", "state_db", "debounce_s",
                     "chunk_timeout_s", "min_rate_hz", "max_rate_hz", "max_samples"});
     if (roads.empty()) roads = ctx.get_path("roads");

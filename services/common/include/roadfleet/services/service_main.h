@@ -57,6 +57,12 @@ ServiceContext load_service_context(const std::filesystem::path& config_file, co
 /// Sets spdlog's default level; throws ServiceConfigError on an unknown level name.
 void set_log_level(const std::string& level);
 
+/// Keeps freed heap memory in the process instead of returning it to the kernel after
+/// every pass: a pass-sized inverse allocates a few hundred kB of vectors, and with
+/// glibc's default trim threshold each call faults those pages in again, which doubles
+/// the inverse's time (libs/inverse/bench: 5000-sample half-car 370 us -> 163 us).
+void keep_freed_memory_for_reuse();
+
 /// Publishes fleet::Health for one service every `period` (own thread) and on demand.
 /// Counters are set from any thread. The destructor publishes state "stopping".
 class HealthPublisher {
