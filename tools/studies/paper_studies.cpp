@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -125,8 +126,23 @@ void write_profiles(const fs::path& file, const Sim& s, const std::vector<std::p
   }
 }
 
+// One progress line on stderr, rewritten every generation: generation, best objective
+// and the largest sampling std relative to the first generation's.
+CrossEntropyCallback progress_line() {
+  auto first_std = std::make_shared<Eigen::VectorXd>();
+  return [first_std](const CrossEntropyProgress& p) {
+    if (first_std->size() != p.std.size()) *first_std = p.std;
+    const double rel = (p.std.array() / first_std->array().max(1e-300)).maxCoeff();
+    std::fprintf(stderr, "\r  CE generation %4d  best J %.4e  max std/initial %.2e  injections %d   ", p.generation,
+                 p.best_objective, rel, p.injections_used);
+    std::fflush(stderr);
+    return true;
+  };
+}
+
 ConsensusOptions paper_ce(const Common& c, const YAML::Node& y) {
   ConsensusOptions o;
+  o.progress = progress_line();
   o.mode = ConsensusMode::PaperCrossEntropy;
   o.objective.threads = c.threads;
   o.cross_entropy.elite_fraction = y["cross_entropy"]["elite_fraction"].as<double>();
@@ -154,6 +170,7 @@ int table3(const Common& c) {
   auto t0 = std::chrono::steady_clock::now();
   const auto r_ce = solve_consensus(s.data, ce);
   const double t_ce = seconds_since(t0);
+  std::fprintf(stderr, "\n");
   ConsensusOptions lsq;
   lsq.objective.threads = c.threads;
   t0 = std::chrono::steady_clock::now();
@@ -319,6 +336,7 @@ int table5(const Common& c, bool run_paper) {
     t0 = std::chrono::steady_clock::now();
     r_ce = solve_consensus(s.data, ce);
     t_ce = seconds_since(t0);
+    std::fprintf(stderr, "\n");
   }
   const auto a_imp = accuracy(s, r_imp);
   std::printf("improved: J %.3e, band error %.4f, %.3f s, %d LM iterations, %lld evaluations (%s)\n", r_imp.objective,

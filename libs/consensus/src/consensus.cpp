@@ -133,7 +133,7 @@ ConsensusResult sprung_cross_entropy(const FleetObjective& obj, const ConsensusO
         c[static_cast<std::size_t>(t) * V + v] = x(2 * v, t) / x(2 * v + 1, t);
     obj.evaluate(c, std::span<double>(cost.data(), static_cast<std::size_t>(cost.size())));
   };
-  const CrossEntropyResult res = cross_entropy_minimize(f, ce);
+  const CrossEntropyResult res = cross_entropy_minimize(f, ce, o.progress);
   std::vector<double> best(V);
   std::vector<SprungMassParameters> sp(V);
   for (std::size_t v = 0; v < V; ++v) {
@@ -181,7 +181,7 @@ ConsensusResult half_car_cross_entropy(const FleetObjective& obj, const Consensu
       }
     obj.evaluate(params, std::span<double>(cost.data(), static_cast<std::size_t>(cost.size())));
   };
-  const CrossEntropyResult res = cross_entropy_minimize(f, ce);
+  const CrossEntropyResult res = cross_entropy_minimize(f, ce, o.progress);
   std::vector<HalfCarParameters> best(V);
   for (std::size_t v = 0; v < V; ++v) {
     std::array<double, D> a;
@@ -397,7 +397,7 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const ConsensusOpti
       for (Eigen::Index j = 0; j < t.cols(); ++j) map.to_params(t.col(j).data(), params.data() + j * V);
       obj.evaluate(params, std::span<double>(cost.data(), static_cast<std::size_t>(cost.size())));
     };
-    const auto res = cross_entropy_minimize(f, ce);
+    const auto res = cross_entropy_minimize(f, ce, o.progress);
     x = res.best_point;
     generations = res.generations;
     evaluations += res.evaluations;

@@ -54,6 +54,9 @@ struct ConsensusOptions {
   /// injections, seed). initial_mean/std and bounds are set by the solver from the
   /// fields below.
   CrossEntropyOptions cross_entropy{};
+  /// Called once per CE generation of every CE stage (generation, best objective, std);
+  /// return false to stop that stage.
+  CrossEntropyCallback progress{};
 
   // --- paper-faithful sprung mass: sampling distribution per vehicle (the paper gives
   // the initial mean, Table 2 text; the std and bounds are this implementation's).
