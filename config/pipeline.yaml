@@ -6,7 +6,7 @@ section_margin_m: 20.0        # each section solved on [start - margin, end + ma
 min_coverage_margin_m: 2.0    # a pass must cover the section plus this on each side (after settling, both axles)
 min_distinct_vehicles: 3      # fewer distinct (uncalibrated) vehicles: section not solved
 shortest_wavelength_m: 1.0    # band limit of the measured signals: cut-off = max speed / this (inverse/band_limit.h)
-calibration_shortest_wavelength_m: 2.0  # vehicle parameters searched on >= 2 m only: no noise bias (consensus/fleet_consensus.h)
+calibration_shortest_wavelength_m: 1.5  # vehicle parameters searched on >= 1.5 m only: no noise bias (consensus/fleet_consensus.h)
 settle_time_s: 0.3            # leading inverse samples discarded (unknown initial state)
 drift_cutoff_wavelength_m: 100.0  # remove_drift high-pass: gain 0.9999 at 30 m, keeps the IRI band 1.3-30 m
 default_wheelbase_m: 4.75     # half-car D1 + D2 when the vehicle is not listed below nor known (Table 1)

@@ -69,7 +69,7 @@ void plot(const fs::path& dir, const std::string& name, const std::string& scrip
 struct Sim {
   RoadProfile road;
   FleetData data;
-  /// The same passes band-limited at v / 2 m, where the vehicle parameters are searched
+  /// The same passes band-limited at v / 1.5 m, where the vehicle parameters are searched
   /// when there is sensor noise (consensus/fleet_consensus.h).
   FleetData calibration_data;
 };
@@ -92,7 +92,7 @@ Sim simulate(std::uint64_t road_seed, const std::vector<HalfCarParameters>* hc,
   if (std::isfinite(snr)) o.inverse.band_limit_cutoff_hz = band_limit_cutoff_hz(22.0);  // keep >= 1 m
   s.data = prepare_fleet_data(passes, o);
   FleetDataOptions calibration = o;
-  calibration.inverse.band_limit_cutoff_hz = band_limit_cutoff_hz(22.0, 2.0);
+  calibration.inverse.band_limit_cutoff_hz = band_limit_cutoff_hz(22.0, kCalibrationShortestWavelength_m);
   s.calibration_data = prepare_fleet_data(passes, calibration);
   return s;
 }

@@ -64,15 +64,15 @@ TEST(PipelineAcceptance, Slow_HalfCar1kmSixVehicles) {
   PipelineConfig pc;
   const auto sum = run(sc, pc);
   // Issue 4 targets: IRI error <= 5 % median, <= 10 % worst; band correlation >= 0.9.
-  // Measured (seed 2026, two-band calibration, windowed alignment): IRI error 5.1 % /
-  // 6.0 %, band correlation 0.933 / 0.859. The correlation is limited by the absolute
-  // chainage datum that 3 m GPS gives (see the 0.3 m GPS case below), the IRI by the
-  // calibration: with the true parameters the same run gives 0.4 % / 0.8 %.
+  // Measured (seed 2026, calibration band 1.5 m, windowed alignment): IRI error 2.3 % /
+  // 3.9 %, band correlation 0.951 / 0.887. The worst-section correlation is limited by
+  // the absolute chainage datum that 3 m GPS gives (0.977 with 0.3 m GPS, below; the
+  // true vehicle parameters do no better at 3 m).
   EXPECT_EQ(sum.sections_without_profile, 0u);
-  EXPECT_LE(sum.median_iri_error, 0.06);
-  EXPECT_LE(sum.worst_iri_error, 0.08);
-  EXPECT_GE(sum.median_band_correlation, 0.92);
-  EXPECT_GE(sum.worst_band_correlation, 0.85);
+  EXPECT_LE(sum.median_iri_error, 0.05);
+  EXPECT_LE(sum.worst_iri_error, 0.10);
+  EXPECT_GE(sum.median_band_correlation, 0.93);
+  EXPECT_GE(sum.worst_band_correlation, 0.87);
   std::printf("  targets: median IRI err <= 5 %% (%s), worst <= 10 %% (%s), band corr >= 0.9 (%s)\n",
               sum.median_iri_error <= 0.05 ? "met" : "NOT met", sum.worst_iri_error <= 0.10 ? "met" : "NOT met",
               sum.worst_band_correlation >= 0.9 ? "met" : "NOT met");
@@ -86,8 +86,8 @@ TEST(PipelineAcceptance, Slow_HalfCar1kmSixVehiclesGoodGnss) {
   const auto sum = run(sc, pc);
   EXPECT_EQ(sum.sections_without_profile, 0u);
   EXPECT_GE(sum.worst_band_correlation, 0.95);  // measured 0.977 (median 0.987)
-  EXPECT_LE(sum.median_iri_error, 0.06);        // measured 5.1 %
-  EXPECT_LE(sum.worst_iri_error, 0.08);         // measured 6.6 %
+  EXPECT_LE(sum.median_iri_error, 0.05);        // measured 2.7 %
+  EXPECT_LE(sum.worst_iri_error, 0.10);         // measured 4.1 %
 }
 
 TEST(PipelineAcceptance, Slow_SprungMass1kmSixVehicles) {

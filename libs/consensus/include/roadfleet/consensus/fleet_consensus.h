@@ -8,8 +8,11 @@
 // prefers parameters that damp the noise over those that fit the road. Measured on the
 // Table 4 fleet at SNR 100 (12-25 m/s, class B road, start near nominal): calibrating on
 // profiles band-limited at v_max / 1 m gives IRI errors of +27 % to +31 %; at
-// v_max / 2 m -1 % to -4 %, as good as the true parameters. The wheel-hop band (about
-// 2 m at these speeds) is still inside, so the parameters stay identifiable.
+// v_max / 2 m -1 % to -4 %. Too long a calibration band loses what identifies the axle
+// groups (noise-free, the 1 km pipeline scenario: IRI error 0.8 % calibrated at 1 m,
+// 3.0 % at 2 m). The default 1.5 m keeps the wheel hop (about 9 Hz, 1.3 m at 12 m/s) of
+// every pass in: on that scenario at SNR 100 the median IRI error over four seeds is
+// 1.7-3.4 % (2.0 m: 3.4-5.5 %), at SNR 10 1.9 % (2.0 m: 13.2 %).
 //
 // So: parameters are searched on data band-limited at calibration_shortest_wavelength_m,
 // then the consensus profile is computed with those parameters at
@@ -22,6 +25,9 @@
 
 namespace roadfleet {
 
+/// Default shortest wavelength of the calibration band (see above).
+inline constexpr double kCalibrationShortestWavelength_m = 1.5;
+
 struct FleetConsensusOptions {
   ConsensusOptions consensus{};
   /// Newmark constants, detrend and settling; its band limit is set from the speeds.
@@ -30,7 +36,7 @@ struct FleetConsensusOptions {
   double margin_m = 0.0;
   double profile_shortest_wavelength_m = kShortestWavelength_m;
   /// 0 calibrates on the profile band.
-  double calibration_shortest_wavelength_m = 2.0;
+  double calibration_shortest_wavelength_m = kCalibrationShortestWavelength_m;
 };
 
 /// Highest speed of any pass, from its chainage per sample.

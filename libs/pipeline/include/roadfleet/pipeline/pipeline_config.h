@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "roadfleet/consensus/consensus.h"
+#include "roadfleet/consensus/fleet_consensus.h"
 #include "roadfleet/geo/map_matching.h"
 #include "roadfleet/pipeline/alignment.h"
 #include "roadfleet/inverse/band_limit.h"
@@ -61,7 +62,7 @@ struct PipelineConfig {
   /// The consensus searches the vehicle parameters on data band-limited at max speed /
   /// this, where sensor noise does not bias them (consensus/fleet_consensus.h); 0 uses
   /// shortest_wavelength_m.
-  double calibration_shortest_wavelength_m = 2.0;
+  double calibration_shortest_wavelength_m = kCalibrationShortestWavelength_m;
   double settle_time_s = 0.3;         ///< InverseOptions::settle_time_s
   /// remove_drift cut-off (drift_removal.h): 100 m keeps the IRI band 1.3-30 m (gain 0.9999 at 30 m).
   double drift_cutoff_wavelength_m = kDriftCutoffWavelength_m;
