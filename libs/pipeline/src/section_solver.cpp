@@ -227,6 +227,9 @@ std::vector<double> pass_column(const Eigen::MatrixXd& profiles, std::size_t pas
 }
 
 // The profile shifted so that out(x) = in(x + offset) (NaN where not covered).
+// Alignment offsets farther than this from the fleet's median may be false peaks.
+constexpr double kOutlierOffset_m = 2.0;
+
 std::vector<double> shifted(const std::vector<double>& in, double h, double offset_m) {
   std::vector<double> out(in.size());
   for (std::size_t j = 0; j < in.size(); ++j) out[j] = interp_grid(in, 0.0, h, static_cast<double>(j) * h + offset_m);
@@ -408,6 +411,37 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
             }
         }
         for (std::size_t j = 0; j < sum.size(); ++j) reference[j] = cnt[j] ? sum[j] / cnt[j] : NAN;
+      }
+      // A false correlation peak puts a pass metres away from the rest while map matching
+      // leaves the passes within about a metre of each other: an offset far from the
+      // fleet's median found with a weaker correlation than the fleet's median is
+      // searched again in a narrow window around the median. (A pass that is really
+      // shifted correlates as well as the others at its offset, and keeps it.)
+      {
+        std::vector<double> valid_offsets, correlations;
+        for (std::size_t p = 0; p < segs.size(); ++p)
+          if (ar[p].valid) valid_offsets.push_back(offsets[p]), correlations.push_back(ar[p].correlation);
+        if (valid_offsets.size() >= 3) {
+          const auto median_of = [](std::vector<double> v) {
+            std::sort(v.begin(), v.end());
+            const std::size_t m = v.size() / 2;
+            return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+          };
+          const double median = median_of(valid_offsets), median_correlation = median_of(correlations);
+          std::vector<double> deviation;
+          for (double o : valid_offsets) deviation.push_back(std::abs(o - median));
+          const double limit = std::max(kOutlierOffset_m, 4.0 * 1.4826 * median_of(deviation));
+          for (std::size_t p = 0; p < segs.size(); ++p) {
+            if (!ar[p].valid || std::abs(offsets[p] - median) <= limit || ar[p].correlation >= median_correlation)
+              continue;
+            AlignmentResult again = align_profiles(reference, shifted(prof[p], h, median), h, kOutlierOffset_m,
+                                                   config.alignment.min_wavelength_m, config.alignment.max_wavelength_m);
+            if (!again.valid) continue;
+            again.offset_m += median;
+            ar[p] = again;
+            offsets[p] = again.offset_m;
+          }
+        }
       }
       // Datum: the fleet's median chainage offset (robust to one pass far off).
       std::vector<double> valid_offsets;

@@ -40,7 +40,8 @@ EvaluationSummary run(const ScenarioConfig& sc, const PipelineConfig& pc, SolveR
     const auto& r = rep.sections[k];
     if (!r.has_profile()) continue;
     std::string offs;
-    for (const auto& a : r.alignments) offs += " " + std::to_string(a.offset_m).substr(0, 5);
+    for (const auto& a : r.alignments)
+      offs += " " + std::to_string(a.offset_m).substr(0, 5) + "(" + std::to_string(a.correlation).substr(0, 4) + ")";
     double iri_pp = 0, be_pp = 0;
     for (const auto& pp : r.pass_profiles_m) {
       const auto ep = evaluate_profile(e.section_id, r.chainage_m, pp, s.true_profile);
