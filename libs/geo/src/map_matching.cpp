@@ -1,5 +1,7 @@
 #include "roadfleet/geo/map_matching.h"
 
+#include "roadfleet/signal/statistics.h"
+
 #include <GeographicLib/LocalCartesian.hpp>
 
 #include <algorithm>
@@ -117,14 +119,8 @@ std::optional<RoadProjection> NetworkProjector::nearest(GeoPoint p, double max_l
 
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const std::size_t m = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + m, v.end());
-  double med = v[m];
-  if (v.size() % 2 == 0) med = 0.5 * (med + *std::max_element(v.begin(), v.begin() + m));
-  return med;
-}
+// The shared median, 0 for no samples (callers then have nothing to offset).
+double median(const std::vector<double>& v) { return v.empty() ? 0.0 : roadfleet::median(std::span<const double>(v)); }
 
 struct Run {
   std::size_t road = 0;

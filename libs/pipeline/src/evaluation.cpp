@@ -1,5 +1,7 @@
 #include "roadfleet/pipeline/evaluation.h"
 
+#include "roadfleet/signal/statistics.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -25,13 +27,6 @@ double iri_in_direction(std::span<const double> chainage_m, std::span<const doub
     e[j] = elevation_m[k];
   }
   return iri_m_per_km(d, e);
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
 std::vector<std::string> split_csv(const std::string& line) {

@@ -1,5 +1,7 @@
 #include "roadfleet/pipeline/section_solver.h"
 
+#include "roadfleet/signal/statistics.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -422,22 +424,17 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
         for (std::size_t p = 0; p < segs.size(); ++p)
           if (ar[p].valid) valid_offsets.push_back(offsets[p]), correlations.push_back(ar[p].correlation);
         if (valid_offsets.size() >= 3) {
-          const auto median_of = [](std::vector<double> v) {
-            std::sort(v.begin(), v.end());
-            const std::size_t m = v.size() / 2;
-            return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-          };
-          const double median = median_of(valid_offsets), median_correlation = median_of(correlations);
+          const double median_offset = median(valid_offsets), median_correlation = median(correlations);
           std::vector<double> deviation;
-          for (double o : valid_offsets) deviation.push_back(std::abs(o - median));
-          const double limit = std::max(kOutlierOffset_m, 4.0 * 1.4826 * median_of(deviation));
+          for (double o : valid_offsets) deviation.push_back(std::abs(o - median_offset));
+          const double limit = std::max(kOutlierOffset_m, 4.0 * 1.4826 * median(deviation));
           for (std::size_t p = 0; p < segs.size(); ++p) {
-            if (!ar[p].valid || std::abs(offsets[p] - median) <= limit || ar[p].correlation >= median_correlation)
+            if (!ar[p].valid || std::abs(offsets[p] - median_offset) <= limit || ar[p].correlation >= median_correlation)
               continue;
-            AlignmentResult again = align_profiles(reference, shifted(prof[p], h, median), h, kOutlierOffset_m,
+            AlignmentResult again = align_profiles(reference, shifted(prof[p], h, median_offset), h, kOutlierOffset_m,
                                                    config.alignment.min_wavelength_m, config.alignment.max_wavelength_m);
             if (!again.valid) continue;
-            again.offset_m += median;
+            again.offset_m += median_offset;
             ar[p] = again;
             offsets[p] = again.offset_m;
           }
@@ -447,12 +444,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       std::vector<double> valid_offsets;
       for (std::size_t p = 0; p < segs.size(); ++p)
         if (ar[p].valid) valid_offsets.push_back(offsets[p]);
-      double mean_off = 0;
-      if (!valid_offsets.empty()) {
-        std::sort(valid_offsets.begin(), valid_offsets.end());
-        const std::size_t m = valid_offsets.size() / 2;
-        mean_off = valid_offsets.size() % 2 ? valid_offsets[m] : 0.5 * (valid_offsets[m - 1] + valid_offsets[m]);
-      }
+      const double mean_off = valid_offsets.empty() ? 0.0 : median(valid_offsets);
       for (std::size_t p = 0; p < segs.size(); ++p) {
         // Residual offset along the pass against the mean of the aligned passes, in the
         // aligned frame x = c - offset; then the datum.

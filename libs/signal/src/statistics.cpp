@@ -1,6 +1,8 @@
 #include "roadfleet/signal/statistics.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <stdexcept>
 
 namespace roadfleet {
@@ -25,6 +27,14 @@ double variance(std::span<const double> x) {
   double s = 0.0;
   for (double v : x) s += (v - m) * (v - m);
   return s / static_cast<double>(x.size());
+}
+
+double median(std::span<const double> x) {
+  if (x.empty()) return NAN;
+  std::vector<double> v(x.begin(), x.end());
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
 double correlation(std::span<const double> a, std::span<const double> b) {

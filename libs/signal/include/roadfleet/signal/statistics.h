@@ -8,6 +8,8 @@ double mean(std::span<const double> x);
 double rms(std::span<const double> x);
 /// Population variance about the mean.
 double variance(std::span<const double> x);
+/// Median (mean of the two middle values for an even count); NaN if empty.
+double median(std::span<const double> x);
 /// Pearson correlation coefficient; 0 if either signal is constant.
 double correlation(std::span<const double> a, std::span<const double> b);
 
