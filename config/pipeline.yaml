@@ -24,6 +24,7 @@ map_matching:
   outlier_sigmas: 3.0
   lateral_outlier_sigmas: 4.0
   min_sigma_m: 0.5
+  speed_error_mps: 0.1        # std of the fixes' speeds; their random walk is smoothed against the positions (0: off)
   fit_speed_scale: false
   max_speed_scale_error: 0.1
 

@@ -8,7 +8,7 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   libgeographiclib-dev libcli11-dev nlohmann-json3-dev
   cyclonedds-dev cyclonedds-tools
-  gnuplot-nox python3
+  libboost-dev gnuplot-nox python3
 )
 missing=()
 for p in "${packages[@]}"; do

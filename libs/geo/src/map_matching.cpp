@@ -1,5 +1,7 @@
 #include "roadfleet/geo/map_matching.h"
 
+#include "roadfleet/signal/random_walk_smoother.h"
+
 #include "roadfleet/signal/statistics.h"
 
 #include <GeographicLib/LocalCartesian.hpp>
@@ -212,6 +214,32 @@ LineFit robust_fit(const std::vector<double>& s, const std::vector<double>& c, c
   return f;
 }
 
+
+/// Variance of the distance error that the trapezoid of the fix speeds accumulates
+/// between fixes j1 < j2, for independent speed errors of std sigma at every fix: each
+/// interval [t_i, t_i+1] contributes (e_i + e_i+1) / 2 · (t_i+1 - t_i).
+double speed_walk_variance(const Pass& pass, std::size_t j1, std::size_t j2, double sigma_mps) {
+  const auto t = [&](std::size_t j) { return pass.t_s[pass.fixes[j].sample_index]; };
+  double var = 0;
+  for (std::size_t j = j1; j <= j2; ++j) {
+    const double before = j > j1 ? t(j) - t(j - 1) : 0.0, after = j < j2 ? t(j + 1) - t(j) : 0.0;
+    const double coefficient = 0.5 * (before + after);
+    var += coefficient * coefficient;
+  }
+  return var * sigma_mps * sigma_mps;
+}
+
+/// Along-road variance of the fixes' own error, from the differences of consecutive
+/// inlier residuals: E[(y_k - y_k-1)^2] = 2 r + step_k (outliers are already out, so the
+/// plain mean square, more efficient than a MAD); floored at kMinGpsSigma_m^2.
+double gps_error_variance(const std::vector<double>& y, const std::vector<double>& step) {
+  constexpr double kMinGpsSigma_m = 0.01;
+  double sum = 0;
+  for (std::size_t k = 1; k < y.size(); ++k) sum += (y[k] - y[k - 1]) * (y[k] - y[k - 1]) - step[k];
+  const double r = y.size() > 1 ? 0.5 * sum / double(y.size() - 1) : 0.0;
+  return std::max(r, kMinGpsSigma_m * kMinGpsSigma_m);
+}
+
 }  // namespace
 
 std::vector<MatchedSpan> match_pass(const NetworkProjector& proj, const Pass& pass, const MapMatchingOptions& opt) {
@@ -303,7 +331,6 @@ std::vector<MatchedSpan> match_pass(const NetworkProjector& proj, const Pass& pa
     span.forward = fit.b > 0;
     span.offset_m = fit.a;
     span.speed_scale = std::abs(fit.b);
-    span.residual_rms_m = fit.rms;
     double lat2 = 0;
     for (std::size_t k = 0; k < m; ++k)
       if (fit.inlier[k]) {
@@ -324,7 +351,40 @@ std::vector<MatchedSpan> match_pass(const NetworkProjector& proj, const Pass& pa
     std::size_t last = fixes[run.fixes[k_last]].sample_index;
     if (run.fixes[k_first] == k_first) first = 0;
     if (run.fixes[k_last] + (m - 1 - k_last) == n_fix - 1 && run.fixes.back() == n_fix - 1) last = pass.size() - 1;
-    auto chain = [&](std::size_t i) { return fit.a + fit.b * dist[i]; };
+    // The fit's residual at the inlier fixes still holds the random walk that integrating
+    // noisy speeds leaves; smoothed against the fixes' white error it is added back.
+    std::vector<std::size_t> at_sample;
+    std::vector<double> correction;
+    {
+      std::vector<std::size_t> used;
+      for (std::size_t k = 0; k < m; ++k)
+        if (fit.inlier[k]) used.push_back(k);
+      std::vector<double> y(used.size()), step(used.size(), 0.0);
+      for (std::size_t u = 0; u < used.size(); ++u) {
+        y[u] = c[used[u]] - (fit.a + fit.b * s[used[u]]);
+        if (u > 0) step[u] = speed_walk_variance(pass, run.fixes[used[u - 1]], run.fixes[used[u]], opt.speed_error_mps);
+        at_sample.push_back(fixes[run.fixes[used[u]]].sample_index);
+      }
+      correction = y;
+      if (opt.speed_error_mps > 0 && used.size() >= 3) {
+        correction = smooth_random_walk(y, step, gps_error_variance(y, step));
+      } else {
+        std::fill(correction.begin(), correction.end(), 0.0);
+      }
+      double sum = 0;
+      for (std::size_t u = 0; u < used.size(); ++u) sum += (y[u] - correction[u]) * (y[u] - correction[u]);
+      span.residual_rms_m = used.empty() ? 0.0 : std::sqrt(sum / double(used.size()));
+    }
+    // Linear in samples between the inlier fixes, held beyond the first and last.
+    auto correction_at = [&](std::size_t i) {
+      const auto it = std::upper_bound(at_sample.begin(), at_sample.end(), i);
+      if (it == at_sample.begin()) return correction.front();
+      if (it == at_sample.end()) return correction.back();
+      const std::size_t hi = static_cast<std::size_t>(it - at_sample.begin());
+      const double w = double(i - at_sample[hi - 1]) / double(at_sample[hi] - at_sample[hi - 1]);
+      return correction[hi - 1] + w * (correction[hi] - correction[hi - 1]);
+    };
+    auto chain = [&](std::size_t i) { return fit.a + fit.b * dist[i] + correction_at(i); };
     auto on_road = [&](std::size_t i) {
       const double v = chain(i);
       return v >= 0.0 && v <= road.length_m();
@@ -336,6 +396,10 @@ std::vector<MatchedSpan> match_pass(const NetworkProjector& proj, const Pass& pa
     span.last_sample = last;
     span.chainage_m.resize(last - first + 1);
     for (std::size_t i = first; i <= last; ++i) span.chainage_m[i - first] = chain(i);
+    // A stopped vehicle: the correction may step back where the speed is zero.
+    for (std::size_t i = 1; i < span.chainage_m.size(); ++i)
+      span.chainage_m[i] = fit.b > 0 ? std::max(span.chainage_m[i], span.chainage_m[i - 1])
+                                     : std::min(span.chainage_m[i], span.chainage_m[i - 1]);
     spans.push_back(std::move(span));
   }
   return spans;

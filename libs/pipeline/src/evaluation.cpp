@@ -67,6 +67,17 @@ SectionEvaluation evaluate_profile(const std::string& section_id, std::span<cons
   e.iri_estimate_m_per_km = iri_in_direction(chainage_m, elevation_m, reverse);
   e.iri_true_m_per_km = iri_in_direction(chainage_m, t, reverse);
   e.iri_error = std::abs(e.iri_estimate_m_per_km - e.iri_true_m_per_km) / e.iri_true_m_per_km;
+  constexpr double kStep_m = 0.05;
+  const int steps = static_cast<int>(std::lround(kMaxChainageOffset_m / kStep_m));
+  std::vector<double> ts(chainage_m.size());
+  for (int k = -steps; k <= steps; ++k) {
+    for (std::size_t j = 0; j < ts.size(); ++j) ts[j] = truth.at(chainage_m[j] + k * kStep_m);
+    const double c = band_correlation(elevation_m, ts, h);
+    if (!(c <= e.shifted_band_correlation)) {
+      e.shifted_band_correlation = c;
+      e.chainage_offset_m = k * kStep_m;
+    }
+  }
   return e;
 }
 
@@ -90,6 +101,12 @@ EvaluationSummary summarise(std::vector<SectionEvaluation> sections) {
     s.worst_band_correlation = *std::min_element(bc.begin(), bc.end());
     s.median_iri_error = median(ie);
     s.worst_iri_error = *std::max_element(ie.begin(), ie.end());
+    s.worst_shifted_band_correlation = 1.0;
+    for (const auto& e : s.sections)
+      if (std::isfinite(e.band_error)) {
+        s.worst_chainage_offset_m = std::max(s.worst_chainage_offset_m, std::abs(e.chainage_offset_m));
+        s.worst_shifted_band_correlation = std::min(s.worst_shifted_band_correlation, e.shifted_band_correlation);
+      }
   }
   return s;
 }
@@ -185,12 +202,13 @@ EvaluationSummary evaluate_solve(const std::filesystem::path& solve_dir, const s
 void write_evaluation_csv(const std::filesystem::path& path, const EvaluationSummary& summary) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path.string() + ": cannot write");
-  out << "section_id,start_m,end_m,status,band_error,band_correlation,iri_estimate_m_per_km,iri_true_m_per_km,iri_error\n";
+  out << "section_id,start_m,end_m,status,band_error,band_correlation,iri_estimate_m_per_km,iri_true_m_per_km,iri_error,"
+         "chainage_offset_m,shifted_band_correlation\n";
   out.precision(8);
   for (const auto& e : summary.sections)
     out << e.section_id << ',' << e.start_m << ',' << e.end_m << ',' << e.status << ',' << e.band_error << ','
         << e.band_correlation << ',' << e.iri_estimate_m_per_km << ',' << e.iri_true_m_per_km << ',' << e.iri_error
-        << '\n';
+        << ',' << e.chainage_offset_m << ',' << e.shifted_band_correlation << '\n';
 }
 
 }  // namespace roadfleet

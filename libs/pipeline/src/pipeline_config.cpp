@@ -99,7 +99,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   if (const auto m = node["map_matching"]) {
     r.check_keys(m, "map_matching",
                  {"max_lateral_m", "min_fixes", "min_progress_m", "off_road_fixes_to_split", "outlier_sigmas",
-                  "lateral_outlier_sigmas", "min_sigma_m", "fit_speed_scale", "max_speed_scale_error"});
+                  "lateral_outlier_sigmas", "min_sigma_m", "speed_error_mps", "fit_speed_scale", "max_speed_scale_error"});
     auto& o = c.map_matching;
     r.get(m, "map_matching", "max_lateral_m", o.max_lateral_m);
     r.get(m, "map_matching", "min_fixes", o.min_fixes);
@@ -108,6 +108,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
     r.get(m, "map_matching", "outlier_sigmas", o.outlier_sigmas);
     r.get(m, "map_matching", "lateral_outlier_sigmas", o.lateral_outlier_sigmas);
     r.get(m, "map_matching", "min_sigma_m", o.min_sigma_m);
+    r.get(m, "map_matching", "speed_error_mps", o.speed_error_mps);
     r.get(m, "map_matching", "fit_speed_scale", o.fit_speed_scale);
     r.get(m, "map_matching", "max_speed_scale_error", o.max_speed_scale_error);
   }

@@ -440,11 +440,22 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
           }
         }
       }
-      // Datum: the fleet's median chainage offset (robust to one pass far off).
+      // Datum: each pass's map-matched chainage errs by ~0.3-0.5 m (3 m GPS over tens
+      // of fixes), independently of the others, so the fleet's mean offset is the best
+      // absolute chainage the GPS gives; the mean (variance pi/2 smaller than the
+      // median's) over the passes within kOutlierOffset_m of the median, so one pass far
+      // off does not move it.
       std::vector<double> valid_offsets;
       for (std::size_t p = 0; p < segs.size(); ++p)
         if (ar[p].valid) valid_offsets.push_back(offsets[p]);
-      const double mean_off = valid_offsets.empty() ? 0.0 : median(valid_offsets);
+      double mean_off = 0.0;
+      if (!valid_offsets.empty()) {
+        const double median_offset = median(valid_offsets);
+        std::vector<double> inliers;
+        for (double o : valid_offsets)
+          if (std::abs(o - median_offset) <= kOutlierOffset_m) inliers.push_back(o);
+        mean_off = mean(inliers);
+      }
       for (std::size_t p = 0; p < segs.size(); ++p) {
         // Residual offset along the pass against the mean of the aligned passes, in the
         // aligned frame x = c - offset; then the datum.

@@ -49,9 +49,10 @@ EvaluationSummary run(const ScenarioConfig& sc, const PipelineConfig& pc, SolveR
       be_pp += ep.band_error / r.pass_profiles_m.size();
     }
     std::printf("    per-pass mean IRI %.3f, mean band err %.3f\n", iri_pp, be_pp);
-    std::printf("  %-10s %-22s passes %2zu veh %zu  band err %.3f corr %.3f  IRI %.3f / %.3f (%.1f %%)  %.1f s  offs%s\n",
+    std::printf("  %-10s %-22s passes %2zu veh %zu  band err %.3f corr %.3f  IRI %.3f / %.3f (%.1f %%)  %.1f s  chainage err %+.2f m (corr %.3f)  offs%s\n",
                 e.section_id.c_str(), e.status.c_str(), r.n_passes, r.n_vehicles, e.band_error, e.band_correlation,
-                e.iri_estimate_m_per_km, e.iri_true_m_per_km, 100 * e.iri_error, r.solve_seconds, offs.c_str());
+                e.iri_estimate_m_per_km, e.iri_true_m_per_km, 100 * e.iri_error, r.solve_seconds, e.chainage_offset_m,
+                e.shifted_band_correlation, offs.c_str());
   }
   std::printf("  median/worst: band err %.3f/%.3f corr %.3f/%.3f IRI err %.1f/%.1f %% (%.1f s)\n", sum.median_band_error,
               sum.worst_band_error, sum.median_band_correlation, sum.worst_band_correlation,
@@ -65,15 +66,14 @@ TEST(PipelineAcceptance, Slow_HalfCar1kmSixVehicles) {
   PipelineConfig pc;
   const auto sum = run(sc, pc);
   // Issue 4 targets: IRI error <= 5 % median, <= 10 % worst; band correlation >= 0.9.
-  // Measured (seed 2026, calibration band 1.5 m, windowed alignment): IRI error 2.3 % /
-  // 3.9 %, band correlation 0.951 / 0.887. The worst-section correlation is limited by
-  // the absolute chainage datum that 3 m GPS gives (0.977 with 0.3 m GPS, below; the
-  // true vehicle parameters do no better at 3 m).
+  // Measured (seed 2026): IRI error 1.9 % / 3.2 %, band correlation 0.980 / 0.953. The
+  // correlation is limited by the absolute chainage the fleet's 3 m GPS gives: a datum
+  // error of 0.3 m costs ~0.08 (evaluation.h reports it per section as chainage_offset_m).
   EXPECT_EQ(sum.sections_without_profile, 0u);
   EXPECT_LE(sum.median_iri_error, 0.05);
   EXPECT_LE(sum.worst_iri_error, 0.10);
-  EXPECT_GE(sum.median_band_correlation, 0.93);
-  EXPECT_GE(sum.worst_band_correlation, 0.87);
+  EXPECT_GE(sum.median_band_correlation, 0.95);
+  EXPECT_GE(sum.worst_band_correlation, 0.9);
   std::printf("  targets: median IRI err <= 5 %% (%s), worst <= 10 %% (%s), band corr >= 0.9 (%s)\n",
               sum.median_iri_error <= 0.05 ? "met" : "NOT met", sum.worst_iri_error <= 0.10 ? "met" : "NOT met",
               sum.worst_band_correlation >= 0.9 ? "met" : "NOT met");
@@ -86,9 +86,9 @@ TEST(PipelineAcceptance, Slow_HalfCar1kmSixVehiclesGoodGnss) {
   PipelineConfig pc;
   const auto sum = run(sc, pc);
   EXPECT_EQ(sum.sections_without_profile, 0u);
-  EXPECT_GE(sum.worst_band_correlation, 0.95);  // measured 0.977 (median 0.987)
-  EXPECT_LE(sum.median_iri_error, 0.05);        // measured 2.7 %
-  EXPECT_LE(sum.worst_iri_error, 0.10);         // measured 4.1 %
+  EXPECT_GE(sum.worst_band_correlation, 0.97);  // measured 0.982 (median 0.987)
+  EXPECT_LE(sum.median_iri_error, 0.05);        // measured 2.0 %
+  EXPECT_LE(sum.worst_iri_error, 0.10);         // measured 2.8 %
 }
 
 TEST(PipelineAcceptance, Slow_SprungMass1kmSixVehicles) {
@@ -97,7 +97,8 @@ TEST(PipelineAcceptance, Slow_SprungMass1kmSixVehicles) {
   PipelineConfig pc;
   const auto sum = run(sc, pc);
   EXPECT_EQ(sum.sections_without_profile, 0u);
-  EXPECT_LE(sum.median_iri_error, 0.05);  // issue 4 targets, met for sprung mass
+  // Issue 4 targets; measured (seed 2026) IRI error 2.3 % / 4.4 %, correlation 0.979 / 0.943.
+  EXPECT_LE(sum.median_iri_error, 0.05);
   EXPECT_LE(sum.worst_iri_error, 0.10);
   EXPECT_GE(sum.worst_band_correlation, 0.9);
 }

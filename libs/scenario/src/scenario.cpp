@@ -58,7 +58,7 @@ std::string utc_at(const ScenarioConfig& c, std::size_t pass_index) {
 }
 
 Pass drive(const ScenarioConfig& c, const Road& road, const RoadProfile& profile, const Vehicle& vehicle,
-           std::size_t pass_index, std::mt19937_64& rng) {
+           std::size_t pass_index, std::mt19937_64& rng, std::vector<double>& true_chainage_m) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const double dt = 1.0 / c.sample_rate_hz, dtf = dt / kSubsteps;
   const SpeedHistory speed{0.5 * (c.speed_min_mps + c.speed_max_mps), 0.5 * (c.speed_max_mps - c.speed_min_mps),
@@ -98,8 +98,10 @@ Pass drive(const ScenarioConfig& c, const Road& road, const RoadProfile& profile
   pass.model = vehicle.model();
   pass.start_utc = utc_at(c, pass_index);
   std::vector<double> rec_accel, rec_rate;
+  true_chainage_m.clear();
   for (std::size_t j = first; j < chainage.size(); j += kSubsteps) {
     pass.t_s.push_back(static_cast<double>(pass.t_s.size()) * dt);
+    true_chainage_m.push_back(chainage[j]);
     rec_accel.push_back(accel[j]);
     if (half_car) rec_rate.push_back(pitch_rate[j]);
   }
@@ -209,7 +211,10 @@ Scenario simulate_scenario(const ScenarioConfig& c) {
   for (std::size_t v = 0; v < c.vehicles; ++v) s.vehicles.push_back(perturbed_vehicle(c, v, rng));
   std::size_t pass_index = 0;
   for (std::size_t k = 0; k < c.passes_per_vehicle; ++k)
-    for (const Vehicle& vehicle : s.vehicles) s.passes.push_back(drive(c, road, s.true_profile, vehicle, pass_index++, rng));
+    for (const Vehicle& vehicle : s.vehicles) {
+      s.true_chainage_m.emplace_back();
+      s.passes.push_back(drive(c, road, s.true_profile, vehicle, pass_index++, rng, s.true_chainage_m.back()));
+    }
   return s;
 }
 

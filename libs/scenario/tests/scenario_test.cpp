@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -13,6 +14,7 @@
 #include "roadfleet/scenario/scenario.h"
 #include "roadfleet/signal/band_pass.h"
 #include "roadfleet/signal/resample.h"
+#include "roadfleet/signal/statistics.h"
 
 namespace roadfleet {
 namespace {
@@ -91,6 +93,74 @@ TEST(Scenario, ConfigErrorsNameTheKey) {
   EXPECT_EQ(c.vehicles, 3u);
   EXPECT_TRUE(std::isinf(c.snr_power_ratio));
   std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace roadfleet
+
+namespace roadfleet {
+namespace {
+
+// Map matching against the scenario's true chainage, on the default campaign (1 Hz fixes,
+// 0.1 m/s speed error) with 3 m and with 0.3 m GPS: each pass's chainage error (its mean
+// over the pass, and its wander about that mean), and the fleet's mean error every 100 m,
+// the absolute datum the alignment's consensus can have.
+struct ChainageErrors {
+  double rms_pass_mean_m = 0, worst_wander_m = 0, worst_fleet_mean_m = 0;
+};
+
+ChainageErrors chainage_errors(double gps_error_m, const MapMatchingOptions& options = {}) {
+  ScenarioConfig c;
+  c.gps_error_m = gps_error_m;
+  c.sample_rate_hz = 200;  // chainage only: the responses are not looked at
+  const Scenario s = simulate_scenario(c);
+  EXPECT_EQ(s.true_chainage_m.size(), s.passes.size());
+  ChainageErrors out;
+  const auto n_bins = static_cast<std::size_t>(c.road_length_m / 100.0);
+  std::vector<double> bin_sum(n_bins, 0.0), bin_count(n_bins, 0.0);
+  for (std::size_t p = 0; p < s.passes.size(); ++p) {
+    const auto spans = match_pass(s.network.network, s.passes[p], options);
+    EXPECT_EQ(spans.size(), 1u);
+    if (spans.empty()) continue;
+    const auto& span = spans[0];
+    std::vector<double> err(span.sample_count());
+    for (std::size_t i = 0; i < err.size(); ++i) {
+      const double truth = s.true_chainage_m[p][span.first_sample + i];
+      err[i] = span.chainage_m[i] - truth;
+      const auto bin = static_cast<std::size_t>(std::max(truth, 0.0) / 100.0);
+      if (bin < n_bins) bin_sum[bin] += err[i], bin_count[bin] += 1.0;
+    }
+    const double pass_mean = mean(err);
+    for (double e : err) out.worst_wander_m = std::max(out.worst_wander_m, std::abs(e - pass_mean));
+    out.rms_pass_mean_m += pass_mean * pass_mean / static_cast<double>(s.passes.size());
+  }
+  out.rms_pass_mean_m = std::sqrt(out.rms_pass_mean_m);
+  std::printf("  GPS %.1f m, speed walk %s: RMS of the per-pass mean error %.2f m, worst wander %.2f m; fleet mean per 100 m:",
+              gps_error_m, options.speed_error_mps > 0 ? "smoothed" : "not smoothed", out.rms_pass_mean_m,
+              out.worst_wander_m);
+  for (std::size_t b = 0; b < n_bins; ++b) {
+    const double fleet_mean = bin_sum[b] / bin_count[b];
+    std::printf(" %+.2f", fleet_mean);
+    out.worst_fleet_mean_m = std::max(out.worst_fleet_mean_m, std::abs(fleet_mean));
+  }
+  std::printf("\n");
+  return out;
+}
+
+TEST(Scenario, MapMatchedChainageErrorOfTheDefaultCampaign) {
+  // Measured (seed 2026, 200 Hz): 3 m GPS: 0.33 m, wander 0.87 m, fleet mean within
+  // 0.13 m; 0.3 m GPS: 0.03 m, wander 0.48 m, and 0.84 m without the smoother.
+  const ChainageErrors coarse = chainage_errors(3.0);
+  EXPECT_LT(coarse.rms_pass_mean_m, 0.8);  // ~3 m / sqrt(50 fixes), plus the speed walk
+  EXPECT_LT(coarse.worst_wander_m, 1.5);
+  EXPECT_LT(coarse.worst_fleet_mean_m, 0.3);
+  const ChainageErrors fine = chainage_errors(0.3);
+  EXPECT_LT(fine.rms_pass_mean_m, 0.1);
+  EXPECT_LT(fine.worst_wander_m, 0.7);
+  EXPECT_LT(fine.worst_fleet_mean_m, 0.1);
+  MapMatchingOptions constant_offset;
+  constant_offset.speed_error_mps = 0.0;
+  EXPECT_GT(chainage_errors(0.3, constant_offset).worst_wander_m, 1.5 * fine.worst_wander_m);
 }
 
 }  // namespace

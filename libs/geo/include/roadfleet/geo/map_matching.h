@@ -15,6 +15,16 @@
 // (vehicle leaving the road, multipath). Then each fix is re-assigned to the projection
 // candidate nearest to the fitted chainage (roads that pass near themselves) and the
 // fit is repeated.
+//
+// The speeds' errors integrate to a random walk that a constant offset cannot follow
+// (about 0.1 m per fix at 0.1 m/s, 1 m over a minute), so the inlier residuals
+// y_k = c_k - (a + b s_k) are then smoothed as a random walk in white noise
+// (signal/random_walk_smoother.h): step variance from speed_error_mps and the fix
+// times (trapezoid rule), the fixes' own along-road variance r estimated from the
+// differences of consecutive residuals. The smoothed residual is interpolated linearly
+// between fixes and added: chainage_i = a + b s_i + d(i). With 3 m GPS at 1 Hz the
+// smoother changes little (r/step ~ 40^2 fixes: nearly a constant); with 0.3 m it removes
+// most of the wander (RTK, 10 Hz or dual-frequency receivers).
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -74,6 +84,8 @@ struct MapMatchingOptions {
   double outlier_sigmas = 3.0;          ///< along-road residuals
   double lateral_outlier_sigmas = 4.0;  ///< lateral distance about its median
   double min_sigma_m = 0.5;        ///< floor of the robust sigma used for rejection
+  /// Std of each fix's speed (white); 0: no smoothing, the constant-offset fit alone.
+  double speed_error_mps = 0.1;
   bool fit_speed_scale = false;    ///< fit b instead of b = ±1
   double max_speed_scale_error = 0.1;  ///< |b| outside 1 ± this: fall back to b = ±1
 };
@@ -88,7 +100,7 @@ struct MatchedSpan {
   std::vector<double> chainage_m;    ///< per sample of the span, monotonic, inside [0, road length]
   double offset_m = 0.0;             ///< a of the model
   double speed_scale = 1.0;          ///< |b| (1 unless fit_speed_scale)
-  double residual_rms_m = 0.0;       ///< along-road residual of the inlier fixes
+  double residual_rms_m = 0.0;       ///< along-road residual of the inlier fixes about the chainage
   double lateral_rms_m = 0.0;        ///< lateral distance of the inlier fixes
   std::size_t fixes_used = 0;
   std::size_t fixes_rejected = 0;    ///< fixes inside the run's time range not used (off road or outliers)

@@ -23,7 +23,14 @@ struct SectionEvaluation {
   double iri_estimate_m_per_km = std::numeric_limits<double>::quiet_NaN();
   double iri_true_m_per_km = std::numeric_limits<double>::quiet_NaN();
   double iri_error = std::numeric_limits<double>::quiet_NaN();  ///< relative
+  /// Chainage error of the estimate: the shift d (|d| <= kMaxChainageOffset_m, 0.05 m
+  /// steps) for which truth(x + d) correlates best with estimate(x), and that
+  /// correlation. Diagnostic only: band_error and band_correlation are at d = 0.
+  double chainage_offset_m = std::numeric_limits<double>::quiet_NaN();
+  double shifted_band_correlation = std::numeric_limits<double>::quiet_NaN();
 };
+
+inline constexpr double kMaxChainageOffset_m = 3.0;
 
 struct EvaluationSummary {
   std::vector<SectionEvaluation> sections;  ///< evaluated sections (truth available, profile present)
@@ -31,6 +38,8 @@ struct EvaluationSummary {
   double median_band_error = 0, worst_band_error = 0;
   double median_band_correlation = 0, worst_band_correlation = 0;  ///< worst = lowest
   double median_iri_error = 0, worst_iri_error = 0;
+  double worst_chainage_offset_m = 0;        ///< largest |chainage_offset_m|
+  double worst_shifted_band_correlation = 0;  ///< lowest
 };
 
 /// One section: estimate (chainage increasing, uniform spacing) vs truth; the IRI of both
@@ -53,7 +62,7 @@ EvaluationSummary evaluate_solve(const std::filesystem::path& solve_dir, const s
 RoadProfile read_profile_csv(const std::filesystem::path& path);
 
 /// CSV of the evaluation: section_id,start_m,end_m,status,band_error,band_correlation,
-/// iri_estimate_m_per_km,iri_true_m_per_km,iri_error.
+/// iri_estimate_m_per_km,iri_true_m_per_km,iri_error,chainage_offset_m,shifted_band_correlation.
 void write_evaluation_csv(const std::filesystem::path& path, const EvaluationSummary& summary);
 
 }  // namespace roadfleet

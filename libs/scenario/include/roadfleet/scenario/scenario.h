@@ -57,6 +57,9 @@ struct Scenario {
   RoadProfile true_profile;  ///< forward lane, tyre-patch filtered, chainage of the road
   std::vector<Vehicle> vehicles;
   std::vector<Pass> passes;
+  /// Per pass, the true front-axle chainage (m, road chainage) at every recorded sample:
+  /// what map matching should recover.
+  std::vector<std::vector<double>> true_chainage_m;
 };
 
 Scenario simulate_scenario(const ScenarioConfig& config);
