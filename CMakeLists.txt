@@ -27,6 +27,7 @@ find_package(GTest REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(GeographicLib REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math interpolators
 if(ROADFLEET_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()

@@ -1,2 +1,2 @@
-roadfleet_library(passfile DEPS roadfleet::vehicle)
+roadfleet_library(passfile DEPS roadfleet::vehicle Boost::headers)
 roadfleet_tests(passfile)

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <numbers>
+
 #include <unistd.h>
 
 #include <cmath>
@@ -245,6 +248,37 @@ TEST(PassKinematics, SpeedInterpolationAndDistance) {
   // 1 s at 10, 2 s ramp 10->20 (30 m), 7 s at 20: 10 + 30 + 140 = 180 m (trapezoid exact for piecewise linear).
   EXPECT_NEAR(d[1000], 180.0, 1e-9);
   EXPECT_NEAR(d[300], 40.0, 1e-9);
+}
+
+TEST(PassKinematics, SmoothSpeedBetweenOneHertzFixes) {
+  // 18 + 5 sin(2 pi t / 8) m/s (accelerating at up to 3.9 m/s²), fixes every second up
+  // to 39 s, samples at 100 Hz to 40 s. Distance against the exact integral: a
+  // quarter of linear interpolation's error where the fixes are, and within 0.5 m after one
+  // second of extrapolation (hold: ~2 m at the worst phase). Measured: 0.08 m vs 0.66 m
+  // for the trapezoid of the fix speeds (linear interpolation).
+  const auto speed = [](double t) { return 18.0 + 5.0 * std::sin(2 * std::numbers::pi * t / 8.0); };
+  const auto distance = [](double t) { return 18.0 * t + 5.0 * 8.0 / (2 * std::numbers::pi) * (1 - std::cos(2 * std::numbers::pi * t / 8.0)); };
+  Pass p;
+  p.vehicle_id = "v";
+  p.start_utc = "2026-12-01T10:00:00Z";
+  p.model = VehicleModel::sprung_mass;
+  for (int i = 0; i <= 4000; ++i) {
+    p.t_s.push_back(i * 0.01);
+    p.accel_z_mps2.push_back(0);
+    if (i % 100 == 0 && i < 4000) p.fixes.push_back({static_cast<std::size_t>(i), 0, 0, speed(i * 0.01)});
+  }
+  const auto d = distance_from_speed(p);
+  double worst_inside = 0;
+  for (int i = 0; i <= 3900; ++i) worst_inside = std::max(worst_inside, std::abs(d[i] - distance(p.t_s[i])));
+  double linear = 0, worst_linear = 0;
+  for (int k = 1; k < 40; ++k) {
+    linear += 0.5 * (speed(k - 1.0) + speed(k));
+    worst_linear = std::max(worst_linear, std::abs(linear - distance(k)));
+  }
+  std::printf("  worst distance error between fixes: %.3f m (linear speed: %.3f m)\n", worst_inside, worst_linear);
+  EXPECT_LT(worst_inside, 0.25 * worst_linear);
+  EXPECT_LT(std::abs(d[4000] - distance(40.0)), 0.5);
+  for (double v : speed_at_samples(p)) EXPECT_GE(v, 0.0);
 }
 
 }  // namespace
