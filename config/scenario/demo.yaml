@@ -8,6 +8,7 @@ scenario:
   model: half_car
   vehicles: 6
   passes_per_vehicle: 2
+  reverse_passes_per_vehicle: 1   # and one pass each back over the other lane
   parameter_spread: 0.10
   speed_min_mps: 12
   speed_max_mps: 25

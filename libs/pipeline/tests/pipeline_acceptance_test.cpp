@@ -28,7 +28,7 @@ EvaluationSummary run(const ScenarioConfig& sc, const PipelineConfig& pc, SolveR
       ev.push_back(e);
       continue;
     }
-    auto e = evaluate_profile(r.section.section_id, r.chainage_m, r.elevation_m, s.true_profile,
+    auto e = evaluate_profile(r.section.section_id, r.chainage_m, r.elevation_m, true_profile(s, r.section.direction),
                               r.section.direction == TravelDirection::reverse);
     e.status = r.status;
     ev.push_back(e);
@@ -44,7 +44,8 @@ EvaluationSummary run(const ScenarioConfig& sc, const PipelineConfig& pc, SolveR
       offs += " " + std::to_string(a.offset_m).substr(0, 5) + "(" + std::to_string(a.correlation).substr(0, 4) + ")";
     double iri_pp = 0, be_pp = 0;
     for (const auto& pp : r.pass_profiles_m) {
-      const auto ep = evaluate_profile(e.section_id, r.chainage_m, pp, s.true_profile);
+      const auto ep = evaluate_profile(e.section_id, r.chainage_m, pp, true_profile(s, r.section.direction),
+                                       r.section.direction == TravelDirection::reverse);
       iri_pp += ep.iri_estimate_m_per_km / r.pass_profiles_m.size();
       be_pp += ep.band_error / r.pass_profiles_m.size();
     }
@@ -91,6 +92,26 @@ TEST(PipelineAcceptance, Slow_HalfCar1kmSixVehiclesGoodGnss) {
   EXPECT_LE(sum.worst_iri_error, 0.10);         // measured 2.8 %
 }
 
+TEST(PipelineAcceptance, Slow_HalfCarBothDirections) {
+  // One pass per vehicle each way; the reverse lane has its own profile. Reverse
+  // sections: map matched towards lower chainage, rear axle ahead in chainage, IRI in
+  // the direction of travel. Measured (seed 2026): IRI error 2.1 % / 5.7 %, band
+  // correlation 0.961 / 0.882 (six passes per section: the GPS datum errs up to 0.5 m).
+  ScenarioConfig sc;
+  sc.passes_per_vehicle = 1;
+  sc.reverse_passes_per_vehicle = 1;
+  PipelineConfig pc;
+  const auto sum = run(sc, pc);
+  std::size_t reverse_sections = 0;
+  for (const auto& e : sum.sections) reverse_sections += e.section_id.find("/rev/") != std::string::npos;
+  EXPECT_GE(reverse_sections, 8u);
+  EXPECT_EQ(sum.sections_without_profile, 0u);
+  EXPECT_LE(sum.median_iri_error, 0.05);
+  EXPECT_LE(sum.worst_iri_error, 0.10);
+  EXPECT_GE(sum.median_band_correlation, 0.93);
+  EXPECT_GE(sum.worst_band_correlation, 0.85);
+}
+
 TEST(PipelineAcceptance, Slow_SprungMass1kmSixVehicles) {
   ScenarioConfig sc;
   sc.model = VehicleModel::sprung_mass;
@@ -112,7 +133,8 @@ double env_or(const char* name, double def) {
   const char* v = std::getenv(name);
   return v ? std::atof(v) : def;
 }
-// Sweep driver (not run by default): ROADFLEET_SWEEP_{SNR,GPS,VEHICLES,SPRUNG,SHORTEST,ALIGN,FAST,SEED}.
+// Sweep driver (not run by default): ROADFLEET_SWEEP_{SNR,GPS,VEHICLES,SPRUNG,SHORTEST,CALIBRATION,CE,
+// ALIGN,FAST,CALSECTIONS,KNOWN,SEED,REVERSE}.
 TEST(PipelineAcceptance, DISABLED_Sweep) {
   ScenarioConfig sc;
   PipelineConfig pc;
@@ -120,6 +142,7 @@ TEST(PipelineAcceptance, DISABLED_Sweep) {
   sc.gps_error_m = env_or("ROADFLEET_SWEEP_GPS", sc.gps_error_m);
   sc.vehicles = static_cast<std::size_t>(env_or("ROADFLEET_SWEEP_VEHICLES", 6));
   sc.seed = static_cast<std::uint64_t>(env_or("ROADFLEET_SWEEP_SEED", 2026));
+  sc.reverse_passes_per_vehicle = static_cast<std::size_t>(env_or("ROADFLEET_SWEEP_REVERSE", 0));
   if (env_or("ROADFLEET_SWEEP_SPRUNG", 0) > 0) sc.model = VehicleModel::sprung_mass;
   pc.shortest_wavelength_m = env_or("ROADFLEET_SWEEP_SHORTEST", pc.shortest_wavelength_m);
   pc.calibration_shortest_wavelength_m = env_or("ROADFLEET_SWEEP_CALIBRATION", pc.calibration_shortest_wavelength_m);

@@ -57,8 +57,10 @@ std::string utc_at(const ScenarioConfig& c, std::size_t pass_index) {
   return buf;
 }
 
+// One pass; `direction` -1 drives from the far end towards chainage 0 (travelled
+// distance u, chainage L - u), mirrored start offset.
 Pass drive(const ScenarioConfig& c, const Road& road, const RoadProfile& profile, const Vehicle& vehicle,
-           std::size_t pass_index, std::mt19937_64& rng, std::vector<double>& true_chainage_m) {
+           std::size_t pass_index, int direction, std::mt19937_64& rng, std::vector<double>& true_chainage_m) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const double dt = 1.0 / c.sample_rate_hz, dtf = dt / kSubsteps;
   const SpeedHistory speed{0.5 * (c.speed_min_mps + c.speed_max_mps), 0.5 * (c.speed_max_mps - c.speed_min_mps),
@@ -66,17 +68,20 @@ Pass drive(const ScenarioConfig& c, const Road& road, const RoadProfile& profile
                            2 * std::numbers::pi * u01(rng)};
   const double record_from_m = c.max_start_offset_m * u01(rng);
   const double record_to_m = road.length_m() - 5.0 * u01(rng);
-  // Front-axle chainage at every fine step from the run-up start to the recording end.
-  std::vector<double> chainage{record_from_m - kRunUp_m}, speeds{speed.at(0)};
-  while (chainage.back() < record_to_m) {
-    const double t = static_cast<double>(chainage.size()) * dtf;
+  // Front-axle travelled distance at every fine step from the run-up start to the recording end.
+  std::vector<double> travelled{record_from_m - kRunUp_m}, speeds{speed.at(0)};
+  while (travelled.back() < record_to_m) {
+    const double t = static_cast<double>(travelled.size()) * dtf;
     speeds.push_back(speed.at(t));
-    chainage.push_back(chainage.back() + 0.5 * dtf * (speeds[speeds.size() - 2] + speeds.back()));
+    travelled.push_back(travelled.back() + 0.5 * dtf * (speeds[speeds.size() - 2] + speeds.back()));
   }
+  std::vector<double> chainage = travelled;
+  if (direction < 0)
+    for (double& x : chainage) x = road.length_m() - x;
   const auto road_at = [&](double x) { return profile.at(x); };
   const bool half_car = vehicle.model() == VehicleModel::half_car;
   const double wheelbase = half_car ? std::get<HalfCarParameters>(vehicle.parameters).wheelbase_m() : 0.0;
-  const AxleRoadInputs in = road_under_axles(road_at, chainage, wheelbase);
+  const AxleRoadInputs in = road_under_axles(road_at, chainage, wheelbase, direction);
 
   std::vector<double> accel, pitch_rate;
   if (half_car) {
@@ -92,7 +97,7 @@ Pass drive(const ScenarioConfig& c, const Road& road, const RoadProfile& profile
   }
   // Recording: every kSubsteps-th fine step from the first one past record_from_m.
   std::size_t first = 0;
-  while (chainage[first] < record_from_m) ++first;
+  while (travelled[first] < record_from_m) ++first;
   Pass pass;
   pass.vehicle_id = vehicle.vehicle_id;
   pass.model = vehicle.model();
@@ -144,7 +149,7 @@ ScenarioConfig load_scenario_config(const std::filesystem::path& path) {
   const YAML::Node node = root["scenario"] ? root["scenario"] : root;
   static const std::vector<std::string> known{
       "road_id", "road_length_m", "turn_deg", "origin_lat_deg", "origin_lon_deg", "heading_deg", "section_length_m",
-      "road_class", "model", "vehicles", "passes_per_vehicle", "parameter_spread", "speed_min_mps", "speed_max_mps",
+      "road_class", "model", "vehicles", "passes_per_vehicle", "reverse_passes_per_vehicle", "parameter_spread", "speed_min_mps", "speed_max_mps",
       "sample_rate_hz", "gps_rate_hz", "gps_error_m", "gps_speed_error_mps", "snr_power_ratio", "max_start_offset_m",
       "start_utc_date", "seed"};
   for (const auto& kv : node) {
@@ -165,6 +170,7 @@ ScenarioConfig load_scenario_config(const std::filesystem::path& path) {
   read_field(node, "model", model, source);
   read_field(node, "vehicles", c.vehicles, source);
   read_field(node, "passes_per_vehicle", c.passes_per_vehicle, source);
+  read_field(node, "reverse_passes_per_vehicle", c.reverse_passes_per_vehicle, source);
   read_field(node, "parameter_spread", c.parameter_spread, source);
   read_field(node, "speed_min_mps", c.speed_min_mps, source);
   read_field(node, "speed_max_mps", c.speed_max_mps, source);
@@ -207,15 +213,29 @@ Scenario simulate_scenario(const ScenarioConfig& c) {
   const RoadProfile raw = generate_iso8608_profile(c.road_class, road.length_m() + 2 * kProfileMargin_m, 0.02,
                                                    c.seed, road_options);
   s.true_profile = tyre_patch_filter(raw);
+  if (c.reverse_passes_per_vehicle > 0)
+    s.true_profile_reverse = tyre_patch_filter(generate_iso8608_profile(
+        c.road_class, road.length_m() + 2 * kProfileMargin_m, 0.02, c.seed + 1, road_options));
 
   for (std::size_t v = 0; v < c.vehicles; ++v) s.vehicles.push_back(perturbed_vehicle(c, v, rng));
   std::size_t pass_index = 0;
   for (std::size_t k = 0; k < c.passes_per_vehicle; ++k)
     for (const Vehicle& vehicle : s.vehicles) {
       s.true_chainage_m.emplace_back();
-      s.passes.push_back(drive(c, road, s.true_profile, vehicle, pass_index++, rng, s.true_chainage_m.back()));
+      s.passes.push_back(drive(c, road, s.true_profile, vehicle, pass_index++, +1, rng, s.true_chainage_m.back()));
+    }
+  for (std::size_t k = 0; k < c.reverse_passes_per_vehicle; ++k)
+    for (const Vehicle& vehicle : s.vehicles) {
+      s.true_chainage_m.emplace_back();
+      s.passes.push_back(
+          drive(c, road, s.true_profile_reverse, vehicle, pass_index++, -1, rng, s.true_chainage_m.back()));
     }
   return s;
+}
+
+const RoadProfile& true_profile(const Scenario& s, TravelDirection direction) {
+  return direction == TravelDirection::reverse && s.true_profile_reverse.size() > 0 ? s.true_profile_reverse
+                                                                                    : s.true_profile;
 }
 
 std::string pass_file_name(const Pass& pass) {
@@ -231,13 +251,17 @@ void write_scenario(const std::filesystem::path& dir, const Scenario& s) {
   std::ofstream(dir / "roads.geojson") << s.network.geojson.dump(1) << "\n";
   for (const Pass& p : s.passes) write_pass_csv(dir / "passes" / pass_file_name(p), p);
   save_vehicles(dir / "truth" / "vehicles.yaml", s.vehicles);
-  std::ofstream prof(dir / "truth" / ("profile_" + s.config.road_id + "_fwd.csv"));
-  prof << "chainage_m,elevation_m\n";
-  char line[64];
-  for (std::size_t i = 0; i < s.true_profile.size(); ++i) {
-    std::snprintf(line, sizeof line, "%.3f,%.9e\n", s.true_profile.chainage_m(i), s.true_profile.elevation_m[i]);
-    prof << line;
-  }
+  const auto write_profile = [&](const RoadProfile& profile, const char* direction) {
+    std::ofstream prof(dir / "truth" / ("profile_" + s.config.road_id + "_" + direction + ".csv"));
+    prof << "chainage_m,elevation_m\n";
+    char line[64];
+    for (std::size_t i = 0; i < profile.size(); ++i) {
+      std::snprintf(line, sizeof line, "%.3f,%.9e\n", profile.chainage_m(i), profile.elevation_m[i]);
+      prof << line;
+    }
+  };
+  write_profile(s.true_profile, "fwd");
+  if (s.true_profile_reverse.size() > 0) write_profile(s.true_profile_reverse, "rev");
 }
 
 }  // namespace roadfleet

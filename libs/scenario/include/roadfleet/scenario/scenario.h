@@ -32,6 +32,9 @@ struct ScenarioConfig {
   VehicleModel model = VehicleModel::half_car;
   std::size_t vehicles = 6;
   std::size_t passes_per_vehicle = 2;
+  /// Further passes per vehicle in the other direction (towards lower chainage), over the
+  /// other lane: its own profile, same class. GPS on the road centreline either way.
+  std::size_t reverse_passes_per_vehicle = 0;
   /// Relative spread (uniform +-) of every parameter around the reference vehicle.
   double parameter_spread = 0.10;
   // Driving and recording
@@ -55,6 +58,7 @@ struct Scenario {
   ScenarioConfig config;
   GeneratedNetwork network;
   RoadProfile true_profile;  ///< forward lane, tyre-patch filtered, chainage of the road
+  RoadProfile true_profile_reverse;  ///< reverse lane (empty without reverse passes), road chainage
   std::vector<Vehicle> vehicles;
   std::vector<Pass> passes;
   /// Per pass, the true front-axle chainage (m, road chainage) at every recorded sample:
@@ -64,8 +68,11 @@ struct Scenario {
 
 Scenario simulate_scenario(const ScenarioConfig& config);
 
+/// The true profile of the lane driven in `direction`.
+const RoadProfile& true_profile(const Scenario& scenario, TravelDirection direction);
+
 /// Writes DIR/roads.geojson, DIR/passes/<pass>.csv, DIR/truth/vehicles.yaml and
-/// DIR/truth/profile_<road>_fwd.csv (chainage_m,elevation_m).
+/// DIR/truth/profile_<road>_fwd.csv (chainage_m,elevation_m), and _rev.csv with reverse passes.
 void write_scenario(const std::filesystem::path& dir, const Scenario& scenario);
 
 /// File name of a pass inside DIR/passes.
