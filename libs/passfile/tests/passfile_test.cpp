@@ -228,15 +228,21 @@ TEST(PassDirectory, BadFileDoesNotLoseGoodOnes) {
   EXPECT_THROW(read_pass_directory(dir / "missing"), std::runtime_error);
 }
 
-TEST(PassKinematics, SpeedInterpolationAndDistance) {
+// A sprung-mass pass of `samples` samples at 100 Hz, no fix yet.
+Pass pass_at_100_hz(int samples) {
   Pass p;
   p.vehicle_id = "v";
   p.start_utc = "2026-12-01T10:00:00Z";
   p.model = VehicleModel::sprung_mass;
-  for (int i = 0; i <= 1000; ++i) {
+  for (int i = 0; i < samples; ++i) {
     p.t_s.push_back(i * 0.01);
     p.accel_z_mps2.push_back(0);
   }
+  return p;
+}
+
+TEST(PassKinematics, SpeedInterpolationAndDistance) {
+  Pass p = pass_at_100_hz(1001);
   EXPECT_THROW(speed_at_samples(p), std::invalid_argument);
   p.fixes = {{100, 0, 0, 10.0}, {300, 0, 0, 20.0}, {800, 0, 0, 20.0}};
   const auto v = speed_at_samples(p);
@@ -258,15 +264,8 @@ TEST(PassKinematics, SmoothSpeedBetweenOneHertzFixes) {
   // for the trapezoid of the fix speeds (linear interpolation).
   const auto speed = [](double t) { return 18.0 + 5.0 * std::sin(2 * std::numbers::pi * t / 8.0); };
   const auto distance = [](double t) { return 18.0 * t + 5.0 * 8.0 / (2 * std::numbers::pi) * (1 - std::cos(2 * std::numbers::pi * t / 8.0)); };
-  Pass p;
-  p.vehicle_id = "v";
-  p.start_utc = "2026-12-01T10:00:00Z";
-  p.model = VehicleModel::sprung_mass;
-  for (int i = 0; i <= 4000; ++i) {
-    p.t_s.push_back(i * 0.01);
-    p.accel_z_mps2.push_back(0);
-    if (i % 100 == 0 && i < 4000) p.fixes.push_back({static_cast<std::size_t>(i), 0, 0, speed(i * 0.01)});
-  }
+  Pass p = pass_at_100_hz(4001);
+  for (int i = 0; i < 4000; i += 100) p.fixes.push_back({static_cast<std::size_t>(i), 0, 0, speed(i * 0.01)});
   const auto d = distance_from_speed(p);
   double worst_inside = 0;
   for (int i = 0; i <= 3900; ++i) worst_inside = std::max(worst_inside, std::abs(d[i] - distance(p.t_s[i])));
