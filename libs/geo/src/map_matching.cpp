@@ -1,7 +1,6 @@
 #include "roadfleet/geo/map_matching.h"
 
 #include "roadfleet/signal/random_walk_smoother.h"
-
 #include "roadfleet/signal/statistics.h"
 
 #include <GeographicLib/LocalCartesian.hpp>
@@ -132,7 +131,6 @@ struct Run {
 struct LineFit {
   double a = 0, b = 1;
   std::vector<bool> inlier;
-  double rms = 0;
 };
 
 /// Least squares of c = a + b s over the inliers; b fixed to `sign` unless free_b.
@@ -202,18 +200,8 @@ LineFit robust_fit(const std::vector<double>& s, const std::vector<double>& c, c
     solve(s, c, sign, free_b, f);
     if (!changed) break;
   }
-  double sum = 0;
-  std::size_t n = 0;
-  for (std::size_t j = 0; j < s.size(); ++j)
-    if (f.inlier[j]) {
-      const double e = c[j] - (f.a + f.b * s[j]);
-      sum += e * e;
-      ++n;
-    }
-  f.rms = n ? std::sqrt(sum / double(n)) : 0.0;
   return f;
 }
-
 
 /// Variance of the distance error that the trapezoid of the fix speeds accumulates
 /// between fixes j1 < j2, for independent speed errors of std sigma at every fix: each
@@ -353,28 +341,23 @@ std::vector<MatchedSpan> match_pass(const NetworkProjector& proj, const Pass& pa
     if (run.fixes[k_last] + (m - 1 - k_last) == n_fix - 1 && run.fixes.back() == n_fix - 1) last = pass.size() - 1;
     // The fit's residual at the inlier fixes still holds the random walk that integrating
     // noisy speeds leaves; smoothed against the fixes' white error it is added back.
-    std::vector<std::size_t> at_sample;
-    std::vector<double> correction;
-    {
-      std::vector<std::size_t> used;
-      for (std::size_t k = 0; k < m; ++k)
-        if (fit.inlier[k]) used.push_back(k);
-      std::vector<double> y(used.size()), step(used.size(), 0.0);
-      for (std::size_t u = 0; u < used.size(); ++u) {
-        y[u] = c[used[u]] - (fit.a + fit.b * s[used[u]]);
-        if (u > 0) step[u] = speed_walk_variance(pass, run.fixes[used[u - 1]], run.fixes[used[u]], opt.speed_error_mps);
-        at_sample.push_back(fixes[run.fixes[used[u]]].sample_index);
-      }
-      correction = y;
-      if (opt.speed_error_mps > 0 && used.size() >= 3) {
-        correction = smooth_random_walk(y, step, gps_error_variance(y, step));
-      } else {
-        std::fill(correction.begin(), correction.end(), 0.0);
-      }
-      double sum = 0;
-      for (std::size_t u = 0; u < used.size(); ++u) sum += (y[u] - correction[u]) * (y[u] - correction[u]);
-      span.residual_rms_m = used.empty() ? 0.0 : std::sqrt(sum / double(used.size()));
+    std::vector<std::size_t> at_sample;  // of the inlier fixes (at least 2, see above)
+    std::vector<double> residual, step;
+    for (std::size_t k = 0, previous = 0; k < m; ++k) {
+      if (!fit.inlier[k]) continue;
+      step.push_back(residual.empty()
+                         ? 0.0
+                         : speed_walk_variance(pass, run.fixes[previous], run.fixes[k], opt.speed_error_mps));
+      residual.push_back(c[k] - (fit.a + fit.b * s[k]));
+      at_sample.push_back(fixes[run.fixes[k]].sample_index);
+      previous = k;
     }
+    const std::vector<double> correction = opt.speed_error_mps > 0
+                                               ? smooth_random_walk(residual, step, gps_error_variance(residual, step))
+                                               : std::vector<double>(residual.size(), 0.0);
+    double sum_sq = 0;
+    for (std::size_t u = 0; u < residual.size(); ++u) sum_sq += std::pow(residual[u] - correction[u], 2);
+    span.residual_rms_m = std::sqrt(sum_sq / double(residual.size()));
     // Linear in samples between the inlier fixes, held beyond the first and last.
     auto correction_at = [&](std::size_t i) {
       const auto it = std::upper_bound(at_sample.begin(), at_sample.end(), i);

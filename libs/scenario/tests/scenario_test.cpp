@@ -148,7 +148,7 @@ ChainageErrors chainage_errors(double gps_error_m, const MapMatchingOptions& opt
 }
 
 TEST(Scenario, MapMatchedChainageErrorOfTheDefaultCampaign) {
-  // Measured (seed 2026, 200 Hz): 3 m GPS: 0.33 m, wander 0.87 m, fleet mean within
+  // Measured (seed 2026, 200 Hz): 3 m GPS: 0.33 m, wander 0.88 m, fleet mean within
   // 0.13 m; 0.3 m GPS: 0.03 m, wander 0.48 m, and 0.84 m without the smoother.
   const ChainageErrors coarse = chainage_errors(3.0);
   EXPECT_LT(coarse.rms_pass_mean_m, 0.8);  // ~3 m / sqrt(50 fixes), plus the speed walk
