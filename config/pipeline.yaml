@@ -4,6 +4,7 @@
 grid_spacing_m: 0.05          # consensus / profile grid along the road
 section_margin_m: 20.0        # each section solved on [start - margin, end + margin]; reported on [start, end]
 min_coverage_margin_m: 2.0    # a pass must cover the section plus this on each side (after settling, both axles)
+road_end_allowance_m: 15.0    # at a road's ends: to within this of the end; solved on what the passes cover
 min_distinct_vehicles: 3      # fewer distinct (uncalibrated) vehicles: section not solved
 shortest_wavelength_m: 1.0    # band limit of the measured signals: cut-off = max speed / this (inverse/band_limit.h)
 calibration_shortest_wavelength_m: 1.5  # vehicle parameters searched on >= 1.5 m only: no noise bias (consensus/fleet_consensus.h)

@@ -88,6 +88,7 @@ std::vector<Section> RoadNetwork::sections(const Road& road, TravelDirection d) 
     s.index = k;
     s.start_m = double(k) * road.section_length_m;
     s.end_m = k + 1 == n ? road.length_m() : double(k + 1) * road.section_length_m;
+    s.road_length_m = road.length_m();
     out.push_back(std::move(s));
   }
   return out;

@@ -52,7 +52,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   if (!node || node.IsNull()) return c;
   const Reader r{source};
   r.check_keys(node, "",
-               {"grid_spacing_m", "section_margin_m", "min_coverage_margin_m", "min_distinct_vehicles",
+               {"grid_spacing_m", "section_margin_m", "min_coverage_margin_m", "road_end_allowance_m", "min_distinct_vehicles",
                 "map_matching", "shortest_wavelength_m", "calibration_shortest_wavelength_m", "settle_time_s", "drift_cutoff_wavelength_m", "consensus",
                 "alignment", "iri", "default_wheelbase_m", "wheelbase_m", "fast_path", "calibration_merge",
                 "calibrate_sections", "threads"});
@@ -61,6 +61,8 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   r.get(node, "", "section_margin_m", c.section_margin_m);
   if (c.section_margin_m < 0) r.fail("section_margin_m", "must be >= 0");
   r.get(node, "", "min_coverage_margin_m", c.min_coverage_margin_m);
+  r.get(node, "", "road_end_allowance_m", c.road_end_allowance_m);
+  if (c.road_end_allowance_m < 0) r.fail("road_end_allowance_m", "must be >= 0");
   r.get(node, "", "min_distinct_vehicles", c.min_distinct_vehicles);
   if (c.min_distinct_vehicles < 1) r.fail("min_distinct_vehicles", "must be >= 1");
   r.get(node, "", "shortest_wavelength_m", c.shortest_wavelength_m);

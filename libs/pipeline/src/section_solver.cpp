@@ -76,8 +76,11 @@ std::vector<PassSegment> segment_pass(const NetworkProjector& projector, const P
         cover_lo = std::max(cover_lo, std::min(a, b));
         cover_hi = std::min(cover_hi, std::max(a, b));
       }
-      if (cover_lo > sec.start_m - config.min_coverage_margin_m ||
-          cover_hi < sec.end_m + config.min_coverage_margin_m) {
+      const double need_lo = sec.at_road_start() ? sec.start_m + config.road_end_allowance_m
+                                                 : sec.start_m - config.min_coverage_margin_m;
+      const double need_hi = sec.at_road_end() ? sec.end_m - config.road_end_allowance_m
+                                               : sec.end_m + config.min_coverage_margin_m;
+      if (cover_lo > need_lo || cover_hi < need_hi) {
         // Partly covered: recording started/ended or the vehicle left the road inside it.
         if (cover_hi > sec.start_m && cover_lo < sec.end_m)
           warn("section " + sec.section_id + " only partly covered (" + std::to_string(cover_lo) + " to " +
@@ -533,13 +536,20 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     for (std::size_t p = 0; p < P; ++p)
       passes[p] = remove_drift(pass_column(cr.profiles, p, hc), h, config.drift_cutoff_wavelength_m);
 
-    const std::size_t n = static_cast<std::size_t>(std::floor(section.length_m() / h + 1e-9)) + 1;
+    // Reported on the section, or at a road end on what every pass covers of it.
+    const double grid_lo = fd.grid_start_m, grid_hi = fd.grid_start_m + h * static_cast<double>(G - 1);
+    const double report_lo = section.at_road_start() ? std::max(section.start_m, grid_lo) : section.start_m;
+    const double report_hi = section.at_road_end() ? std::min(section.end_m, grid_hi) : section.end_m;
+    if (!(report_hi - report_lo >= section.length_m() - 2 * config.road_end_allowance_m - 1e-9))
+      throw std::runtime_error("the passes' common stretch does not cover the section (" + std::to_string(grid_lo) +
+                               " to " + std::to_string(grid_hi) + " m)");
+    const std::size_t n = static_cast<std::size_t>(std::floor((report_hi - report_lo) / h + 1e-9)) + 1;
     r.chainage_m.resize(n);
     r.elevation_m.resize(n);
     r.spread_m.resize(n);
     r.pass_profiles_m.assign(P, std::vector<double>(n));
     for (std::size_t j = 0; j < n; ++j) {
-      const double x = std::min(section.start_m + static_cast<double>(j) * h, section.end_m);
+      const double x = std::min(report_lo + static_cast<double>(j) * h, report_hi);
       r.chainage_m[j] = x;
       r.elevation_m[j] = interp_grid(consensus, fd.grid_start_m, h, x);
       r.spread_m[j] = interp_grid(cr.spread_m, fd.grid_start_m, h, x);
@@ -555,8 +565,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     std::vector<double> dist(n), elev(n);
     for (std::size_t j = 0; j < n; ++j) {
       const std::size_t k = section.direction == TravelDirection::forward ? j : n - 1 - j;
-      dist[j] = section.direction == TravelDirection::forward ? r.chainage_m[k] - section.start_m
-                                                             : section.end_m - r.chainage_m[k];
+      dist[j] = section.direction == TravelDirection::forward ? r.chainage_m[k] - report_lo : report_hi - r.chainage_m[k];
       elev[j] = r.elevation_m[k];
     }
     r.iri_m_per_km = iri_m_per_km(dist, elev, config.iri);

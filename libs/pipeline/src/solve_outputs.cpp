@@ -104,7 +104,7 @@ void write_solve_outputs(const std::filesystem::path& out, const RoadNetwork& ne
       std::string offs;
       for (const auto& a : r.alignments) offs += (offs.empty() ? "" : ";") + g(a.offset_m, 4);
       o << r.section.section_id << ',' << r.section.road_id << ',' << to_string(r.section.direction) << ','
-        << g(r.section.start_m) << ',' << g(r.section.end_m) << ',' << r.n_passes << ',' << r.n_vehicles << ','
+        << g(r.reported_start_m()) << ',' << g(r.reported_end_m()) << ',' << r.n_passes << ',' << r.n_vehicles << ','
         << (p ? g(r.iri_m_per_km, 6) : "") << ',' << (p && std::isfinite(r.gd_n0_m3) ? to_string(r.iso_class) : "")
         << ',' << r.status << ',' << (p ? g(r.gd_n0_m3, 6) : "") << ',' << g(r.objective, 6) << ','
         << (p ? g(mean_finite(r.spread_m), 6) : "") << ',' << g(r.solve_seconds, 4) << ',' << offs << '\n';

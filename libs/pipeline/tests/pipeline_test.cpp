@@ -24,6 +24,9 @@ TEST(PipelineConfig, DefaultFileMatchesDefaults) {
   const PipelineConfig d;
   EXPECT_EQ(c.grid_spacing_m, d.grid_spacing_m);
   EXPECT_EQ(c.section_margin_m, d.section_margin_m);
+  EXPECT_EQ(c.min_coverage_margin_m, d.min_coverage_margin_m);
+  EXPECT_EQ(c.road_end_allowance_m, d.road_end_allowance_m);
+  EXPECT_EQ(c.map_matching.speed_error_mps, d.map_matching.speed_error_mps);
   EXPECT_EQ(c.min_distinct_vehicles, d.min_distinct_vehicles);
   EXPECT_EQ(c.shortest_wavelength_m, d.shortest_wavelength_m);
   EXPECT_EQ(c.drift_cutoff_wavelength_m, d.drift_cutoff_wavelength_m);
@@ -133,14 +136,19 @@ TEST(SectionSolver, SegmentsCoverSectionsWithMargins) {
   std::vector<std::string> warnings;
   const auto segs = segment_pass(s.network.network, s.passes[0], pc, &warnings);
   ASSERT_GE(segs.size(), 2u);
+  bool road_end_section = false;
   for (const auto& g : segs) {
     const Section sec = *s.network.network.find_section(g.section_id);
     EXPECT_LE(g.front_chainage_m.front(), sec.start_m - pc.min_coverage_margin_m);
-    EXPECT_GE(g.front_chainage_m.back(), sec.end_m + pc.min_coverage_margin_m);
+    // At the road's end: to within road_end_allowance_m of it (both axles).
+    road_end_section |= sec.at_road_end();
+    EXPECT_GE(g.front_chainage_m.back(), sec.at_road_end() ? sec.end_m - pc.road_end_allowance_m
+                                                           : sec.end_m + pc.min_coverage_margin_m);
     EXPECT_GE(g.front_chainage_m.front(), sec.start_m - pc.section_margin_m - 0.1);
     EXPECT_EQ(g.accel_mps2.size(), g.front_chainage_m.size());
     EXPECT_TRUE(g.pitch_rate_radps.empty());
   }
+  EXPECT_TRUE(road_end_section);
 }
 
 TEST(SectionSolver, PassShifted8mIsRealigned) {

@@ -15,8 +15,8 @@ fleet::SectionProfile to_dds(const SectionResult& r, std::uint32_t revision, std
   s.section_id(r.section.section_id);
   s.road_id(r.section.road_id);
   s.direction(std::string(to_string(r.section.direction)));
-  s.start_m(r.chainage_m.empty() ? r.section.start_m : r.chainage_m.front());
-  s.end_m(r.section.end_m);
+  s.start_m(r.reported_start_m());
+  s.end_m(r.reported_end_m());
   s.spacing_m(r.spacing_m);
   s.elevations_m(r.elevation_m);
   s.band_spread_m(r.spread_m);

@@ -112,16 +112,25 @@ TEST_F(SolverCoreTest, ChunkedPassesOutOfOrderAreSolvedOnce) {
   ASSERT_TRUE(core->wait_idle(60s));
   ASSERT_EQ(rec.acks.size(), 4u);
   for (const auto& a : rec.acks) EXPECT_TRUE(a.accepted()) << a.pass_id() << ": " << a.reason();
-  ASSERT_EQ(rec.profiles.size(), 3u);  // R1/fwd/1..3 fully covered
+  // R1/fwd/1..3 fully covered by all four; the road-end sections 0 and 4 by the
+  // calibrated vehicles that reach them, on what they cover (road_end_allowance_m).
+  std::size_t inner = 0;
   for (const auto& p : rec.profiles) {
     EXPECT_EQ(p.revision(), 1u);
-    EXPECT_EQ(p.n_vehicles(), 4u);
     EXPECT_GT(p.iri_m_per_km(), 2.0);
     EXPECT_LT(p.iri_m_per_km(), 8.0);
+    if (p.section_id() == "R1/fwd/0" || p.section_id() == "R1/fwd/4") {
+      EXPECT_GE(p.elevations_m().size(), 1701u);  // >= 85 m at 0.05 m
+      EXPECT_LE(p.elevations_m().size(), 2001u);
+      continue;
+    }
+    ++inner;
+    EXPECT_EQ(p.n_vehicles(), 4u);
     EXPECT_EQ(p.elevations_m().size(), 2001u);  // 100 m at 0.05 m
   }
+  EXPECT_EQ(inner, 3u);
   EXPECT_EQ(rec.calibrations.size() >= 4, true);
-  EXPECT_EQ(core->stats().sections_solved, 3u);
+  EXPECT_EQ(core->stats().sections_solved, rec.profiles.size());
 }
 
 TEST_F(SolverCoreTest, StateSurvivesRestartAndResolveIncrementsRevision) {
@@ -145,8 +154,13 @@ TEST_F(SolverCoreTest, StateSurvivesRestartAndResolveIncrementsRevision) {
   EXPECT_EQ(core->stats().passes_duplicate, 1u);
   core->on_chunk(to_dds_chunks(passes[2], "t", 100000)[0]);
   ASSERT_TRUE(core->wait_idle(60s));
-  ASSERT_EQ(rec.profiles.size(), 3u);
-  for (const auto& p : rec.profiles) EXPECT_EQ(p.n_vehicles(), 3u);
+  std::size_t inner = 0;
+  for (const auto& p : rec.profiles)
+    if (p.section_id() != "R1/fwd/0" && p.section_id() != "R1/fwd/4") {
+      ++inner;
+      EXPECT_EQ(p.n_vehicles(), 3u);
+    }
+  EXPECT_EQ(inner, 3u);
 
   fleet::Query q;
   q.correlation_id("c-1");

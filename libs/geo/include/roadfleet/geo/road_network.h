@@ -53,7 +53,10 @@ struct Section {
   std::size_t index = 0;
   double start_m = 0.0;  ///< road chainage, start_m < end_m for both directions
   double end_m = 0.0;
+  double road_length_m = 0.0;  ///< of its road: the first section starts at 0, the last ends here
   double length_m() const { return end_m - start_m; }
+  bool at_road_start() const { return start_m <= 0.0; }
+  bool at_road_end() const { return end_m >= road_length_m; }
 };
 
 std::string make_section_id(std::string_view road_id, TravelDirection d, std::size_t index);

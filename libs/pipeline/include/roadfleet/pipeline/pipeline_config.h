@@ -55,6 +55,10 @@ struct PipelineConfig {
   double section_margin_m = 20.0;
   /// A pass segment must cover the section itself plus this much on each side.
   double min_coverage_margin_m = 2.0;
+  /// Nothing lies beyond a road's ends for margins, settling or the rear axle (map
+  /// matching ends spans there), so a section at a road end only needs passes that cover
+  /// it to within this of the end; it is solved and reported on what they all cover.
+  double road_end_allowance_m = 15.0;
   std::size_t min_distinct_vehicles = 3;
   MapMatchingOptions map_matching{};
   /// Band limit of the measured signals: cut-off = max speed of the pass / this (band_limit.h).

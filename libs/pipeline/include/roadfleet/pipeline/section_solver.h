@@ -143,8 +143,9 @@ struct SectionResult {
   std::string status = kStatusNoData;  ///< one of kStatus*
   std::string message;                 ///< detail for errors / insufficient data
   double spacing_m = 0.0;
-  /// Consensus profile on the grid covering [start_m, end_m] (road chainage, increasing
-  /// for both directions), long wavelengths above the drift cut-off removed.
+  /// Consensus profile on the grid covering the section [start_m, end_m] (at a road end:
+  /// what every pass covers of it, PipelineConfig::road_end_allowance_m), road chainage
+  /// increasing for both directions, long wavelengths above the drift cut-off removed.
   std::vector<double> chainage_m, elevation_m;
   std::vector<double> spread_m;        ///< std across the aligned profiles per grid point
   /// Each pass's aligned profile on the same grid (mean of its axles for half-cars), for plots.
@@ -162,6 +163,9 @@ struct SectionResult {
   double solve_seconds = 0.0;
 
   bool has_profile() const { return status == kStatusSolved || status == kStatusFastPath; }
+  /// The stretch the profile (and IRI) covers: the section's unless clipped at a road end.
+  double reported_start_m() const { return chainage_m.empty() ? section.start_m : chainage_m.front(); }
+  double reported_end_m() const { return chainage_m.empty() ? section.end_m : chainage_m.back(); }
 };
 
 /// Solves one section from the segments that cover it (segments of other sections are
