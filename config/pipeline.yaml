@@ -13,6 +13,7 @@ drift_cutoff_wavelength_m: 100.0  # remove_drift high-pass: gain 0.9999 at 30 m,
 default_wheelbase_m: 4.75     # half-car D1 + D2 when the vehicle is not listed below nor known (Table 1)
 wheelbase_m: {}               # per vehicle_id, e.g. {veh-01: 4.6}
 fast_path: true               # sections whose vehicles are all calibrated: direct inverse + mean, no search
+min_fast_path_passes: 3       # ... from at least this many passes
 calibration_merge: running_mean   # running_mean | latest
 calibrate_sections: 2         # consensus sections after which a vehicle counts as calibrated
 threads: 1                    # consensus objective threads (0 = all cores)

@@ -306,6 +306,12 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
                  " calibrated)";
     return finish();
   }
+  if (fast && r.n_passes < config.min_fast_path_passes) {
+    r.status = kStatusInsufficientVehicles;
+    r.message += std::to_string(r.n_passes) + " pass(es) of calibrated vehicles, " +
+                 std::to_string(config.min_fast_path_passes) + " needed";
+    return finish();
+  }
 
   try {
     // Parameters for the alignment inverse: calibration if any, else nominal.

@@ -20,7 +20,13 @@ EvaluationSummary run(const ScenarioConfig& sc, const PipelineConfig& pc, SolveR
     for (const auto& v : s.vehicles) book.add_known(v);
   SolveReport rep = solve_offline(s.network.network, s.passes, pc, book);
   std::vector<SectionEvaluation> ev;
+  std::vector<const SectionResult*> evaluated;  // parallel to ev
   for (const auto& r : rep.sections) {
+    if (r.status == kStatusInsufficientVehicles) {  // not published; not an accuracy miss
+      std::printf("  %-10s not solved: %s\n", r.section.section_id.c_str(), r.message.c_str());
+      continue;
+    }
+    evaluated.push_back(&r);
     if (!r.has_profile()) {
       SectionEvaluation e;
       e.section_id = r.section.section_id;
@@ -37,7 +43,7 @@ EvaluationSummary run(const ScenarioConfig& sc, const PipelineConfig& pc, SolveR
   const auto sum = summarise(std::move(ev));
   for (std::size_t k = 0; k < sum.sections.size(); ++k) {
     const auto& e = sum.sections[k];
-    const auto& r = rep.sections[k];
+    const auto& r = *evaluated[k];
     if (!r.has_profile()) continue;
     std::string offs;
     for (const auto& a : r.alignments)

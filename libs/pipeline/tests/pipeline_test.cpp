@@ -26,6 +26,7 @@ TEST(PipelineConfig, DefaultFileMatchesDefaults) {
   EXPECT_EQ(c.section_margin_m, d.section_margin_m);
   EXPECT_EQ(c.min_coverage_margin_m, d.min_coverage_margin_m);
   EXPECT_EQ(c.road_end_allowance_m, d.road_end_allowance_m);
+  EXPECT_EQ(c.min_fast_path_passes, d.min_fast_path_passes);
   EXPECT_EQ(c.map_matching.speed_error_mps, d.map_matching.speed_error_mps);
   EXPECT_EQ(c.min_distinct_vehicles, d.min_distinct_vehicles);
   EXPECT_EQ(c.shortest_wavelength_m, d.shortest_wavelength_m);
@@ -220,10 +221,16 @@ TEST(SectionSolver, InsufficientVehiclesAndFastPathCarry) {
   const SolveReport rep2 = solve_offline(s2.network.network, s2.passes, pc, empty);
   ASSERT_FALSE(rep2.sections.empty());
   for (const auto& r : rep2.sections) EXPECT_EQ(r.status, kStatusInsufficientVehicles);
-  // Same two vehicles known: fast path.
+  // Same two vehicles known: too few passes for the fast path (min_fast_path_passes 3) ...
   CalibrationBook known = make_calibration_book(pc);
   for (const auto& v : s2.vehicles) known.add_known(v);
-  const SolveReport rep3 = solve_offline(s2.network.network, s2.passes, pc, known);
+  CalibrationBook known_too = known;
+  for (const auto& r : solve_offline(s2.network.network, s2.passes, pc, known).sections)
+    EXPECT_EQ(r.status, kStatusInsufficientVehicles) << r.message;
+  // ... unless two are enough.
+  PipelineConfig two_passes = pc;
+  two_passes.min_fast_path_passes = 2;
+  const SolveReport rep3 = solve_offline(s2.network.network, s2.passes, two_passes, known_too);
   for (const auto& r : rep3.sections) EXPECT_EQ(r.status, kStatusFastPath);
 
   // Outputs.

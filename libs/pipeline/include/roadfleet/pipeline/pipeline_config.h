@@ -83,8 +83,11 @@ struct PipelineConfig {
   double default_wheelbase_m = 4.75;
   std::map<std::string, double> wheelbase_m;  ///< per vehicle_id
   /// A section whose vehicles are all calibrated is inverted directly with the known
-  /// parameters and averaged (no search), even with fewer than min_distinct_vehicles.
+  /// parameters and averaged (no search), even with fewer than min_distinct_vehicles...
   bool fast_path = true;
+  /// ...but from at least this many passes: one pass's chainage errs by ~0.5 m with 3 m
+  /// GPS and its sensor noise is not averaged (IRI errors of 5-13 % measured).
+  std::size_t min_fast_path_passes = 3;
   CalibrationMerge calibration_merge = CalibrationMerge::running_mean;
   /// A vehicle counts as calibrated (anchor / fast path) after this many consensus sections.
   std::size_t calibrate_sections = 2;
