@@ -29,6 +29,54 @@ void fill_lanes(std::span<const HalfCarParameters> lanes, bool front, double dt,
   }
 }
 
+// One axle's Newmark state for K trials, and the output of the previous sample (for the
+// grid interpolation).
+struct AxleLanes {
+  alignas(64) double y[K], v[K], a[K], out[K], prev[K];
+};
+
+// The axle's state at sample 0 from the body's (Eq. 23-26 with zero relative motion).
+[[gnu::always_inline]] inline void start_axle(const LaneCoefficients& c, double a0, double x0, double v0, double th0,
+                                              double thd0, double thdd0, AxleLanes& s) {
+  for (int k = 0; k < K; ++k) {
+    const double force = c.fpa[k] * thdd0 + c.fba[k] * a0;
+    s.v[k] = v0 + c.lever[k] * thd0;
+    s.y[k] = x0 + c.lever[k] * th0 - force / c.ks[k];
+    s.a[k] = a0 + c.lever[k] * thdd0;
+    s.out[k] = s.y[k] + (c.mu[k] * s.a[k] - force) * c.inv_kt[k];
+  }
+}
+
+// One Newmark step of the axle (Eq. 27-31), K trials.
+[[gnu::always_inline]] inline void step_axle(const LaneCoefficients& c, double ai, double xi, double vi, double ti,
+                                             double tdi, double tddi, double dt, double c_x0, double c_v0,
+                                             double c_x1, double c_v1, AxleLanes& s) {
+#pragma GCC ivdep
+  for (int k = 0; k < K; ++k) {
+    s.prev[k] = s.out[k];
+    const double force = c.fpa[k] * tddi + c.fba[k] * ai;
+    const double y_pred = s.y[k] + dt * s.v[k] + c_x0 * s.a[k];
+    const double v_pred = s.v[k] + c_v0 * s.a[k];
+    const double g = c.ks[k] * (xi + c.lever[k] * ti) + c.cs[k] * (vi + c.lever[k] * tdi) - force;
+    const double acc = (g - c.ks[k] * y_pred - c.cs[k] * v_pred) * c.inv_eff[k];
+    s.a[k] = acc;
+    s.y[k] = y_pred + c_x1 * acc;
+    s.v[k] = v_pred + c_v1 * acc;
+    s.out[k] = s.y[k] + (c.mu[k] * acc - force) * c.inv_kt[k];
+  }
+}
+
+// Grid values whose upper neighbour is sample i, interpolated between samples i-1 and i.
+[[gnu::always_inline]] inline const GridSampleEvent* emit_grid(const GridSampleEvent* e, const GridSampleEvent* end,
+                                                               std::size_t i, const AxleLanes& s, double* out) {
+  for (; e != end && e->hi == i; ++e) {
+    const double w = e->weight;
+    double* o = out + static_cast<std::size_t>(e->grid) * K;
+    for (int k = 0; k < K; ++k) o[k] = (1.0 - w) * s.prev[k] + w * s.out[k];
+  }
+  return e;
+}
+
 // axle_profile (invert_half_car.cpp, Eq. 23-31) for K trials and both axles at once,
 // emitting grid values through the interpolation events instead of storing per sample.
 // Lane arithmetic is identical to the scalar version's order of operations.
@@ -47,58 +95,14 @@ void half_car_kernel(const BodyKinematics& body, NewmarkConstants nm, const Lane
   const double* thdd = body.theta_acc_radps2.data();
   const double c_v0 = dt * (1.0 - nm.gamma), c_v1 = dt * nm.gamma;
   const double c_x0 = dt * dt * (0.5 - nm.beta), c_x1 = dt * dt * nm.beta;
-  alignas(64) double yf[K], vf[K], af[K], of[K], pf[K];
-  alignas(64) double yr[K], vr[K], ar[K], orr[K], pr[K];
-  for (int k = 0; k < K; ++k) {
-    double force = cf.fpa[k] * thdd[0] + cf.fba[k] * a[0];
-    vf[k] = vb[0] + cf.lever[k] * thd[0];
-    yf[k] = xb[0] + cf.lever[k] * th[0] - force / cf.ks[k];
-    af[k] = a[0] + cf.lever[k] * thdd[0];
-    of[k] = yf[k] + (cf.mu[k] * af[k] - force) * cf.inv_kt[k];
-    force = cr.fpa[k] * thdd[0] + cr.fba[k] * a[0];
-    vr[k] = vb[0] + cr.lever[k] * thd[0];
-    yr[k] = xb[0] + cr.lever[k] * th[0] - force / cr.ks[k];
-    ar[k] = a[0] + cr.lever[k] * thdd[0];
-    orr[k] = yr[k] + (cr.mu[k] * ar[k] - force) * cr.inv_kt[k];
-  }
+  AxleLanes front, rear;
+  start_axle(cf, a[0], xb[0], vb[0], th[0], thd[0], thdd[0], front);
+  start_axle(cr, a[0], xb[0], vb[0], th[0], thd[0], thdd[0], rear);
   for (std::size_t i = 1; i < n; ++i) {
-    const double ai = a[i], xi = xb[i], vi = vb[i], ti = th[i], tdi = thd[i], tddi = thdd[i];
-#pragma GCC ivdep
-    for (int k = 0; k < K; ++k) {
-      pf[k] = of[k];
-      const double force = cf.fpa[k] * tddi + cf.fba[k] * ai;
-      const double y_pred = yf[k] + dt * vf[k] + c_x0 * af[k];
-      const double v_pred = vf[k] + c_v0 * af[k];
-      const double g = cf.ks[k] * (xi + cf.lever[k] * ti) + cf.cs[k] * (vi + cf.lever[k] * tdi) - force;
-      const double acc = (g - cf.ks[k] * y_pred - cf.cs[k] * v_pred) * cf.inv_eff[k];
-      af[k] = acc;
-      yf[k] = y_pred + c_x1 * acc;
-      vf[k] = v_pred + c_v1 * acc;
-      of[k] = yf[k] + (cf.mu[k] * acc - force) * cf.inv_kt[k];
-    }
-#pragma GCC ivdep
-    for (int k = 0; k < K; ++k) {
-      pr[k] = orr[k];
-      const double force = cr.fpa[k] * tddi + cr.fba[k] * ai;
-      const double y_pred = yr[k] + dt * vr[k] + c_x0 * ar[k];
-      const double v_pred = vr[k] + c_v0 * ar[k];
-      const double g = cr.ks[k] * (xi + cr.lever[k] * ti) + cr.cs[k] * (vi + cr.lever[k] * tdi) - force;
-      const double acc = (g - cr.ks[k] * y_pred - cr.cs[k] * v_pred) * cr.inv_eff[k];
-      ar[k] = acc;
-      yr[k] = y_pred + c_x1 * acc;
-      vr[k] = v_pred + c_v1 * acc;
-      orr[k] = yr[k] + (cr.mu[k] * acc - force) * cr.inv_kt[k];
-    }
-    for (; fe != fe_end && fe->hi == i; ++fe) {
-      const double w = fe->weight;
-      double* o = out_f + static_cast<std::size_t>(fe->grid) * K;
-      for (int k = 0; k < K; ++k) o[k] = (1.0 - w) * pf[k] + w * of[k];
-    }
-    for (; re != re_end && re->hi == i; ++re) {
-      const double w = re->weight;
-      double* o = out_r + static_cast<std::size_t>(re->grid) * K;
-      for (int k = 0; k < K; ++k) o[k] = (1.0 - w) * pr[k] + w * orr[k];
-    }
+    step_axle(cf, a[i], xb[i], vb[i], th[i], thd[i], thdd[i], dt, c_x0, c_v0, c_x1, c_v1, front);
+    step_axle(cr, a[i], xb[i], vb[i], th[i], thd[i], thdd[i], dt, c_x0, c_v0, c_x1, c_v1, rear);
+    fe = emit_grid(fe, fe_end, i, front, out_f);
+    re = emit_grid(re, re_end, i, rear, out_r);
   }
 }
 
