@@ -128,6 +128,22 @@ FleetObjective::FleetObjective(const FleetData& data, FleetObjectiveOptions opti
 
 namespace {
 
+// Eq. 32-33 for the block's trials from the accumulated sums: J = spread / (P · power),
+// spread = sum_j (sum r^2 - (sum r)^2 / P), power = sum_j (sum r / P)^2; unnormalised:
+// spread / (P · G).
+void write_costs(const Workspace& ws, std::size_t G, double P, bool normalise, std::span<double> cost) {
+  alignas(64) double spread[K] = {}, power[K] = {};
+  for (std::size_t j = 0; j < G; ++j)
+    for (int k = 0; k < K; ++k) {
+      const double s = ws.sum[j * K + k];
+      spread[k] += ws.sumsq[j * K + k] - s * s / P;
+      power[k] += s * s / (P * P);
+    }
+  for (std::size_t k = 0; k < cost.size(); ++k)
+    cost[k] = normalise ? std::max(spread[k], 0.0) / (P * power[k])
+                        : std::max(spread[k], 0.0) / (P * static_cast<double>(G));
+}
+
 // Detrend K lanes of a G x K block in place, then add to sum and sumsq.
 void detrend_and_accumulate(double* r, std::size_t g, ProfileDetrend d, const double* t, double tt, double* sum,
                             double* sumsq) {
@@ -199,16 +215,7 @@ void FleetObjective::evaluate(std::span<const HalfCarParameters> params, std::sp
       detrend_and_accumulate(ws.rear.data(), G, options_.detrend, centred_index_.data(), centred_index_sq_,
                              ws.sum.data(), ws.sumsq.data());
     }
-    alignas(64) double spread[K] = {}, power[K] = {};
-    for (std::size_t j = 0; j < G; ++j)
-      for (int k = 0; k < K; ++k) {
-        const double s = ws.sum[j * K + k];
-        spread[k] += ws.sumsq[j * K + k] - s * s / P;
-        power[k] += s * s / (P * P);
-      }
-    for (std::size_t k = 0; k < nt; ++k)
-      cost[t0 + k] = options_.normalise ? std::max(spread[k], 0.0) / (P * power[k])
-                                        : std::max(spread[k], 0.0) / (P * static_cast<double>(G));
+    write_costs(ws, G, P, options_.normalise, cost.subspan(t0, nt));
   });
 }
 
@@ -234,16 +241,7 @@ void FleetObjective::evaluate(std::span<const double> m_over_k, std::span<double
       detrend_and_accumulate(r, G, options_.detrend, centred_index_.data(), centred_index_sq_, ws.sum.data(),
                              ws.sumsq.data());
     }
-    alignas(64) double spread[K] = {}, power[K] = {};
-    for (std::size_t j = 0; j < G; ++j)
-      for (int k = 0; k < K; ++k) {
-        const double s = ws.sum[j * K + k];
-        spread[k] += ws.sumsq[j * K + k] - s * s / P;
-        power[k] += s * s / (P * P);
-      }
-    for (std::size_t k = 0; k < nt; ++k)
-      cost[t0 + k] = options_.normalise ? std::max(spread[k], 0.0) / (P * power[k])
-                                        : std::max(spread[k], 0.0) / (P * static_cast<double>(G));
+    write_costs(ws, G, P, options_.normalise, cost.subspan(t0, nt));
   });
 }
 
