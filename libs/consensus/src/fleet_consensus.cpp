@@ -32,25 +32,27 @@ double max_speed_mps(std::span<const FleetPassInput> passes) {
   return v;
 }
 
-ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, const FleetConsensusOptions& o) {
-  const double vmax = max_speed_mps(passes);
+FleetDataOptions fleet_data_options(std::span<const FleetPassInput> passes, const FleetConsensusOptions& o,
+                                    double shortest_wavelength_m) {
+  const double vmax = o.max_speed_mps > 0 ? o.max_speed_mps : max_speed_mps(passes);
   if (!(vmax > 0)) throw std::invalid_argument("solve_fleet_consensus: passes do not move");
-  const auto data_options = [&](double shortest_wavelength_m) {
-    FleetDataOptions d;
-    d.inverse = o.inverse;
-    d.inverse.band_limit_cutoff_hz = band_limit_cutoff_hz(vmax, shortest_wavelength_m);
-    d.grid_spacing_m = o.grid_spacing_m;
-    d.margin_m = o.margin_m;
-    return d;
-  };
-  const FleetData profile_data = prepare_fleet_data(passes, data_options(o.profile_shortest_wavelength_m));
+  FleetDataOptions d;
+  d.inverse = o.inverse;
+  d.inverse.band_limit_cutoff_hz = band_limit_cutoff_hz(kBandLimitSpeedMargin * vmax, shortest_wavelength_m);
+  d.grid_spacing_m = o.grid_spacing_m;
+  d.margin_m = o.margin_m;
+  return d;
+}
+
+ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, const FleetConsensusOptions& o) {
+  const FleetData profile_data =
+      prepare_fleet_data(passes, fleet_data_options(passes, o, o.profile_shortest_wavelength_m));
   if (!(o.calibration_shortest_wavelength_m > 0) ||
       o.calibration_shortest_wavelength_m == o.profile_shortest_wavelength_m)
     return solve_consensus(profile_data, o.consensus);
-
-  return solve_consensus_two_band(profile_data,
-                                  prepare_fleet_data(passes, data_options(o.calibration_shortest_wavelength_m)),
-                                  o.consensus);
+  return solve_consensus_two_band(
+      profile_data, prepare_fleet_data(passes, fleet_data_options(passes, o, o.calibration_shortest_wavelength_m)),
+      o.consensus);
 }
 
 }  // namespace roadfleet

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "roadfleet/passfile/pass_csv.h"
+#include "roadfleet/pipeline/section_eligibility.h"
 #include "roadfleet/services/section_result_convert.h"
 
 namespace roadfleet::services {
@@ -325,12 +326,8 @@ std::size_t SolverCore::distinct_vehicles_locked(const std::string& section_id) 
 bool SolverCore::solvable_locked(const std::string& section_id) const {
   auto it = segments_.find(section_id);
   if (it == segments_.end() || it->second.empty()) return false;
-  if (distinct_vehicles_locked(section_id) >= config_.min_distinct_vehicles) return true;
-  if (!config_.fast_path) return false;
   std::lock_guard bl(book_mu_);
-  for (const auto& s : it->second)
-    if (!book_.is_calibrated(s.vehicle_id)) return false;
-  return true;
+  return decide_section_eligibility(it->second, book_, config_).path != SolvePath::not_enough;
 }
 
 void SolverCore::solve_loop() {
@@ -407,10 +404,15 @@ void SolverCore::solve_one(const Request& req) {
   SectionResult result;
   std::vector<VehicleCalibration> updated;
   {
+    // Solve against a copy: the book is locked only to copy it and to merge the estimates.
+    CalibrationBook book;
+    {
+      std::lock_guard bl(book_mu_);
+      book = book_;
+    }
+    result = solve_section(*section, segs, book, config_);
     std::lock_guard bl(book_mu_);
-    result = solve_section(*section, segs, book_, config_);
-    for (const auto& c : result.calibrations)
-      if (const auto* merged = book_.find(c.vehicle_id)) updated.push_back(*merged);
+    updated = merge_calibrations(book_, result.calibrations);
   }
   const std::int64_t now_ns = unix_now_ns();
   std::uint32_t revision = 0;

@@ -37,10 +37,22 @@ struct FleetConsensusOptions {
   double profile_shortest_wavelength_m = kShortestWavelength_m;
   /// 0 calibrates on the profile band.
   double calibration_shortest_wavelength_m = kCalibrationShortestWavelength_m;
+  /// Speed that sets the band limits (cut-off = kBandLimitSpeedMargin x speed / shortest
+  /// wavelength); 0: the passes' highest speed from their chainage (max_speed_mps).
+  double max_speed_mps = 0.0;
 };
+
+/// The band limit's cut-off sits this much above the highest speed's, so the shortest
+/// wavelength is kept at every speed a pass reaches between its GPS fixes.
+inline constexpr double kBandLimitSpeedMargin = 1.05;
 
 /// Highest speed of any pass, from its chainage per sample.
 double max_speed_mps(std::span<const FleetPassInput> passes);
+
+/// How the passes are prepared for the band of `shortest_wavelength_m` (one of the two
+/// above): the options' inverse, grid and margin, the band limit from the speed.
+FleetDataOptions fleet_data_options(std::span<const FleetPassInput> passes, const FleetConsensusOptions& options,
+                                    double shortest_wavelength_m);
 
 /// The core: search on `calibration_data`, consensus profile and statistics on
 /// `profile_data` (the same passes prepared with a different band limit).

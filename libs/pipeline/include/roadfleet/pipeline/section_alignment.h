@@ -1,0 +1,68 @@
+#pragma once
+// Registration of a section's passes to each other and the section's chainage datum.
+//
+// Input: every pass's profile on the section's common grid (inverted with the best
+// parameters known before the consensus; the road dominates it, not the parameters).
+//  1. Each pass is aligned (alignment.h align_profiles) to a reference: round 1 the
+//     reference pass (the longest segment: slowest, least noise per metre), later rounds
+//     the mean of the aligned profiles.
+//  2. False peaks: map matching leaves passes within about a metre of each other, so an
+//     offset farther than max(kOutlierOffset_m, 4 MAD) from the fleet's median found with
+//     a weaker correlation than the fleet's median is searched again in a narrow window
+//     (+-kOutlierOffset_m) around the median. A pass that really is shifted correlates as
+//     well as the others at its offset and keeps it.
+//  3. Datum: each pass's map-matched chainage errs independently (~0.3-0.5 m with 3 m GPS
+//     over tens of fixes), so the fleet's mean offset over the passes within
+//     kOutlierOffset_m of the median is the best absolute chainage the GPS gives (the
+//     mean's variance is pi/2 smaller than the median's). Offsets are reported relative
+//     to it.
+//  4. A chainage-varying residual per pass against the mean of the aligned passes
+//     (align_profiles_windowed).
+// A pass whose peak is invalid keeps offset 0 and no datum correction.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "roadfleet/consensus/fleet_data.h"
+#include "roadfleet/pipeline/pipeline_config.h"
+
+namespace roadfleet {
+
+/// Alignment offsets farther than this from the fleet's median may be false peaks.
+inline constexpr double kOutlierOffset_m = 2.0;
+
+struct PassAlignment {
+  std::string pass_id;
+  std::string vehicle_id;
+  double offset_m = 0.0;      ///< subtracted from the pass's chainage (relative to the fleet datum)
+  double correlation = 0.0;   ///< peak normalised correlation (band alignment.band)
+  bool valid = false;         ///< false: peak on the window edge / no overlap; offset 0 used
+};
+
+struct SectionAlignment {
+  /// Per pass: offset relative to the datum, correlation, validity (ids left empty).
+  std::vector<PassAlignment> passes;
+  /// Per pass, the residual offset (m) at every grid point, in the frame x = c - offset.
+  std::vector<std::vector<double>> residual_m;
+  /// Fleet mean of the valid raw offsets: the datum shift applied to valid passes.
+  double datum_offset_m = 0.0;
+};
+
+/// Aligns `profiles` (one per pass, same grid of spacing_m, NaN where not covered);
+/// `reference` is the index of the round-1 reference pass.
+SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double spacing_m,
+                               std::size_t reference, const AlignmentOptions& options);
+
+/// Moves every pass's front chainage into the aligned frame: c -> c - offset - residual(c)
+/// (offset relative to the datum for valid passes; the raw frame otherwise).
+/// grid_start_m is the chainage of the profiles' grid point 0.
+void apply_section_alignment(const SectionAlignment& alignment, double grid_start_m, double spacing_m,
+                             std::vector<FleetPassInput>& passes);
+
+/// The profile shifted so that out(x) = in(x + offset_m) (NaN where not covered).
+std::vector<double> shifted_profile(const std::vector<double>& in, double spacing_m, double offset_m);
+
+/// Linear interpolation of (grid_start_m + j spacing_m, y_j) at x; NaN outside.
+double interpolate_on_grid(const std::vector<double>& y, double grid_start_m, double spacing_m, double x);
+
+}  // namespace roadfleet

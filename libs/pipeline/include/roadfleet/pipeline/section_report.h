@@ -1,0 +1,32 @@
+#pragma once
+// The reported part of a section solve, from the consensus' per-pass profiles on the
+// section's common grid:
+//  - the section profile: mean of the detrended profiles, drift removed (remove_drift at
+//    drift_cutoff_wavelength_m), on a grid of the consensus spacing covering the section,
+//    or at a road end what every pass covers of it (road_end_allowance_m);
+//  - the spread across profiles and each pass's aligned profile (mean of its axles for
+//    half-cars) on the same grid, for plots;
+//  - IRI (Sayers / ASTM E1926) of that stretch in the direction of travel;
+//  - ISO 8608 class from its PSD, fitted only where the band limit left the spectrum
+//    intact (below half the cut-off wavenumber 1 / shortest_wavelength_m).
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "roadfleet/consensus/consensus.h"
+#include "roadfleet/pipeline/pipeline_config.h"
+#include "roadfleet/pipeline/section_result.h"
+
+namespace roadfleet {
+
+/// Column p of a G x P(x2) profile matrix as one profile per pass (half-car: mean of its axles).
+std::vector<double> pass_profile(const Eigen::MatrixXd& profiles, std::size_t pass, bool half_car);
+
+/// Fills result's chainage_m, elevation_m, spread_m, pass_profiles_m, iri_m_per_km,
+/// iso_class and gd_n0_m3 (an ISO 8608 fit problem goes to result.message). Throws
+/// std::runtime_error when the passes' common stretch does not cover the section.
+/// `consensus` is on the grid of spacing config.grid_spacing_m starting at consensus.grid_m[0].
+void report_section(const Section& section, const ConsensusResult& consensus, const PipelineConfig& config,
+                    SectionResult& result);
+
+}  // namespace roadfleet

@@ -1,0 +1,55 @@
+#pragma once
+// What solving one section produces (solve_section, section_solver.h): status, the
+// consensus profile on the section, IRI and ISO 8608 class, and the new calibration
+// estimates for the section's uncalibrated vehicles (the caller merges them into its
+// CalibrationBook, merge_calibrations).
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "roadfleet/geo/road_network.h"
+#include "roadfleet/pipeline/calibration_book.h"
+#include "roadfleet/pipeline/section_alignment.h"
+#include "roadfleet/road/iso8608.h"
+
+namespace roadfleet {
+
+inline constexpr const char* kStatusSolved = "solved";
+inline constexpr const char* kStatusFastPath = "calibrated_fast_path";
+inline constexpr const char* kStatusInsufficientVehicles = "insufficient_vehicles";
+inline constexpr const char* kStatusNoData = "no_data";
+inline constexpr const char* kStatusError = "error";
+
+struct SectionResult {
+  Section section;
+  std::string status = kStatusNoData;  ///< one of kStatus*
+  std::string message;                 ///< detail for errors / insufficient data
+  double spacing_m = 0.0;
+  /// Consensus profile on the grid covering the section [start_m, end_m] (at a road end:
+  /// what every pass covers of it, PipelineConfig::road_end_allowance_m), road chainage
+  /// increasing for both directions, long wavelengths above the drift cut-off removed.
+  std::vector<double> chainage_m, elevation_m;
+  std::vector<double> spread_m;        ///< std across the aligned profiles per grid point
+  /// Each pass's aligned profile on the same grid (mean of its axles for half-cars), for plots.
+  std::vector<std::vector<double>> pass_profiles_m;
+  double iri_m_per_km = std::numeric_limits<double>::quiet_NaN();
+  Iso8608Class iso_class = Iso8608Class::A;
+  double gd_n0_m3 = std::numeric_limits<double>::quiet_NaN();
+  std::size_t n_passes = 0;
+  std::size_t n_vehicles = 0;
+  std::vector<std::string> vehicle_ids;    ///< distinct, order of first appearance
+  std::vector<PassAlignment> alignments;   ///< per pass segment
+  /// Estimates this section produced for its uncalibrated vehicles (n_sections 1), not
+  /// yet merged: the caller merges them into its book (merge_calibrations).
+  std::vector<VehicleCalibration> calibrations;
+  double objective = std::numeric_limits<double>::quiet_NaN();  ///< consensus J (fast path: J of the profiles)
+  double solve_seconds = 0.0;
+
+  bool has_profile() const { return status == kStatusSolved || status == kStatusFastPath; }
+  /// The stretch the profile (and IRI) covers: the section's unless clipped at a road end.
+  double reported_start_m() const { return chainage_m.empty() ? section.start_m : chainage_m.front(); }
+  double reported_end_m() const { return chainage_m.empty() ? section.end_m : chainage_m.back(); }
+};
+
+}  // namespace roadfleet

@@ -1,0 +1,125 @@
+#include "roadfleet/pipeline/section_alignment.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "roadfleet/pipeline/alignment.h"
+#include "roadfleet/signal/statistics.h"
+
+namespace roadfleet {
+
+double interpolate_on_grid(const std::vector<double>& y, double grid_start_m, double spacing_m, double x) {
+  const double u = (x - grid_start_m) / spacing_m;
+  if (y.size() < 2 || !(u >= -1e-9) || u > static_cast<double>(y.size() - 1) + 1e-9) return NAN;
+  const std::size_t j = std::min(static_cast<std::size_t>(std::max(0.0, std::floor(u))), y.size() - 2);
+  const double w = u - static_cast<double>(j);
+  return (1 - w) * y[j] + w * y[j + 1];
+}
+
+std::vector<double> shifted_profile(const std::vector<double>& in, double spacing_m, double offset_m) {
+  std::vector<double> out(in.size());
+  for (std::size_t j = 0; j < in.size(); ++j)
+    out[j] = interpolate_on_grid(in, 0.0, spacing_m, static_cast<double>(j) * spacing_m + offset_m);
+  return out;
+}
+
+namespace {
+
+// Mean of the aligned profiles where any covers the grid point (NaN elsewhere).
+std::vector<double> mean_aligned(const std::vector<std::vector<double>>& profiles, const std::vector<double>& offsets,
+                                 double h, std::size_t size) {
+  std::vector<double> sum(size, 0.0);
+  std::vector<int> count(size, 0);
+  for (std::size_t p = 0; p < profiles.size(); ++p) {
+    const auto s = shifted_profile(profiles[p], h, offsets[p]);
+    for (std::size_t j = 0; j < s.size() && j < size; ++j)
+      if (std::isfinite(s[j])) {
+        sum[j] += s[j];
+        ++count[j];
+      }
+  }
+  for (std::size_t j = 0; j < size; ++j) sum[j] = count[j] ? sum[j] / count[j] : NAN;
+  return sum;
+}
+
+}  // namespace
+
+SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double h, std::size_t reference_index,
+                               const AlignmentOptions& o) {
+  const std::size_t P = profiles.size();
+  SectionAlignment out;
+  out.passes.resize(P);
+  out.residual_m.resize(P);
+  if (P == 0) return out;
+  std::vector<double> offsets(P, 0.0);
+  std::vector<AlignmentResult> ar(P);
+  std::vector<double> reference = profiles[reference_index];
+  for (int round = 0; round < std::max(1, o.iterations); ++round) {
+    for (std::size_t p = 0; p < P; ++p) {
+      ar[p] = align_profiles(reference, profiles[p], h, o.max_lag_m, o.min_wavelength_m, o.max_wavelength_m);
+      offsets[p] = ar[p].valid ? ar[p].offset_m : 0.0;
+    }
+    reference = mean_aligned(profiles, offsets, h, reference.size());
+  }
+
+  // False peaks (header, step 2).
+  std::vector<double> valid_offsets, correlations;
+  for (std::size_t p = 0; p < P; ++p)
+    if (ar[p].valid) valid_offsets.push_back(offsets[p]), correlations.push_back(ar[p].correlation);
+  if (valid_offsets.size() >= 3) {
+    const double median_offset = median(valid_offsets), median_correlation = median(correlations);
+    std::vector<double> deviation;
+    for (double v : valid_offsets) deviation.push_back(std::abs(v - median_offset));
+    const double limit = std::max(kOutlierOffset_m, 4.0 * 1.4826 * median(deviation));
+    for (std::size_t p = 0; p < P; ++p) {
+      if (!ar[p].valid || std::abs(offsets[p] - median_offset) <= limit || ar[p].correlation >= median_correlation)
+        continue;
+      AlignmentResult again = align_profiles(reference, shifted_profile(profiles[p], h, median_offset), h,
+                                             kOutlierOffset_m, o.min_wavelength_m, o.max_wavelength_m);
+      if (!again.valid) continue;
+      again.offset_m += median_offset;
+      ar[p] = again;
+      offsets[p] = again.offset_m;
+    }
+  }
+
+  // Datum (header, step 3).
+  valid_offsets.clear();
+  for (std::size_t p = 0; p < P; ++p)
+    if (ar[p].valid) valid_offsets.push_back(offsets[p]);
+  if (!valid_offsets.empty()) {
+    const double median_offset = median(valid_offsets);
+    std::vector<double> inliers;
+    for (double v : valid_offsets)
+      if (std::abs(v - median_offset) <= kOutlierOffset_m) inliers.push_back(v);
+    out.datum_offset_m = mean(inliers);
+  }
+
+  // Residuals (step 4) in the aligned frame; offsets relative to the datum.
+  for (std::size_t p = 0; p < P; ++p) {
+    out.residual_m[p] = align_profiles_windowed(reference, shifted_profile(profiles[p], h, offsets[p]), h, o.windowed);
+    out.passes[p].offset_m = ar[p].valid ? offsets[p] - out.datum_offset_m : offsets[p];
+    out.passes[p].correlation = ar[p].correlation;
+    out.passes[p].valid = ar[p].valid;
+  }
+  return out;
+}
+
+void apply_section_alignment(const SectionAlignment& a, double grid_start_m, double h,
+                             std::vector<FleetPassInput>& passes) {
+  for (std::size_t p = 0; p < passes.size() && p < a.passes.size(); ++p) {
+    const PassAlignment& pa = a.passes[p];
+    const double raw_offset = pa.valid ? pa.offset_m + a.datum_offset_m : pa.offset_m;
+    const std::vector<double>& residual = a.residual_m[p];
+    for (double& c : passes[p].front_chainage_m) {
+      const double x = c - raw_offset;
+      const auto j = static_cast<std::ptrdiff_t>(std::lround((x - grid_start_m) / h));
+      const double rj =
+          residual.empty() ? 0.0
+                           : residual[std::clamp<std::ptrdiff_t>(j, 0, static_cast<std::ptrdiff_t>(residual.size()) - 1)];
+      c = x - rj + (pa.valid ? a.datum_offset_m : 0.0);
+    }
+  }
+}
+
+}  // namespace roadfleet

@@ -1,0 +1,78 @@
+#include "roadfleet/pipeline/section_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "roadfleet/inverse/drift_removal.h"
+#include "roadfleet/roughness/iri.h"
+#include "roadfleet/roughness/iso8608_class.h"
+
+namespace roadfleet {
+
+std::vector<double> pass_profile(const Eigen::MatrixXd& profiles, std::size_t pass, bool half_car) {
+  std::vector<double> out(profiles.rows());
+  for (Eigen::Index g = 0; g < profiles.rows(); ++g)
+    out[g] = half_car ? 0.5 * (profiles(g, 2 * pass) + profiles(g, 2 * pass + 1)) : profiles(g, pass);
+  return out;
+}
+
+void report_section(const Section& section, const ConsensusResult& cr, const PipelineConfig& config,
+                    SectionResult& r) {
+  const bool hc = cr.model == VehicleModel::half_car;
+  const std::size_t G = cr.grid_m.size();
+  const std::size_t P = static_cast<std::size_t>(cr.profiles.cols()) / (hc ? 2 : 1);
+  const double h = config.grid_spacing_m;
+  if (G < 2) throw std::runtime_error("the passes have no common stretch");
+  std::vector<double> mean(G, 0.0);
+  for (std::size_t g = 0; g < G; ++g) mean[g] = cr.profiles.row(static_cast<Eigen::Index>(g)).mean();
+  const std::vector<double> consensus = remove_drift(mean, h, config.drift_cutoff_wavelength_m);
+  std::vector<std::vector<double>> passes(P);
+  for (std::size_t p = 0; p < P; ++p)
+    passes[p] = remove_drift(pass_profile(cr.profiles, p, hc), h, config.drift_cutoff_wavelength_m);
+
+  const double grid_lo = cr.grid_m.front(), grid_hi = grid_lo + h * static_cast<double>(G - 1);
+  const auto not_covered = [&] {
+    return std::runtime_error("the passes' common stretch does not cover the section (" + std::to_string(grid_lo) +
+                              " to " + std::to_string(grid_hi) + " m)");
+  };
+  const double report_lo = section.at_road_start() ? std::max(section.start_m, grid_lo) : section.start_m;
+  const double report_hi = section.at_road_end() ? std::min(section.end_m, grid_hi) : section.end_m;
+  if (!(report_hi - report_lo >= section.length_m() - 2 * config.road_end_allowance_m - 1e-9)) throw not_covered();
+  const std::size_t n = static_cast<std::size_t>(std::floor((report_hi - report_lo) / h + 1e-9)) + 1;
+  r.chainage_m.resize(n);
+  r.elevation_m.resize(n);
+  r.spread_m.resize(n);
+  r.pass_profiles_m.assign(P, std::vector<double>(n));
+  for (std::size_t j = 0; j < n; ++j) {
+    const double x = std::min(report_lo + static_cast<double>(j) * h, report_hi);
+    r.chainage_m[j] = x;
+    r.elevation_m[j] = interpolate_on_grid(consensus, grid_lo, h, x);
+    r.spread_m[j] = interpolate_on_grid(cr.spread_m, grid_lo, h, x);
+    for (std::size_t p = 0; p < P; ++p) r.pass_profiles_m[p][j] = interpolate_on_grid(passes[p], grid_lo, h, x);
+  }
+  for (double e : r.elevation_m)
+    if (!std::isfinite(e)) throw not_covered();
+
+  // IRI in the direction of travel.
+  const bool forward = section.direction == TravelDirection::forward;
+  std::vector<double> dist(n), elev(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t k = forward ? j : n - 1 - j;
+    dist[j] = forward ? r.chainage_m[k] - report_lo : report_hi - r.chainage_m[k];
+    elev[j] = r.elevation_m[k];
+  }
+  r.iri_m_per_km = iri_m_per_km(dist, elev, config.iri);
+  try {
+    Iso8608FitOptions io = config.iso8608;
+    io.max_frequency_cycles_per_m = std::min(io.max_frequency_cycles_per_m, 0.5 / config.shortest_wavelength_m);
+    const Iso8608Estimate est = estimate_iso8608_class(r.elevation_m, h, io);
+    r.gd_n0_m3 = est.gd_n0_m3;
+    r.iso_class = est.iso_class;
+  } catch (const std::exception& e) {
+    r.message += std::string("ISO 8608 class: ") + e.what();
+  }
+}
+
+}  // namespace roadfleet

@@ -1,0 +1,211 @@
+// Tests of the section solve's stages: calibration book, eligibility, alignment, report.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "roadfleet/pipeline/calibration_book.h"
+#include "roadfleet/pipeline/section_alignment.h"
+#include "roadfleet/pipeline/section_eligibility.h"
+#include "roadfleet/pipeline/section_report.h"
+#include "roadfleet/roughness/iri.h"
+#include "roadfleet/vehicle/reference_vehicles.h"
+
+namespace roadfleet {
+namespace {
+
+VehicleCalibration half_car_estimate(const std::string& id, double ks1_scale) {
+  VehicleCalibration c;
+  c.vehicle_id = id;
+  c.model = VehicleModel::half_car;
+  HalfCarParameters p = kTable1HalfCar;
+  p.Ks1_N_per_m *= ks1_scale;
+  c.parameters.vehicle_id = id;
+  c.parameters.parameters = p;
+  c.objective = 1.0;
+  return c;
+}
+
+double ks1(const CalibrationBook& b, const std::string& id) {
+  return std::get<HalfCarParameters>(b.find(id)->parameters.parameters).Ks1_N_per_m;
+}
+
+TEST(CalibrationBook, RunningMeanIsGeometricMeanOfTheGroups) {
+  CalibrationBook book(2, CalibrationMerge::running_mean);
+  book.update(half_car_estimate("v", 1.0));
+  EXPECT_FALSE(book.is_calibrated("v"));
+  book.update(half_car_estimate("v", 4.0));
+  EXPECT_TRUE(book.is_calibrated("v"));
+  EXPECT_EQ(book.find("v")->n_sections, 2u);
+  // Ks1/ms is a group: its geometric mean is sqrt(1 * 4) = 2 times Table 1's.
+  EXPECT_NEAR(ks1(book, "v") / kTable1HalfCar.Ks1_N_per_m, 2.0, 1e-9);
+  // The other groups are unchanged.
+  const auto& p = std::get<HalfCarParameters>(book.find("v")->parameters.parameters);
+  EXPECT_NEAR(p.Kt2_N_per_m / p.ms_kg, kTable1HalfCar.Kt2_N_per_m / kTable1HalfCar.ms_kg, 1e-6);
+  EXPECT_NEAR(p.wheelbase_m(), kTable1HalfCar.wheelbase_m(), 1e-12);
+}
+
+TEST(CalibrationBook, LatestReplacesValuesButCountsSections) {
+  CalibrationBook book(2, CalibrationMerge::latest);
+  book.update(half_car_estimate("v", 1.0));
+  EXPECT_FALSE(book.is_calibrated("v"));
+  book.update(half_car_estimate("v", 4.0));
+  EXPECT_EQ(book.find("v")->n_sections, 2u);
+  EXPECT_TRUE(book.is_calibrated("v"));  // was never calibrated before: n_sections stuck at 1
+  EXPECT_NEAR(ks1(book, "v") / kTable1HalfCar.Ks1_N_per_m, 4.0, 1e-9);
+}
+
+TEST(CalibrationBook, KnownVehiclesStayAndRestoreKeepsTheWeight) {
+  CalibrationBook book(2);
+  Vehicle known;
+  known.vehicle_id = "k";
+  known.parameters = kTable1HalfCar;
+  book.add_known(known);
+  book.update(half_car_estimate("k", 3.0));
+  EXPECT_NEAR(ks1(book, "k"), kTable1HalfCar.Ks1_N_per_m, 1e-9);
+  EXPECT_TRUE(book.is_calibrated("k"));
+
+  // A restored entry of 3 sections weighs 3 against a new estimate.
+  VehicleCalibration saved = half_car_estimate("v", 1.0);
+  saved.n_sections = 3;
+  book.set(saved);
+  book.update(half_car_estimate("v", 16.0));
+  EXPECT_EQ(book.find("v")->n_sections, 4u);
+  EXPECT_NEAR(ks1(book, "v") / kTable1HalfCar.Ks1_N_per_m, std::pow(16.0, 0.25), 1e-9);
+
+  // merge_calibrations returns the merged entries.
+  const std::vector<VehicleCalibration> est{half_car_estimate("w", 2.0)};
+  const auto merged = merge_calibrations(book, est);
+  ASSERT_EQ(merged.size(), 1u);
+  EXPECT_EQ(merged[0].n_sections, 1u);
+}
+
+PassSegment segment(const std::string& pass, const std::string& vehicle, VehicleModel model = VehicleModel::half_car) {
+  PassSegment s;
+  s.pass_id = pass;
+  s.vehicle_id = vehicle;
+  s.model = model;
+  s.section_id = "R1/fwd/1";
+  return s;
+}
+
+TEST(SectionEligibility, ConsensusFastPathAndReasons) {
+  PipelineConfig config;  // 3 distinct vehicles, fast path from 3 passes
+  CalibrationBook book(1);
+  std::vector<PassSegment> segs{segment("a1", "a"), segment("b1", "b")};
+  auto e = decide_section_eligibility(segs, book, config);
+  EXPECT_EQ(e.path, SolvePath::not_enough);
+  EXPECT_NE(e.reason.find("2 distinct vehicle(s), 3 needed"), std::string::npos) << e.reason;
+
+  segs.push_back(segment("c1", "c"));
+  e = decide_section_eligibility(segs, book, config);
+  EXPECT_EQ(e.path, SolvePath::consensus);
+  EXPECT_EQ(e.vehicle_ids, (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(e.n_calibrated, 0u);
+
+  for (const char* id : {"a", "b", "c"}) book.update(half_car_estimate(id, 1.0));
+  e = decide_section_eligibility(segs, book, config);
+  EXPECT_EQ(e.path, SolvePath::fast_path);
+  // Two calibrated vehicles, two passes: below min_fast_path_passes.
+  segs.pop_back();
+  e = decide_section_eligibility(segs, book, config);
+  EXPECT_EQ(e.path, SolvePath::not_enough);
+  EXPECT_NE(e.reason.find("2 pass(es) of calibrated vehicles, 3 needed"), std::string::npos) << e.reason;
+  segs.push_back(segment("a2", "a"));
+  EXPECT_EQ(decide_section_eligibility(segs, book, config).path, SolvePath::fast_path);
+  config.fast_path = false;
+  EXPECT_EQ(decide_section_eligibility(segs, book, config).path, SolvePath::not_enough);
+}
+
+TEST(SectionEligibility, MixedModelsKeepTheModelWithMoreVehicles) {
+  PipelineConfig config;
+  CalibrationBook book(1);
+  std::vector<PassSegment> segs{segment("a", "a", VehicleModel::sprung_mass), segment("b", "b"),
+                                segment("c", "c", VehicleModel::sprung_mass), segment("d", "d", VehicleModel::sprung_mass)};
+  const auto e = decide_section_eligibility(segs, book, config);
+  EXPECT_EQ(e.model, VehicleModel::sprung_mass);
+  EXPECT_TRUE(e.mixed_models);
+  EXPECT_EQ(e.n_passes, 3u);
+  EXPECT_EQ(e.path, SolvePath::consensus);
+}
+
+// A random profile (band-limited noise) on a grid, and copies shifted by known offsets.
+std::vector<double> random_profile(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1e-3);
+  std::vector<double> w(n), out(n, 0.0);
+  for (double& x : w) x = g(rng);
+  for (std::size_t j = 0; j < n; ++j)  // 1 m moving average: wavelengths of metres
+    for (std::size_t k = j; k < std::min(n, j + 20); ++k) out[j] += w[k] / 20;
+  return out;
+}
+
+TEST(SectionAlignment, RecoversOffsetsAndTakesTheFleetMeanAsDatum) {
+  const double h = 0.05;
+  const std::size_t n = 3000;  // 150 m
+  const std::vector<double> road = random_profile(n + 400, 7);
+  // pass p sees road(x + d_p): its chainage x lags the truth by d_p, so its offset (subtracted
+  // from its chainage) is -d_p, relative to the fleet's mean.
+  const std::vector<double> d{0.4, -0.3, 0.8, 0.1, -0.6};
+  std::vector<std::vector<double>> profiles;
+  for (double dp : d) {
+    std::vector<double> p(n);
+    for (std::size_t j = 0; j < n; ++j) p[j] = interpolate_on_grid(road, -10.0, h, static_cast<double>(j) * h + dp);
+    profiles.push_back(p);
+  }
+  AlignmentOptions o;
+  o.windowed.window_m = 0;
+  const SectionAlignment a = align_section(profiles, h, 0, o);
+  double mean_d = 0;
+  for (double dp : d) mean_d += dp / static_cast<double>(d.size());
+  for (std::size_t p = 0; p < d.size(); ++p) {
+    ASSERT_TRUE(a.passes[p].valid);
+    EXPECT_NEAR(a.passes[p].offset_m, -(d[p] - mean_d), 0.01) << p;
+    EXPECT_GT(a.passes[p].correlation, 0.99);
+  }
+  // Applying it: every pass's chainage moves by its offset relative to the datum.
+  std::vector<FleetPassInput> inputs(d.size());
+  for (auto& in : inputs) in.front_chainage_m = {10.0, 20.0};
+  apply_section_alignment(a, 0.0, h, inputs);
+  for (std::size_t p = 0; p < d.size(); ++p) EXPECT_NEAR(inputs[p].front_chainage_m[0], 10.0 - a.passes[p].offset_m, 1e-9);
+}
+
+TEST(SectionReport, ProfileIriAndRoadEnd) {
+  // A consensus of two identical sprung-mass passes carrying a 5 m sine on 0..140 m.
+  const double h = 0.05;
+  ConsensusResult cr;
+  cr.model = VehicleModel::sprung_mass;
+  const std::size_t G = 2801;
+  cr.profiles.resize(G, 2);
+  cr.spread_m.assign(G, 0.0);
+  for (std::size_t g = 0; g < G; ++g) {
+    const double x = static_cast<double>(g) * h;
+    cr.grid_m.push_back(x);
+    cr.profiles(static_cast<Eigen::Index>(g), 0) = cr.profiles(static_cast<Eigen::Index>(g), 1) =
+        2e-3 * std::sin(2 * M_PI * x / 5.0);
+  }
+  PipelineConfig config;
+  Section s{"R1/fwd/1", "R1", TravelDirection::forward, 1, 20.0, 120.0, 1000.0};
+  SectionResult r;
+  report_section(s, cr, config, r);
+  ASSERT_EQ(r.chainage_m.size(), 2001u);
+  EXPECT_NEAR(r.chainage_m.front(), 20.0, 1e-9);
+  EXPECT_NEAR(r.chainage_m.back(), 120.0, 1e-9);
+  EXPECT_EQ(r.pass_profiles_m.size(), 2u);
+  std::vector<double> dist, elev;
+  for (std::size_t j = 0; j < r.chainage_m.size(); ++j) dist.push_back(r.chainage_m[j] - 20.0), elev.push_back(r.elevation_m[j]);
+  EXPECT_NEAR(r.iri_m_per_km, iri_m_per_km(dist, elev, config.iri), 1e-12);
+  EXPECT_GT(r.iri_m_per_km, 0.5);
+  // At a road end the report is clipped to what the grid covers...
+  Section end{"R1/fwd/9", "R1", TravelDirection::forward, 9, 50.0, 150.0, 150.0};
+  SectionResult re;
+  report_section(end, cr, config, re);
+  EXPECT_NEAR(re.reported_end_m(), 140.0, 1e-9);
+  // ...and a section the grid does not cover is an error.
+  Section far{"R1/fwd/2", "R1", TravelDirection::forward, 2, 100.0, 200.0, 1000.0};
+  SectionResult rf;
+  EXPECT_THROW(report_section(far, cr, config, rf), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace roadfleet
