@@ -217,15 +217,31 @@ double speed_walk_variance(const Pass& pass, std::size_t j1, std::size_t j2, dou
   return var * sigma_mps * sigma_mps;
 }
 
-/// Along-road variance of the fixes' own error, from the differences of consecutive
-/// inlier residuals: E[(y_k - y_k-1)^2] = 2 r + step_k (outliers are already out, so the
-/// plain mean square, more efficient than a MAD); floored at kMinGpsSigma_m^2.
+/// White-noise-equivalent along-road variance of the fixes' own error. GNSS errors are
+/// not white (a receiver's error is close to first-order Gauss-Markov with a correlation
+/// time of 10-60 s), and a smoother told the short-term variance of such an error follows
+/// it, stretching the chainage by metres within a section. Modelled as AR(1) with
+/// variance s2 and lag-one correlation phi between consecutive fixes:
+///   E[(y_k - y_k-1)^2] = 2 s2 (1 - phi) + step_k  ->  r_w = s2 (1 - phi)
+///   E[y^2] about the fit = s2 + (random walk's share, about sum(step) / 6)  ->  r_t = s2
+/// and the smoother gets its spectral density at zero frequency, the variance of white
+/// noise that averages out as slowly: s2 (1 + phi) / (1 - phi) = r_t (2 r_t - r_w) / r_w.
+/// For white errors r_t = r_w and this is r_w. Floored at kMinGpsSigma_m^2.
 double gps_error_variance(const std::vector<double>& y, const std::vector<double>& step) {
   constexpr double kMinGpsSigma_m = 0.01;
-  double sum = 0;
-  for (std::size_t k = 1; k < y.size(); ++k) sum += (y[k] - y[k - 1]) * (y[k] - y[k - 1]) - step[k];
-  const double r = y.size() > 1 ? 0.5 * sum / double(y.size() - 1) : 0.0;
-  return std::max(r, kMinGpsSigma_m * kMinGpsSigma_m);
+  constexpr double kFloor = kMinGpsSigma_m * kMinGpsSigma_m;
+  if (y.size() < 3) return kFloor;
+  double sum_diff = 0, sum_step = 0, sum_sq = 0, mean = 0;
+  for (double v : y) mean += v / double(y.size());
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    sum_sq += (y[k] - mean) * (y[k] - mean);
+    if (k == 0) continue;
+    sum_diff += (y[k] - y[k - 1]) * (y[k] - y[k - 1]) - step[k];
+    sum_step += step[k];
+  }
+  const double r_w = std::max(0.5 * sum_diff / double(y.size() - 1), kFloor);
+  const double r_t = std::max(sum_sq / double(y.size() - 1) - sum_step / 6.0, r_w);
+  return std::max(r_t * (2.0 * r_t - r_w) / r_w, kFloor);
 }
 
 }  // namespace

@@ -29,6 +29,8 @@ struct Scenario {
   /// Per axis (east, north). "3 m GPS noise" is taken as 3 m horizontal (2D) RMS,
   /// i.e. 3/sqrt(2) = 2.12 m per axis, unless a test says otherwise.
   double gps_sigma_m = 3.0 / std::sqrt(2.0);
+  /// Correlation time of the position error (first-order Gauss-Markov per axis); 0: white.
+  double gps_correlation_s = 0;
   double speed_sigma_mps = 0.05;
   double speed_scale = 1.0;   ///< reported speed = scale · true speed
   double gap_from_s = -1, gap_to_s = -1;  ///< no fixes in [from, to)
@@ -58,6 +60,9 @@ Truth simulate(const Scenario& sc) {
   const std::size_t fix_every = std::size_t(std::lround(sc.rate_hz / sc.gps_hz));
   double d = 0, leave_x = 0, leave_y = 0, leave_d = 0, leave_az = 0;
   bool left = false;
+  const double phi = sc.gps_correlation_s > 0 ? std::exp(-1.0 / (sc.gps_hz * sc.gps_correlation_s)) : 0.0;
+  double ex = 0, ey = 0;
+  if (sc.gps_correlation_s > 0) ex = pos_noise(rng), ey = pos_noise(rng);  // stationary start
   for (std::size_t i = 0; i < n; ++i) {
     const double t = double(i) / sc.rate_hz;
     if (i > 0) {
@@ -92,7 +97,14 @@ Truth simulate(const Scenario& sc) {
       GpsFix f;
       f.sample_index = i;
       double h = 0;
-      lc.Reverse(x + pos_noise(rng), y + pos_noise(rng), 0, f.lat_deg, f.lon_deg, h);
+      if (sc.gps_correlation_s > 0) {
+        ex = phi * ex + std::sqrt(1 - phi * phi) * pos_noise(rng);
+        ey = phi * ey + std::sqrt(1 - phi * phi) * pos_noise(rng);
+      } else {
+        ex = pos_noise(rng);
+        ey = pos_noise(rng);
+      }
+      lc.Reverse(x + ex, y + ey, 0, f.lat_deg, f.lon_deg, h);
       f.speed_mps = std::max(0.0, sc.speed_scale * sc.speed(t) + speed_noise(rng));
       p.fixes.push_back(f);
     }
@@ -205,6 +217,53 @@ TEST(MapMatching, ForwardPassGps10Hz) {
   const Errors e = span_errors(spans[0], tr);
   std::printf("forward 1 km, 10 Hz, 3 m 2D RMS: chainage RMS %.3f m, max %.3f m\n", e.rms, e.max);
   EXPECT_LE(e.rms, 0.25);
+}
+
+/// RMS over the span of the chainage error's deviation from its mean over windows of
+/// `window_m` of travel: the stretch of a section's profile, what a constant datum
+/// offset does not explain.
+double windowed_wander_rms(const MatchedSpan& s, const Truth& tr, double window_m) {
+  double sum = 0;
+  std::size_t n = 0;
+  std::size_t i = s.first_sample;
+  while (i <= s.last_sample) {
+    std::size_t j = i;
+    while (j <= s.last_sample && std::abs(tr.chainage_m[j] - tr.chainage_m[i]) < window_m) ++j;
+    if (j > s.last_sample) break;
+    double mean = 0;
+    for (std::size_t k = i; k < j; ++k) mean += (s.chainage_m[k - s.first_sample] - tr.chainage_m[k]) / double(j - i);
+    for (std::size_t k = i; k < j; ++k) {
+      const double e = s.chainage_m[k - s.first_sample] - tr.chainage_m[k] - mean;
+      sum += e * e;
+      ++n;
+    }
+    i = j;
+  }
+  return n ? std::sqrt(sum / double(n)) : NAN;
+}
+
+TEST(MapMatching, CorrelatedGnssErrorIsNotFollowed) {
+  // 10 Hz fixes whose error is Gauss-Markov (2.5 m per axis, tau 10 s), Doppler speed
+  // 0.05 m/s: the speed integral is right to centimetres over a section, the fixes'
+  // error wanders by metres within it. The chainage must keep the speed integral's
+  // shape: its error's wander within 140 m windows stays at centimetres.
+  double worst = 0, sum = 0;
+  for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+    Scenario sc;
+    sc.gps_hz = 10;
+    sc.gps_sigma_m = 2.5;
+    sc.gps_correlation_s = 10;
+    sc.seed = seed;
+    const Truth tr = simulate(sc);
+    const auto spans = match_pass(test_network(), tr.pass);
+    ASSERT_EQ(spans.size(), 1u);
+    const double w = windowed_wander_rms(spans[0], tr, 140.0);
+    worst = std::max(worst, w);
+    sum += w / 6;
+  }
+  std::printf("Gauss-Markov GNSS (2.5 m, 10 s, 10 Hz): chainage wander within 140 m, mean %.3f m, worst %.3f m\n", sum,
+              worst);
+  EXPECT_LE(worst, 0.15);
 }
 
 TEST(MapMatching, PassLeavingTheRoad) {

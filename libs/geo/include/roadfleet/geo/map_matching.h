@@ -21,7 +21,10 @@
 // y_k = c_k - (a + b s_k) are then smoothed as a random walk in white noise
 // (signal/random_walk_smoother.h): step variance from speed_error_mps and the fix
 // times (trapezoid rule), the fixes' own along-road variance r estimated from the
-// differences of consecutive residuals. The smoothed residual is interpolated linearly
+// residuals as the white-noise equivalent of an AR(1) error (GNSS errors are correlated
+// over 10-60 s: r is their spectral density at zero frequency, from the consecutive
+// differences and the total variance; for white errors simply their variance), so a
+// correlated error is averaged out, not followed. The smoothed residual is interpolated linearly
 // between fixes and added: chainage_i = a + b s_i + d(i). With 3 m GPS at 1 Hz the
 // smoother changes little (r/step ~ 40^2 fixes: nearly a constant); with 0.3 m it removes
 // most of the wander (RTK, 10 Hz or dual-frequency receivers).
