@@ -3,10 +3,10 @@
 // section profile and vehicle calibration, plus each one's latest revision, for the
 // profile-store service and offline tools. No DDS here.
 //
-// File: WAL journal (readers do not block the writer), busy timeout, foreign keys on.
-// Schema: libs/store/schema/NNNN_*.sql applied in order as migrations, the version kept
-// in PRAGMA user_version. Opening a file whose version is newer than this build knows, or
-// a file that is not a SQLite database, throws StoreError naming the file.
+// File (libs/sqlite): WAL journal (readers do not block the writer), busy timeout, foreign
+// keys on. Schema: libs/store/schema/NNNN_*.sql applied in order as migrations, the
+// version kept in PRAGMA user_version. Opening a file whose version is newer than this
+// build knows, or a file that is not a SQLite database, throws StoreError naming the file.
 //
 // Revisions: put_*() stores a record only if its revision is newer (greater) than the
 // stored latest one; otherwise it is a no-op returning false, so redelivered DDS samples
@@ -23,14 +23,13 @@
 #include <string_view>
 #include <vector>
 
+#include "roadfleet/sqlite/database.h"
+
 namespace roadfleet {
 
-/// Store file unusable: cannot open, not a database, newer schema, failed statement.
-/// what() starts with the file path.
-class StoreError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// Store file unusable: cannot open, not a database, newer schema (sqlite::SchemaError),
+/// failed statement. what() starts with the file path.
+using StoreError = sqlite::Error;
 
 /// WGS84 latitude/longitude box in degrees (min <= max; no antimeridian wrap).
 struct LatLonBox {
