@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include "roadfleet/services/pass_convert.h"
@@ -194,6 +195,39 @@ void HealthPublisher::run() {
     lk.lock();
     cv_.wait_for(lk, period_, [this] { return stop_; });
   }
+}
+
+ServiceRuntime::ServiceRuntime(ServiceIdentity identity)
+    : identity_(std::move(identity)),
+      participant_(identity_.dds),
+      health_(participant_, identity_.service_id, identity_.service_kind, identity_.health_period) {}
+
+int run_service(CLI::App& app, int argc, char** argv, const std::function<ServiceIdentity()>& configure,
+                const std::function<void(ServiceRuntime&)>& run) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitClean : kExitBadCommandLine;
+  }
+  ServiceIdentity identity;
+  try {
+    identity = configure();
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadConfiguration;
+  }
+  const std::string name = identity.service_id;
+  try {
+    ServiceRuntime runtime(std::move(identity));
+    run(runtime);
+    if (const int sig = runtime.shutdown().signal_number()) spdlog::info("{}: shutting down (signal {})", name, sig);
+    else spdlog::info("{}: shutting down", name);
+    runtime.health().set_state("stopping");
+  } catch (const std::exception& e) {
+    spdlog::error("{}: {}", name, e.what());
+    return kExitRuntimeFailure;
+  }
+  return kExitClean;
 }
 
 void keep_freed_memory_for_reuse() {

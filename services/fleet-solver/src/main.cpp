@@ -1,9 +1,9 @@
 // fleet-solver: validates and acks passes, solves sections, publishes profiles and
-// calibrations (see include/roadfleet/fleet_solver/solver_core.h).
+// calibrations (the logic: include/roadfleet/fleet_solver/solver_core.h).
 //   fleet-solver --config config/services/fleet-solver.yaml [--roads R.geojson] [--state DB]
 //                [--pipeline FILE] [--vehicles FILE]
-// Exit codes: 0 clean shutdown (SIGINT/SIGTERM), 1 runtime failure, 2 bad command line,
-// 3 bad configuration or input file.
+// Exit codes (services/common service_main.h): 0 clean shutdown (SIGINT/SIGTERM),
+// 1 runtime failure, 2 bad command line, 3 bad configuration or input file.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -11,7 +11,6 @@
 #include "roadfleet/pipeline/pipeline_config.h"
 #include "roadfleet/services/service_main.h"
 #include "roadfleet/transport/endpoint.h"
-#include "roadfleet/transport/shutdown.h"
 #include "roadfleet/vehicle/vehicle_yaml.h"
 
 using namespace roadfleet;
@@ -26,19 +25,13 @@ int main(int argc, char** argv) {
   app.add_option("--state", state, "state SQLite file (overrides fleet_solver.state_db)");
   app.add_option("--pipeline", pipeline, "pipeline YAML (overrides fleet_solver.pipeline_config)");
   app.add_option("--vehicles", vehicles, "known vehicles YAML (overrides fleet_solver.vehicles)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
 
-  ServiceContext ctx;
   RoadNetwork net;
   PipelineConfig pcfg;
   std::vector<Vehicle> known;
   SolverSettings settings;
-  try {
-    ctx = load_service_context(config_file, "fleet_solver");
+  auto configure = [&] {
+    const ServiceContext ctx = load_service_context(config_file, "fleet_solver");
     keep_freed_memory_for_reuse();
     ctx.check_keys({"service_id", "roads", "pipeline_config", "vehicles", "state_db", "debounce_s",
                     "chunk_timeout_s", "min_rate_hz", "max_rate_hz", "max_samples"});
@@ -56,19 +49,15 @@ int main(int argc, char** argv) {
     settings.limits.min_rate_hz = ctx.get_double("min_rate_hz", 100.0);
     settings.limits.max_rate_hz = ctx.get_double("max_rate_hz", 5000.0);
     settings.limits.max_samples = static_cast<std::size_t>(ctx.get_int("max_samples", 10'000'000));
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return 3;
-  }
+    return ServiceIdentity{settings.solver_id, "fleet-solver", ctx.dds, ctx.health_period};
+  };
 
-  try {
-    transport::ShutdownSignal shutdown;
-    transport::Participant participant(ctx.dds);
+  auto run = [&](ServiceRuntime& rt) {
+    const auto& participant = rt.participant();
     transport::Publisher<fleet::PassAck> acks(participant, transport::topics::kPassAcks);
     transport::Publisher<fleet::SectionProfile> profiles(participant, transport::topics::kSectionProfiles);
     transport::Publisher<fleet::VehicleCalibration> calibrations(participant, transport::topics::kVehicleCalibrations);
     transport::Publisher<fleet::QueryReply> replies(participant, transport::topics::kQueryReplies);
-    HealthPublisher health(participant, settings.solver_id, "fleet-solver", ctx.health_period);
     std::mutex write_mu;
     SolverOutputs outs;
     outs.ack = [&](const fleet::PassAck& a) {
@@ -88,34 +77,21 @@ int main(int argc, char** argv) {
       if (!replies.write(r)) spdlog::warn("reply {}: write failed", r.correlation_id());
     };
     spdlog::info("{}: domain {}, {} roads, state {}, min {} distinct vehicles per section", settings.solver_id,
-                 ctx.dds.domain_id, net.roads().size(), settings.state_db.string(), pcfg.min_distinct_vehicles);
+                 rt.identity().dds.domain_id, net.roads().size(), settings.state_db.string(),
+                 pcfg.min_distinct_vehicles);
     SolverCore core(std::move(net), pcfg, known, settings, outs);
     core.publish_calibrations();
     transport::Subscriber<fleet::Pass> passes(participant, transport::topics::kPasses,
                                               [&](const fleet::Pass& p) { core.on_chunk(p); });
     transport::Subscriber<fleet::Query> queries(participant, transport::topics::kQueries,
                                                 [&](const fleet::Query& q) { core.on_query(q); });
+    auto& health = rt.health();
     health.set_state("running");
-    while (!shutdown.wait_for(std::chrono::milliseconds(500))) {
-      const SolverStats s = core.stats();
-      health.set("passes_received", static_cast<double>(s.passes_received));
-      health.set("passes_accepted", static_cast<double>(s.passes_accepted));
-      health.set("passes_rejected", static_cast<double>(s.passes_rejected));
-      health.set("passes_duplicate", static_cast<double>(s.passes_duplicate));
-      health.set("chunks_received", static_cast<double>(s.chunks_received));
-      health.set("sections_solved", static_cast<double>(s.sections_solved));
-      health.set("sections_with_data", static_cast<double>(s.sections_with_data));
-      health.set("solve_seconds_total", s.solve_seconds_total);
-      health.set("queue_length", static_cast<double>(s.queue_length));
-      health.set("partial_passes", static_cast<double>(s.partial_passes));
-    }
-    spdlog::info("{}: shutting down (signal {})", settings.solver_id, shutdown.signal_number());
+    while (!rt.shutdown().wait_for(std::chrono::milliseconds(500)))
+      for (const auto& [name, value] : core.stats().health_counters()) health.set(name, value);
     health.set_state("stopping");
     acks.wait_for_acknowledgments(std::chrono::seconds(2));
     profiles.wait_for_acknowledgments(std::chrono::seconds(2));
-  } catch (const std::exception& e) {
-    spdlog::error("fleet-solver: {}", e.what());
-    return 1;
-  }
-  return 0;
+  };
+  return run_service(app, argc, argv, configure, run);
 }

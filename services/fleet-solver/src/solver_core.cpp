@@ -1,7 +1,6 @@
 #include "roadfleet/fleet_solver/solver_core.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <sstream>
 
 #include <spdlog/spdlog.h>
@@ -13,39 +12,6 @@ namespace roadfleet::services {
 namespace {
 using Clock = std::chrono::steady_clock;
 
-constexpr const char* kSchema = R"sql(
-CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT);
-CREATE TABLE IF NOT EXISTS passes(
-  pass_id TEXT PRIMARY KEY, vehicle_id TEXT NOT NULL, model TEXT NOT NULL, accepted INTEGER NOT NULL,
-  reason TEXT NOT NULL DEFAULT '', received_unix_ns INTEGER NOT NULL, csv BLOB);
-CREATE TABLE IF NOT EXISTS pass_sections(
-  pass_id TEXT NOT NULL, section_id TEXT NOT NULL, PRIMARY KEY(pass_id, section_id));
-CREATE TABLE IF NOT EXISTS sections(
-  section_id TEXT PRIMARY KEY, revision INTEGER NOT NULL DEFAULT 0, dirty INTEGER NOT NULL DEFAULT 0,
-  status TEXT NOT NULL DEFAULT '', iri_m_per_km REAL, n_passes INTEGER NOT NULL DEFAULT 0,
-  n_vehicles INTEGER NOT NULL DEFAULT 0, updated_unix_ns INTEGER NOT NULL DEFAULT 0);
-CREATE TABLE IF NOT EXISTS calibrations(
-  vehicle_id TEXT PRIMARY KEY, model TEXT NOT NULL, parameters TEXT NOT NULL, n_sections INTEGER NOT NULL,
-  objective REAL, revision INTEGER NOT NULL, updated_unix_ns INTEGER NOT NULL);
-INSERT OR IGNORE INTO meta(key, value) VALUES('schema_version', '1');
-)sql";
-
-std::string join_doubles(const std::vector<double>& v) {
-  std::string s;
-  char buf[40];
-  for (double x : v) {
-    std::snprintf(buf, sizeof buf, "%.17g ", x);
-    s += buf;
-  }
-  return s;
-}
-std::vector<double> split_doubles(const std::string& s) {
-  std::istringstream is(s);
-  std::vector<double> v;
-  double x;
-  while (is >> x) v.push_back(x);
-  return v;
-}
 }  // namespace
 
 SolverCore::SolverCore(RoadNetwork network, PipelineConfig config, std::vector<Vehicle> known_vehicles,
@@ -55,10 +21,9 @@ SolverCore::SolverCore(RoadNetwork network, PipelineConfig config, std::vector<V
       config_(std::move(config)),
       settings_(std::move(settings)),
       out_(std::move(outputs)),
-      db_(settings_.state_db),
+      state_(settings_.state_db),
       book_(make_calibration_book(config_)) {
   settings_.limits.min_fixes = std::max(settings_.limits.min_fixes, config_.map_matching.min_fixes);
-  db_.exec(kSchema);
   for (const Vehicle& v : known_vehicles) {
     book_.add_known(v);
     models_[v.vehicle_id] = v.model();
@@ -80,59 +45,49 @@ SolverCore::~SolverCore() {
 
 void SolverCore::restore() {
   std::size_t n_pass = 0, n_rej = 0;
-  {
-    sql::Statement st(db_.handle(), "SELECT pass_id, vehicle_id, model, accepted, reason, csv FROM passes");
-    while (st.step()) {
-      const std::string id = st.text(0);
-      if (st.int64(3) == 0) {
-        verdicts_[id] = false;
-        reasons_[id] = st.text(4);
-        ++n_rej;
-        continue;
-      }
-      try {
-        std::istringstream in(st.blob(5));
-        const Pass pass = parse_pass_csv(in, "state:" + id);
-        auto segs = segment_pass(projector_, pass, config_);
-        for (auto& s : segs) {
-          s.pass_id = id;
-          segments_[s.section_id].push_back(std::move(s));
-        }
-        models_[pass.vehicle_id] = pass.model;
-        verdicts_[id] = true;
-        ++n_pass;
-      } catch (const std::exception& e) {
-        spdlog::error("state: stored pass {} cannot be restored: {}", id, e.what());
-      }
+  state_.for_each_pass([&](const SolverStateDb::StoredPass& stored) {
+    const std::string& id = stored.pass_id;
+    if (!stored.accepted) {
+      verdicts_[id] = false;
+      reasons_[id] = stored.reason;
+      ++n_rej;
+      return;
     }
-  }
-  {
-    sql::Statement st(db_.handle(), "SELECT section_id, revision, dirty FROM sections");
-    while (st.step()) {
-      revisions_[st.text(0)] = static_cast<std::uint32_t>(st.int64(1));
-      if (st.int64(2) != 0) dirty_[st.text(0)] = Clock::now();
-    }
-  }
-  {
-    sql::Statement st(db_.handle(),
-                      "SELECT vehicle_id, model, parameters, n_sections, objective, revision FROM calibrations");
-    while (st.step()) {
-      if (const auto* k = book_.find(st.text(0)); k && k->known) continue;
-      fleet::VehicleCalibration v;
-      v.vehicle_id(st.text(0));
-      v.model(st.text(1));
-      const auto model = parse_vehicle_model(st.text(1));
-      if (model) v.parameter_names(parameter_names(*model));
-      v.parameters(split_doubles(st.text(2)));
-      v.n_sections(static_cast<std::uint32_t>(st.int64(3)));
-      v.objective(st.real(4));
-      try {
-        book_.set(from_dds(v));
-        calibration_revisions_[v.vehicle_id()] = static_cast<std::uint32_t>(st.int64(5));
-        if (model) models_[v.vehicle_id()] = *model;
-      } catch (const std::exception& e) {
-        spdlog::error("state: calibration of {} cannot be restored: {}", v.vehicle_id(), e.what());
+    try {
+      std::istringstream in(stored.csv);
+      const Pass pass = parse_pass_csv(in, "state:" + id);
+      auto segs = segment_pass(projector_, pass, config_);
+      for (auto& s : segs) {
+        s.pass_id = id;
+        segments_[s.section_id].push_back(std::move(s));
       }
+      models_[pass.vehicle_id] = pass.model;
+      verdicts_[id] = true;
+      ++n_pass;
+    } catch (const std::exception& e) {
+      spdlog::error("state: stored pass {} cannot be restored: {}", id, e.what());
+    }
+  });
+  for (const auto& s : state_.sections()) {
+    revisions_[s.section_id] = s.revision;
+    if (s.dirty) dirty_[s.section_id] = Clock::now();
+  }
+  for (const auto& c : state_.calibrations()) {
+    if (const auto* k = book_.find(c.vehicle_id); k && k->known) continue;
+    fleet::VehicleCalibration v;
+    v.vehicle_id(c.vehicle_id);
+    v.model(c.model);
+    const auto model = parse_vehicle_model(c.model);
+    if (model) v.parameter_names(parameter_names(*model));
+    v.parameters(c.parameters);
+    v.n_sections(c.n_sections);
+    v.objective(c.objective);
+    try {
+      book_.set(from_dds(v));
+      calibration_revisions_[v.vehicle_id()] = c.revision;
+      if (model) models_[v.vehicle_id()] = *model;
+    } catch (const std::exception& e) {
+      spdlog::error("state: calibration of {} cannot be restored: {}", v.vehicle_id(), e.what());
     }
   }
   stats_.stored_passes = n_pass;
@@ -151,22 +106,16 @@ void SolverCore::on_chunk(const fleet::Pass& chunk) {
   cv_.notify_all();
 }
 
-void SolverCore::reply_error(const fleet::Query& q, int status, const std::string& error) {
-  fleet::QueryReply r;
-  r.correlation_id(q.correlation_id());
-  r.client_id(q.client_id());
-  r.status(status);
-  r.error(error);
-  if (out_.reply) out_.reply(r);
+void SolverCore::reply_error(const fleet::Query& q, QueryStatus status, const std::string& error) {
+  if (out_.reply) out_.reply(make_reply(q, status, error));
 }
 
 void SolverCore::on_query(const fleet::Query& q) {
-  if (q.kind() != "resolve") return;  // other kinds are the profile store's
-  std::string section_id;
-  for (const auto& a : q.arguments())
-    if (a.name() == "section_id") section_id = a.value();
-  if (section_id.empty()) return reply_error(q, 1, "resolve: argument section_id missing");
-  if (!net_.find_section(section_id)) return reply_error(q, 2, "resolve: unknown section " + section_id);
+  if (responder_of(q.kind()) != QueryResponder::kFleetSolver) return;  // the profile store's
+  const std::string section_id = argument(q, query_arg::kSectionId).value_or("");
+  if (section_id.empty()) return reply_error(q, QueryStatus::kBadRequest, "resolve: argument section_id missing");
+  if (!net_.find_section(section_id))
+    return reply_error(q, QueryStatus::kNotFound, "resolve: unknown section " + section_id);
   {
     std::lock_guard lk(mu_);
     requests_.push_back({section_id, q});
@@ -259,31 +208,16 @@ void SolverCore::handle_chunk(const fleet::Pass& chunk) {
   const bool accepted = reason.empty();
   // Persist first, ack after commit: an acked pass survives a crash.
   {
-    std::lock_guard dl(db_mu_);
-    sql::Transaction tx(db_);
-    std::string csv;
+    SolverStateDb::StoredPass stored{id, chunk.vehicle_id(), chunk.model(), accepted, reason, {}};
     if (accepted) {
       std::ostringstream os;
       write_pass_csv(os, pass);
-      csv = os.str();
+      stored.csv = os.str();
     }
-    sql::Statement ins(db_.handle(),
-                       "INSERT OR REPLACE INTO passes(pass_id, vehicle_id, model, accepted, reason, received_unix_ns, "
-                       "csv) VALUES(?,?,?,?,?,?,?)");
-    ins.bind(1, id).bind(2, chunk.vehicle_id()).bind(3, chunk.model()).bind(4, accepted ? 1 : 0).bind(5, reason);
-    ins.bind(6, unix_now_ns());
-    if (accepted) ins.bind_blob(7, csv);
-    else ins.bind_null(7);
-    ins.run();
-    for (const auto& s : segs) {
-      sql::Statement ps(db_.handle(), "INSERT OR IGNORE INTO pass_sections(pass_id, section_id) VALUES(?,?)");
-      ps.bind(1, id).bind(2, s.section_id).run();
-      sql::Statement ss(db_.handle(),
-                        "INSERT INTO sections(section_id, dirty) VALUES(?,1) "
-                        "ON CONFLICT(section_id) DO UPDATE SET dirty=1");
-      ss.bind(1, s.section_id).run();
-    }
-    tx.commit();
+    std::vector<std::string> section_ids;
+    for (const auto& s : segs) section_ids.push_back(s.section_id);
+    std::lock_guard dl(db_mu_);
+    state_.record_pass(stored, unix_now_ns(), section_ids);
   }
   {
     std::lock_guard lk(mu_);
@@ -381,7 +315,7 @@ void SolverCore::solve_loop() {
       solve_one(*job);
     } catch (const std::exception& e) {
       spdlog::error("section {}: solve failed: {}", job->section_id, e.what());
-      if (job->query) reply_error(*job->query, 3, e.what());
+      if (job->query) reply_error(*job->query, QueryStatus::kInternalError, e.what());
     }
     lk.lock();
     solve_busy_ = false;
@@ -392,7 +326,7 @@ void SolverCore::solve_loop() {
 void SolverCore::solve_one(const Request& req) {
   const auto section = net_.find_section(req.section_id);
   if (!section) {
-    if (req.query) reply_error(*req.query, 2, "unknown section " + req.section_id);
+    if (req.query) reply_error(*req.query, QueryStatus::kNotFound, "unknown section " + req.section_id);
     return;
   }
   std::vector<PassSegment> segs;
@@ -401,7 +335,7 @@ void SolverCore::solve_one(const Request& req) {
     if (auto it = segments_.find(req.section_id); it != segments_.end()) segs = it->second;
   }
   if (segs.empty()) {
-    if (req.query) reply_error(*req.query, 2, "section " + req.section_id + ": no passes");
+    if (req.query) reply_error(*req.query, QueryStatus::kNotFound, "section " + req.section_id + ": no passes");
     return;
   }
   SectionResult result;
@@ -426,30 +360,18 @@ void SolverCore::solve_one(const Request& req) {
     for (const auto& c : updated) cal_out.push_back(to_dds(c, ++calibration_revisions_[c.vehicle_id], now_ns));
   }
   {
+    std::vector<SolverStateDb::StoredCalibration> stored;
+    for (const auto& c : cal_out)
+      stored.push_back({c.vehicle_id(), c.model(), c.parameters(), c.n_sections(), c.objective(), c.revision()});
     std::lock_guard dl(db_mu_);
-    sql::Transaction tx(db_);
     bool still_dirty = false;
     {
       std::lock_guard lk(mu_);
       still_dirty = dirty_.count(req.section_id) > 0;
     }
-    sql::Statement st(db_.handle(),
-                      "INSERT INTO sections(section_id, revision, dirty, status, iri_m_per_km, n_passes, n_vehicles, "
-                      "updated_unix_ns) VALUES(?1,?2,?3,?4,?5,?6,?7,?8) ON CONFLICT(section_id) DO UPDATE SET "
-                      "revision=max(revision, ?2), dirty=?3, status=?4, iri_m_per_km=?5, n_passes=?6, n_vehicles=?7, "
-                      "updated_unix_ns=?8");
-    st.bind(1, req.section_id).bind(2, static_cast<std::int64_t>(revision)).bind(3, still_dirty ? 1 : 0);
-    st.bind(4, result.status).bind(5, result.iri_m_per_km).bind(6, static_cast<std::int64_t>(result.n_passes));
-    st.bind(7, static_cast<std::int64_t>(result.n_vehicles)).bind(8, now_ns).run();
-    for (const auto& c : cal_out) {
-      sql::Statement cs(db_.handle(),
-                        "INSERT OR REPLACE INTO calibrations(vehicle_id, model, parameters, n_sections, objective, "
-                        "revision, updated_unix_ns) VALUES(?,?,?,?,?,?,?)");
-      cs.bind(1, c.vehicle_id()).bind(2, c.model()).bind(3, join_doubles(c.parameters()));
-      cs.bind(4, static_cast<std::int64_t>(c.n_sections())).bind(5, c.objective());
-      cs.bind(6, static_cast<std::int64_t>(c.revision())).bind(7, now_ns).run();
-    }
-    tx.commit();
+    state_.record_solve({req.section_id, revision, still_dirty, result.status, result.iri_m_per_km, result.n_passes,
+                         result.n_vehicles, now_ns},
+                        stored);
   }
   if (result.has_profile()) {
     spdlog::info("section {}: {} ({} passes, {} vehicles), IRI {:.2f} m/km, class {}, revision {}, {:.2f} s",
@@ -458,16 +380,15 @@ void SolverCore::solve_one(const Request& req) {
     const fleet::SectionProfile profile = to_dds(result, revision, now_ns);
     if (out_.profile) out_.profile(profile);
     if (req.query) {
-      fleet::QueryReply r;
-      r.correlation_id(req.query->correlation_id());
-      r.client_id(req.query->client_id());
-      r.status(0);
+      fleet::QueryReply r = make_reply(*req.query, QueryStatus::kOk);
       r.profiles({profile});
       if (out_.reply) out_.reply(r);
     }
   } else {
     spdlog::info("section {}: {} {}", req.section_id, result.status, result.message);
-    if (req.query) reply_error(*req.query, 2, result.status + (result.message.empty() ? "" : ": " + result.message));
+    if (req.query)
+      reply_error(*req.query, QueryStatus::kNotFound,
+                  result.status + (result.message.empty() ? "" : ": " + result.message));
   }
   for (const auto& c : cal_out)
     if (out_.calibration) out_.calibration(c);
@@ -502,6 +423,15 @@ SolverStats SolverCore::stats() const {
   SolverStats s = stats_;
   s.queue_length = chunks_.size() + dirty_.size() + requests_.size() + (ingest_busy_ ? 1 : 0) + (solve_busy_ ? 1 : 0);
   return s;
+}
+
+std::vector<std::pair<std::string, double>> SolverStats::health_counters() const {
+  const auto d = [](auto n) { return static_cast<double>(n); };
+  return {{"passes_received", d(passes_received)},       {"passes_accepted", d(passes_accepted)},
+          {"passes_rejected", d(passes_rejected)},       {"passes_duplicate", d(passes_duplicate)},
+          {"chunks_received", d(chunks_received)},       {"sections_solved", d(sections_solved)},
+          {"sections_with_data", d(sections_with_data)}, {"solve_seconds_total", solve_seconds_total},
+          {"queue_length", d(queue_length)},             {"partial_passes", d(partial_passes)}};
 }
 
 }  // namespace roadfleet::services

@@ -9,19 +9,22 @@
 
 namespace roadfleet::profile_store {
 namespace {
+namespace kind = services::query_kind;
+namespace arg = services::query_arg;
 
 struct BadRequest {
   std::string message;
 };
 
 // Arguments by name; rejects duplicates and names the kind does not take.
-std::map<std::string, std::string> arguments(const fleet::Query& q, std::initializer_list<const char*> allowed) {
-  const std::set<std::string> ok(allowed.begin(), allowed.end());
-  std::map<std::string, std::string> out;
+std::map<std::string, std::string, std::less<>> arguments(const fleet::Query& q,
+                                                         std::initializer_list<std::string_view> allowed) {
+  const std::set<std::string_view> ok(allowed.begin(), allowed.end());
+  std::map<std::string, std::string, std::less<>> out;
   for (const auto& a : q.arguments()) {
     if (!ok.count(a.name())) {
       std::string list;
-      for (const auto* n : allowed) list += (list.empty() ? "" : ", ") + std::string(n);
+      for (const auto n : allowed) list += (list.empty() ? "" : ", ") + std::string(n);
       throw BadRequest{"argument '" + a.name() + "': unknown for kind '" + q.kind() + "' (expected " +
                        (list.empty() ? std::string("none") : list) + ")"};
     }
@@ -30,14 +33,16 @@ std::map<std::string, std::string> arguments(const fleet::Query& q, std::initial
   return out;
 }
 
-std::string required(const std::map<std::string, std::string>& args, const std::string& name) {
+using Arguments = std::map<std::string, std::string, std::less<>>;
+
+std::string required(const Arguments& args, std::string_view name) {
   const auto it = args.find(name);
-  if (it == args.end()) throw BadRequest{"argument '" + name + "': missing"};
-  if (it->second.empty()) throw BadRequest{"argument '" + name + "': empty"};
+  if (it == args.end()) throw BadRequest{"argument '" + std::string(name) + "': missing"};
+  if (it->second.empty()) throw BadRequest{"argument '" + std::string(name) + "': empty"};
   return it->second;
 }
 
-double number(const std::map<std::string, std::string>& args, const std::string& name) {
+double number(const Arguments& args, std::string_view name) {
   const std::string text = required(args, name);
   std::size_t used = 0;
   double v = NAN;
@@ -46,7 +51,8 @@ double number(const std::map<std::string, std::string>& args, const std::string&
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != text.size() || !std::isfinite(v)) throw BadRequest{"argument '" + name + "': not a number ('" + text + "')"};
+  if (used != text.size() || !std::isfinite(v))
+    throw BadRequest{"argument '" + std::string(name) + "': not a number ('" + text + "')"};
   return v;
 }
 
@@ -59,52 +65,51 @@ void set_profiles(fleet::QueryReply& reply, const std::vector<SectionProfileReco
 
 }  // namespace
 
-bool answered_elsewhere(std::string_view kind) { return kind == "resolve"; }
+bool answered_elsewhere(std::string_view k) {
+  return services::responder_of(k) != services::QueryResponder::kProfileStore;
+}
 
 std::optional<fleet::QueryReply> answer_query(const ProfileStore& store, const fleet::Query& q) {
   if (answered_elsewhere(q.kind())) return std::nullopt;
-  fleet::QueryReply reply;
-  reply.correlation_id(q.correlation_id());
-  reply.client_id(q.client_id());
-  reply.status(kOk);
-  const auto& kind = q.kind();
+  fleet::QueryReply reply = services::make_reply(q);
+  const std::string& k = q.kind();
   try {
-    if (kind == "section" || kind == "history") {
-      const auto id = required(arguments(q, {"section_id"}), "section_id");
-      if (kind == "section") {
+    if (k == kind::kSection || k == kind::kHistory) {
+      const auto id = required(arguments(q, {arg::kSectionId}), arg::kSectionId);
+      if (k == kind::kSection) {
         if (auto r = store.section(id)) set_profiles(reply, {*r});
       } else {
         set_profiles(reply, store.history(id));
       }
       if (reply.profiles().empty()) {
-        reply.status(kNotFound);
+        services::set_status(reply, QueryStatus::kNotFound);
         reply.error("section '" + id + "': not stored");
       }
-    } else if (kind == "road") {
-      set_profiles(reply, store.sections_by_road(required(arguments(q, {"road_id"}), "road_id")));
-    } else if (kind == "bbox") {
-      const auto args = arguments(q, {"min_lat", "min_lon", "max_lat", "max_lon"});
-      const LatLonBox b{number(args, "min_lat"), number(args, "min_lon"), number(args, "max_lat"),
-                        number(args, "max_lon")};
+    } else if (k == kind::kRoad) {
+      set_profiles(reply, store.sections_by_road(required(arguments(q, {arg::kRoadId}), arg::kRoadId)));
+    } else if (k == kind::kBbox) {
+      const auto args = arguments(q, {arg::kMinLat, arg::kMinLon, arg::kMaxLat, arg::kMaxLon});
+      const LatLonBox b{number(args, arg::kMinLat), number(args, arg::kMinLon), number(args, arg::kMaxLat),
+                        number(args, arg::kMaxLon)};
       if (b.min_lat_deg < -90 || b.max_lat_deg > 90 || b.min_lat_deg > b.max_lat_deg)
         throw BadRequest{"argument 'min_lat'/'max_lat': need -90 <= min_lat <= max_lat <= 90"};
       if (b.min_lon_deg < -180 || b.max_lon_deg > 180 || b.min_lon_deg > b.max_lon_deg)
         throw BadRequest{"argument 'min_lon'/'max_lon': need -180 <= min_lon <= max_lon <= 180"};
       set_profiles(reply, store.sections_in_bbox(b));
-    } else if (kind == "iri_above") {
-      set_profiles(reply, store.sections_iri_above(number(arguments(q, {"iri_m_per_km"}), "iri_m_per_km")));
-    } else if (kind == "sections") {
+    } else if (k == kind::kIriAbove) {
+      set_profiles(reply, store.sections_iri_above(number(arguments(q, {arg::kIriMPerKm}), arg::kIriMPerKm)));
+    } else if (k == kind::kSections) {
       arguments(q, {});
       set_profiles(reply, store.sections());
-    } else if (kind == "vehicles") {
-      const auto args = arguments(q, {"vehicle_id"});
+    } else if (k == kind::kVehicles) {
+      const auto args = arguments(q, {arg::kVehicleId});
       std::vector<fleet::VehicleCalibration> v;
-      if (args.count("vehicle_id")) {
-        const auto id = required(args, "vehicle_id");
+      if (args.count(arg::kVehicleId)) {
+        const auto id = required(args, arg::kVehicleId);
         if (auto c = store.calibration(id)) {
           v.push_back(services::to_dds(*c));
         } else {
-          reply.status(kNotFound);
+          services::set_status(reply, QueryStatus::kNotFound);
           reply.error("vehicle '" + id + "': no calibration stored");
         }
       } else {
@@ -112,16 +117,16 @@ std::optional<fleet::QueryReply> answer_query(const ProfileStore& store, const f
       }
       reply.calibrations(std::move(v));
     } else {
-      throw BadRequest{"kind: unknown '" + kind +
+      throw BadRequest{"kind: unknown '" + k +
                        "' (expected section, history, road, bbox, iri_above, sections, vehicles)"};
     }
   } catch (const BadRequest& e) {
-    reply.status(kBadRequest);
+    services::set_status(reply, QueryStatus::kBadRequest);
     reply.error(e.message);
     reply.profiles({});
     reply.calibrations({});
   } catch (const std::exception& e) {
-    reply.status(kInternalError);
+    services::set_status(reply, QueryStatus::kInternalError);
     reply.error(std::string("store: ") + e.what());
     reply.profiles({});
     reply.calibrations({});

@@ -8,46 +8,53 @@
 #include "roadfleet/passfile/pass_csv.h"
 #include "roadfleet/scenario/scenario.h"
 #include "roadfleet/services/pass_convert.h"
+#include "roadfleet/sqlite/statement.h"
 
 namespace roadfleet::services {
 
-PassSpool::PassSpool(const std::filesystem::path& file) : db_(file) {
-  db_.exec(
-      "CREATE TABLE IF NOT EXISTS spool(pass_id TEXT PRIMARY KEY, vehicle_id TEXT NOT NULL, "
-      "state TEXT NOT NULL, reason TEXT NOT NULL DEFAULT '', added_unix_ns INTEGER NOT NULL, "
-      "acked_unix_ns INTEGER, csv BLOB)");
+namespace {
+sqlite::OpenOptions spool_options() {
+  sqlite::OpenOptions o;
+  o.kind = "vehicle-agent spool";
+  o.create_parent_directories = true;
+  return o;
+}
+}  // namespace
+
+PassSpool::PassSpool(const std::filesystem::path& file) : db_(file, spool_options()) {
+  sqlite::migrate(db_, spool_migrations());
 }
 
 bool PassSpool::add(const Pass& pass) {
   std::ostringstream os;
   write_pass_csv(os, pass);
   std::lock_guard lk(mu_);
-  sql::Statement st(db_.handle(),
-                    "INSERT OR IGNORE INTO spool(pass_id, vehicle_id, state, added_unix_ns, csv) "
-                    "VALUES(?,?,'pending',?,?)");
+  sqlite::Statement st(db_,
+                       "INSERT OR IGNORE INTO spool(pass_id, vehicle_id, state, added_unix_ns, csv) "
+                       "VALUES(?,?,'pending',?,?)");
   st.bind(1, dds_pass_id(pass)).bind(2, pass.vehicle_id).bind(3, unix_now_ns()).bind_blob(4, os.str()).run();
-  return sqlite3_changes(db_.handle()) > 0;
+  return db_.changes() > 0;
 }
 
 bool PassSpool::acknowledge(const std::string& pass_id, bool accepted, const std::string& reason) {
   std::lock_guard lk(mu_);
-  sql::Statement st(db_.handle(),
-                    "UPDATE spool SET state=?, reason=?, acked_unix_ns=?, csv=NULL WHERE pass_id=? AND "
-                    "state='pending'");
+  sqlite::Statement st(db_,
+                       "UPDATE spool SET state=?, reason=?, acked_unix_ns=?, csv=NULL WHERE pass_id=? AND "
+                       "state='pending'");
   st.bind(1, accepted ? "accepted" : "rejected").bind(2, reason).bind(3, unix_now_ns()).bind(4, pass_id).run();
-  return sqlite3_changes(db_.handle()) > 0;
+  return db_.changes() > 0;
 }
 
 bool PassSpool::contains(const std::string& pass_id) const {
   std::lock_guard lk(mu_);
-  sql::Statement st(db_.handle(), "SELECT 1 FROM spool WHERE pass_id=?");
+  sqlite::Statement st(db_, "SELECT 1 FROM spool WHERE pass_id=?");
   st.bind(1, pass_id);
   return st.step();
 }
 
 std::vector<std::string> PassSpool::pending() const {
   std::lock_guard lk(mu_);
-  sql::Statement st(db_.handle(), "SELECT pass_id FROM spool WHERE state='pending' ORDER BY added_unix_ns, pass_id");
+  sqlite::Statement st(db_, "SELECT pass_id FROM spool WHERE state='pending' ORDER BY added_unix_ns, pass_id");
   std::vector<std::string> out;
   while (st.step()) out.push_back(st.text(0));
   return out;
@@ -57,7 +64,7 @@ std::optional<Pass> PassSpool::load(const std::string& pass_id) const {
   std::string csv;
   {
     std::lock_guard lk(mu_);
-    sql::Statement st(db_.handle(), "SELECT csv FROM spool WHERE pass_id=? AND state='pending'");
+    sqlite::Statement st(db_, "SELECT csv FROM spool WHERE pass_id=? AND state='pending'");
     st.bind(1, pass_id);
     if (!st.step()) return std::nullopt;
     csv = st.blob(0);
@@ -68,7 +75,7 @@ std::optional<Pass> PassSpool::load(const std::string& pass_id) const {
 
 PassSpool::Counts PassSpool::counts() const {
   std::lock_guard lk(mu_);
-  sql::Statement st(db_.handle(), "SELECT state, count(*) FROM spool GROUP BY state");
+  sqlite::Statement st(db_, "SELECT state, count(*) FROM spool GROUP BY state");
   Counts c;
   while (st.step()) {
     const auto s = st.text(0);

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include "roadfleet/scenario/scenario.h"
+#include "roadfleet/sqlite/statement.h"
 #include "roadfleet/services/pass_convert.h"
 #include "roadfleet/vehicle_agent/pass_spool.h"
 
@@ -54,4 +55,25 @@ TEST(PassSpool, SourceFilteringByVehicle) {
   const auto sc = fs::path(ROADFLEET_SOURCE_DIR) / "tests/services/e2e/small_scenario.yaml";
   EXPECT_EQ(load_source_passes("simulate", "", sc).size(), 4u);
   EXPECT_TRUE(load_source_passes("simulate", "veh-99", sc).empty());
+}
+
+TEST(PassSpool, AdoptsASpoolFromBeforeTheSchemaWasVersioned) {
+  const fs::path file = fs::temp_directory_path() / ("rf_spool_v0_" + std::to_string(::getpid()) + ".sqlite");
+  fs::remove(file);
+  {
+    sqlite::Database raw(file);
+    // The inline schema of the vehicle-agent before libs/sqlite (user_version 0).
+    raw.exec(
+        "CREATE TABLE spool(pass_id TEXT PRIMARY KEY, vehicle_id TEXT NOT NULL, state TEXT NOT NULL, "
+        "reason TEXT NOT NULL DEFAULT '', added_unix_ns INTEGER NOT NULL, acked_unix_ns INTEGER, csv BLOB);"
+        "INSERT INTO spool(pass_id, vehicle_id, state, added_unix_ns) VALUES('veh-01/1', 'veh-01', 'accepted', 1);");
+  }
+  {
+    PassSpool spool(file);
+    EXPECT_TRUE(spool.contains("veh-01/1"));
+    EXPECT_EQ(spool.counts().accepted, 1u);
+  }
+  sqlite::Database check(file);
+  EXPECT_EQ(sqlite::user_version(check), sqlite::latest_version(spool_migrations()));
+  for (const char* ext : {"", "-wal", "-shm"}) fs::remove(file.string() + ext);
 }

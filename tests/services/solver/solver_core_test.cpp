@@ -179,11 +179,11 @@ TEST_F(SolverCoreTest, StateSurvivesRestartAndResolveIncrementsRevision) {
   ASSERT_EQ(rec.replies.size(), 2u);
   const auto& ok = rec.replies[0].correlation_id() == "c-1" ? rec.replies[0] : rec.replies[1];
   const auto& bad = rec.replies[0].correlation_id() == "c-1" ? rec.replies[1] : rec.replies[0];
-  EXPECT_EQ(ok.status(), 0);
+  EXPECT_EQ(status_of(ok), QueryStatus::kOk);
   ASSERT_EQ(ok.profiles().size(), 1u);
   EXPECT_EQ(ok.profiles()[0].section_id(), "R1/fwd/2");
   EXPECT_EQ(ok.profiles()[0].revision(), 2u);
-  EXPECT_EQ(bad.status(), 2);
+  EXPECT_EQ(status_of(bad), QueryStatus::kNotFound);
 
   // A third start sees the revision and the calibrations.
   core.reset();
@@ -196,4 +196,19 @@ TEST_F(SolverCoreTest, StateSurvivesRestartAndResolveIncrementsRevision) {
   ASSERT_EQ(rec3.replies.size(), 1u);
   ASSERT_EQ(rec3.replies[0].profiles().size(), 1u);
   EXPECT_EQ(rec3.replies[0].profiles()[0].revision(), 3u);
+}
+
+TEST(SolverStats, HealthCountersNameEveryStatistic) {
+  SolverStats s;
+  s.passes_accepted = 3;
+  s.solve_seconds_total = 1.5;
+  s.queue_length = 2;
+  const auto h = s.health_counters();
+  ASSERT_EQ(h.size(), 10u);
+  const std::map<std::string, double> m(h.begin(), h.end());
+  EXPECT_EQ(m.size(), 10u);  // distinct names
+  EXPECT_EQ(m.at("passes_accepted"), 3.0);
+  EXPECT_EQ(m.at("solve_seconds_total"), 1.5);
+  EXPECT_EQ(m.at("queue_length"), 2.0);
+  EXPECT_EQ(m.at("passes_rejected"), 0.0);
 }

@@ -1,9 +1,9 @@
-# profile-store tests (label "services"): query answering and IDL <-> record conversions
+# profile-store tests (label "services"): ingest queue, query answering and IDL <-> record conversions
 # in-process; the real profile-store and fleetctl processes on a private DDS domain.
 if(NOT TARGET roadfleet_profile_store_service)
   return()
 endif()
-add_executable(profile_store_service_tests query_handler_test.cpp store_records_test.cpp)
+add_executable(profile_store_service_tests query_handler_test.cpp store_records_test.cpp store_core_test.cpp)
 target_link_libraries(profile_store_service_tests PRIVATE roadfleet::profile_store_service GTest::gtest_main)
 gtest_discover_tests(profile_store_service_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS services TIMEOUT 60)
 

@@ -408,7 +408,8 @@ TEST_F(ProfileStoreProcess, DISABLED_IngestAndQueryFigures) {
   }
 }
 
-// Configuration errors stop the store at once with exit 1 and a message naming the key or file.
+// Configuration errors stop the store at once with exit 3 (bad configuration) and a message
+// naming the key or file; a store file that cannot be opened is a runtime failure (exit 1).
 TEST_F(ProfileStoreProcess, BadConfigurationIsAClearError) {
   auto run = [&](const std::string& yaml, const std::vector<std::string>& extra = {}) {
     std::ofstream(dir_ / "bad.yaml") << "dds_config: " << (kSource / "config/dds/dds.yaml").string() << "\n" << yaml;
@@ -424,16 +425,16 @@ TEST_F(ProfileStoreProcess, BadConfigurationIsAClearError) {
     return r;
   };
   auto r = run("profile_store:\n  db_pth: x.sqlite\n");
-  EXPECT_EQ(r.rc, 1);
+  EXPECT_EQ(r.rc, 3);
   EXPECT_NE(r.out.find("profile_store.db_pth: unknown key"), std::string::npos) << r.out;
   r = run("profile_store:\n  roads: \"\"\n");
-  EXPECT_EQ(r.rc, 1);
+  EXPECT_EQ(r.rc, 3);
   EXPECT_NE(r.out.find("db_path: missing"), std::string::npos) << r.out;
   r = run("log_level: loud\nprofile_store:\n  db_path: x.sqlite\n");
-  EXPECT_EQ(r.rc, 1);
+  EXPECT_EQ(r.rc, 3);
   EXPECT_NE(r.out.find("log_level 'loud'"), std::string::npos) << r.out;
   r = run("profile_store:\n  db_path: x.sqlite\n  roads: nowhere.geojson\n");
-  EXPECT_EQ(r.rc, 1);
+  EXPECT_EQ(r.rc, 3);
   EXPECT_NE(r.out.find("nowhere.geojson"), std::string::npos) << r.out;
   // A file that is not a database.
   std::ofstream(dir_ / "junk.sqlite") << std::string(5000, 'x');

@@ -7,6 +7,7 @@
 
 using namespace roadfleet;
 using namespace roadfleet::profile_store;
+using roadfleet::services::status_of;
 
 namespace {
 
@@ -82,7 +83,7 @@ class QueryHandlerTest : public ::testing::Test {
 
 TEST_F(QueryHandlerTest, SectionAndHistory) {
   auto r = ask(query("section", {{"section_id", "R1/fwd/3"}}));
-  EXPECT_EQ(r.status(), kOk);
+  EXPECT_EQ(status_of(r), QueryStatus::kOk);
   ASSERT_EQ(r.profiles().size(), 1u);
   EXPECT_EQ(r.profiles()[0].revision(), 2u);
   EXPECT_DOUBLE_EQ(r.profiles()[0].iri_m_per_km(), 9.0);
@@ -91,16 +92,16 @@ TEST_F(QueryHandlerTest, SectionAndHistory) {
   EXPECT_EQ(r.profiles()[0].revision(), 1u);
   EXPECT_DOUBLE_EQ(r.profiles()[0].iri_m_per_km(), 1.75);
   r = ask(query("section", {{"section_id", "R1/fwd/99"}}));
-  EXPECT_EQ(r.status(), kNotFound);
+  EXPECT_EQ(status_of(r), QueryStatus::kNotFound);
   EXPECT_NE(r.error().find("R1/fwd/99"), std::string::npos);
-  EXPECT_EQ(ask(query("history", {{"section_id", "R2/fwd/0"}})).status(), kNotFound);
+  EXPECT_EQ(status_of(ask(query("history", {{"section_id", "R2/fwd/0"}}))), QueryStatus::kNotFound);
 }
 
 TEST_F(QueryHandlerTest, CollectionsRoadIriAndBox) {
   EXPECT_EQ(ask(query("sections")).profiles().size(), 20u);
   EXPECT_EQ(ask(query("road", {{"road_id", "R1"}})).profiles().size(), 20u);
   const auto none = ask(query("road", {{"road_id", "R2"}}));
-  EXPECT_EQ(none.status(), kOk);
+  EXPECT_EQ(status_of(none), QueryStatus::kOk);
   EXPECT_TRUE(none.profiles().empty());
   // IRI 1 + 0.25 index: above 2.9 are index 8, 9 in both directions plus fwd/3 (9.0).
   EXPECT_EQ(ask(query("iri_above", {{"iri_m_per_km", "2.9"}})).profiles().size(), 5u);
@@ -110,7 +111,7 @@ TEST_F(QueryHandlerTest, CollectionsRoadIriAndBox) {
                                     {"min_lon", std::to_string(b.min_lon_deg + 1e-7)},
                                     {"max_lat", std::to_string(b.max_lat_deg - 1e-7)},
                                     {"max_lon", std::to_string(b.max_lon_deg - 1e-7)}}));
-  EXPECT_EQ(r.status(), kOk);
+  EXPECT_EQ(status_of(r), QueryStatus::kOk);
   std::set<std::string> got;
   for (const auto& p : r.profiles()) got.insert(p.section_id());
   EXPECT_TRUE(got.count("R1/fwd/5") && got.count("R1/rev/5"));
@@ -123,28 +124,28 @@ TEST_F(QueryHandlerTest, Vehicles) {
   ASSERT_EQ(r.calibrations().size(), 1u);
   EXPECT_EQ(r.calibrations()[0].parameters(), (std::vector<double>{1000, 4e5}));
   EXPECT_EQ(ask(query("vehicles", {{"vehicle_id", "veh-01"}})).calibrations().size(), 1u);
-  EXPECT_EQ(ask(query("vehicles", {{"vehicle_id", "veh-09"}})).status(), kNotFound);
+  EXPECT_EQ(status_of(ask(query("vehicles", {{"vehicle_id", "veh-09"}}))), QueryStatus::kNotFound);
 }
 
 TEST_F(QueryHandlerTest, BadArgumentsAreStatusOneNamingTheArgument) {
   auto r = ask(query("bbox", {{"min_lat", "abc"}, {"min_lon", "0"}, {"max_lat", "1"}, {"max_lon", "1"}}));
-  EXPECT_EQ(r.status(), kBadRequest);
+  EXPECT_EQ(status_of(r), QueryStatus::kBadRequest);
   EXPECT_NE(r.error().find("'min_lat'"), std::string::npos) << r.error();
   r = ask(query("bbox", {{"min_lat", "1"}, {"min_lon", "0"}, {"max_lat", "1"}}));
-  EXPECT_EQ(r.status(), kBadRequest);
+  EXPECT_EQ(status_of(r), QueryStatus::kBadRequest);
   EXPECT_NE(r.error().find("'max_lon': missing"), std::string::npos) << r.error();
   r = ask(query("bbox", {{"min_lat", "2"}, {"min_lon", "0"}, {"max_lat", "1"}, {"max_lon", "1"}}));
-  EXPECT_EQ(r.status(), kBadRequest);
+  EXPECT_EQ(status_of(r), QueryStatus::kBadRequest);
   r = ask(query("section", {{"sectionid", "R1/fwd/3"}}));
-  EXPECT_EQ(r.status(), kBadRequest);
+  EXPECT_EQ(status_of(r), QueryStatus::kBadRequest);
   EXPECT_NE(r.error().find("'sectionid'"), std::string::npos) << r.error();
   r = ask(query("iri_above", {{"iri_m_per_km", "1.5x"}}));
-  EXPECT_EQ(r.status(), kBadRequest);
+  EXPECT_EQ(status_of(r), QueryStatus::kBadRequest);
   EXPECT_NE(r.error().find("'iri_m_per_km'"), std::string::npos) << r.error();
   r = ask(query("sections", {{"road_id", "R1"}}));
-  EXPECT_EQ(r.status(), kBadRequest);
+  EXPECT_EQ(status_of(r), QueryStatus::kBadRequest);
   r = ask(query("teleport"));
-  EXPECT_EQ(r.status(), kBadRequest);
+  EXPECT_EQ(status_of(r), QueryStatus::kBadRequest);
   EXPECT_NE(r.error().find("kind"), std::string::npos);
   EXPECT_TRUE(r.profiles().empty());
 }

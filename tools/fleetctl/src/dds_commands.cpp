@@ -1,6 +1,7 @@
 // fleetctl DDS commands: status, sections, show, vehicles, export, resolve.
-// Queries go to the profile store over fleet/queries -> fleet/query_replies (correlation
-// id in the payload); status listens to fleet/health. Human tables by default, --json for
+// Queries go to the profile store (resolve: the fleet-solver) over fleet/queries ->
+// fleet/query_replies (correlation id in the payload; kinds, arguments and statuses of
+// services/common query_protocol.h); status listens to fleet/health. Human tables by default, --json for
 // scripts. Timeouts and "not found" exit with kFailed and a message.
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -25,6 +26,7 @@
 #include "roadfleet.h"
 #include "roadfleet/geo/road_network.h"
 #include "roadfleet/pipeline/svg_plot.h"
+#include "roadfleet/services/query_protocol.h"
 #include "roadfleet/transport/config.h"
 #include "roadfleet/transport/endpoint.h"
 #include "roadfleet/transport/names.h"
@@ -37,6 +39,9 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
+using roadfleet::services::QueryStatus;
+namespace kind = roadfleet::services::query_kind;
+namespace arg = roadfleet::services::query_arg;
 
 struct DdsOptions {
   std::string dds_file;
@@ -99,26 +104,16 @@ class QueryClient {
         queries_(participant_, roadfleet::transport::topics::kQueries) {}
 
   /// Sends the query (again every second) until a reply arrives; throws on timeout.
-  fleet::QueryReply ask(const std::string& kind, const std::vector<std::pair<std::string, std::string>>& args,
+  fleet::QueryReply ask(std::string_view query_kind, const std::vector<std::pair<std::string, std::string>>& args,
                         std::chrono::milliseconds timeout, const std::string& who = "profile store") {
     const auto deadline = Clock::now() + timeout;
     if (!queries_.wait_for_matched(1, timeout) ||
         !replies_.wait_for_matched(1, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now())))
       throw std::runtime_error("no " + who + " on DDS domain " + std::to_string(cfg_.domain_id) + " within " +
                                fmt_seconds(timeout));
-    fleet::Query q;
-    q.correlation_id(client_id_ + "-" + std::to_string(++counter_) + "-" +
-                     std::to_string(Clock::now().time_since_epoch().count()));
-    q.client_id(client_id_);
-    q.kind(kind);
-    std::vector<fleet::Argument> a;
-    for (const auto& [n, v] : args) {
-      fleet::Argument x;
-      x.name(n);
-      x.value(v);
-      a.push_back(x);
-    }
-    q.arguments(a);
+    const std::string correlation_id = client_id_ + "-" + std::to_string(++counter_) + "-" +
+                                       std::to_string(Clock::now().time_since_epoch().count());
+    const fleet::Query q = roadfleet::services::make_query(client_id_, correlation_id, query_kind, args);
     // The replier may match our reply reader a moment after we matched it (its reply is
     // then lost): resend with back-off, 150 ms doubling up to 1 s.
     std::chrono::milliseconds wait = 150ms;
@@ -130,7 +125,8 @@ class QueryClient {
       if (cv_.wait_until(lk, until, [&] { return replies_by_id_.count(q.correlation_id()) > 0; }))
         return replies_by_id_.at(q.correlation_id());
     }
-    throw std::runtime_error("no reply from the " + who + " to '" + kind + "' within " + fmt_seconds(timeout));
+    throw std::runtime_error("no reply from the " + who + " to '" + std::string(query_kind) + "' within " +
+                             fmt_seconds(timeout));
   }
 
   static std::string fmt_seconds(std::chrono::milliseconds t) {
@@ -151,11 +147,11 @@ class QueryClient {
   int counter_ = 0;
 };
 
-/// Reply status -> exception (2 not found, others failed), message from the reply.
+/// A reply that is not ok -> exception (exit kFailed) with the status and the reply's error.
 void check_reply(const fleet::QueryReply& r) {
-  if (r.status() == 0) return;
-  const char* what = r.status() == 1 ? "bad request" : r.status() == 2 ? "not found" : "store error";
-  throw std::runtime_error(std::string(what) + ": " + r.error());
+  const QueryStatus status = roadfleet::services::status_of(r);
+  if (status == QueryStatus::kOk) return;
+  throw std::runtime_error(std::string(roadfleet::services::to_string(status)) + ": " + r.error());
 }
 
 // ---------------------------------------------------------------- formatting
@@ -305,20 +301,23 @@ struct SectionsOptions {
 
 void run_sections(const SectionsOptions& o) {
   std::vector<std::pair<std::string, std::string>> args;
-  std::string kind = "sections";
+  std::string_view k = kind::kSections;
   if (!o.bbox.empty()) {
     const auto b = parse_bbox(o.bbox);
-    kind = "bbox";
-    args = {{"min_lat", b[0]}, {"min_lon", b[1]}, {"max_lat", b[2]}, {"max_lon", b[3]}};
+    k = kind::kBbox;
+    args = {{std::string(arg::kMinLat), b[0]},
+            {std::string(arg::kMinLon), b[1]},
+            {std::string(arg::kMaxLat), b[2]},
+            {std::string(arg::kMaxLon), b[3]}};
   } else if (!o.road.empty()) {
-    kind = "road";
-    args = {{"road_id", o.road}};
+    k = kind::kRoad;
+    args = {{std::string(arg::kRoadId), o.road}};
   } else if (!std::isnan(o.iri_above)) {
-    kind = "iri_above";
-    args = {{"iri_m_per_km", fmt("%.17g", o.iri_above)}};
+    k = kind::kIriAbove;
+    args = {{std::string(arg::kIriMPerKm), fmt("%.17g", o.iri_above)}};
   }
   QueryClient client(load_dds(o.dds));
-  const auto reply = client.ask(kind, args, timeout_of(o.dds));
+  const auto reply = client.ask(k, args, timeout_of(o.dds));
   check_reply(reply);
   // Filters the store did not apply (one server-side filter per query).
   std::vector<fleet::SectionProfile> v;
@@ -344,7 +343,8 @@ struct ShowOptions {
 
 void run_show(const ShowOptions& o) {
   QueryClient client(load_dds(o.dds));
-  const auto reply = client.ask(o.history ? "history" : "section", {{"section_id", o.section_id}}, timeout_of(o.dds));
+  const auto reply = client.ask(o.history ? kind::kHistory : kind::kSection, {{std::string(arg::kSectionId), o.section_id}},
+                                timeout_of(o.dds));
   check_reply(reply);
   if (o.dds.json) {
     if (o.history) {
@@ -380,7 +380,7 @@ void run_show(const ShowOptions& o) {
 
 void run_vehicles(const DdsOptions& o) {
   QueryClient client(load_dds(o));
-  const auto reply = client.ask("vehicles", {}, timeout_of(o));
+  const auto reply = client.ask(kind::kVehicles, {}, timeout_of(o));
   check_reply(reply);
   if (o.json) {
     json arr = json::array();
@@ -440,9 +440,9 @@ void run_export(const ExportOptions& o) {
     }
   }
   QueryClient client(load_dds(o.dds));
-  const auto sections = client.ask("sections", {}, timeout_of(o.dds));
+  const auto sections = client.ask(kind::kSections, {}, timeout_of(o.dds));
   check_reply(sections);
-  const auto vehicles = client.ask("vehicles", {}, timeout_of(o.dds));
+  const auto vehicles = client.ask(kind::kVehicles, {}, timeout_of(o.dds));
   check_reply(vehicles);
 
   const fs::path out(o.out);
@@ -531,7 +531,8 @@ void run_export(const ExportOptions& o) {
 
 void run_resolve(const ShowOptions& o) {
   QueryClient client(load_dds(o.dds));
-  const auto reply = client.ask("resolve", {{"section_id", o.section_id}}, timeout_of(o.dds), "fleet solver");
+  const auto reply =
+      client.ask(kind::kResolve, {{std::string(arg::kSectionId), o.section_id}}, timeout_of(o.dds), "fleet solver");
   if (o.dds.json) {
     json profiles = json::array();
     for (const auto& s : reply.profiles()) profiles.push_back(profile_json(s, false));

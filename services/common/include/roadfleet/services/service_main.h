@@ -1,6 +1,7 @@
 #pragma once
-// Start-up shared by every service main: the service YAML (which names the DDS config),
-// the spdlog level, and a HealthPublisher on fleet/health.
+// The start-up/shutdown skeleton every service main follows (run_service), the service
+// YAML (which names the DDS config), the spdlog level, and a HealthPublisher on
+// fleet/health.
 //
 // Service YAML (config/services/<service>.yaml):
 //   dds_config: ../dds/dds.yaml      # relative to this file; env overrides apply
@@ -11,6 +12,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -22,6 +24,11 @@
 #include "roadfleet.h"
 #include "roadfleet/transport/config.h"
 #include "roadfleet/transport/endpoint.h"
+#include "roadfleet/transport/shutdown.h"
+
+namespace CLI {
+class App;
+}
 
 namespace roadfleet::services {
 
@@ -92,5 +99,50 @@ class HealthPublisher {
   bool stop_ = false;
   std::thread thread_;
 };
+
+/// Exit codes of every service (README "Services").
+enum ServiceExitCode : int {
+  kExitClean = 0,             ///< done, or shut down by SIGINT/SIGTERM
+  kExitRuntimeFailure = 1,    ///< failed while running (DDS, state file, ...)
+  kExitBadCommandLine = 2,    ///< unknown option, missing or malformed value
+  kExitBadConfiguration = 3,  ///< service/DDS YAML or a file they name (roads, pipeline, vehicles, source)
+};
+
+/// What a service's configure step hands to the skeleton.
+struct ServiceIdentity {
+  std::string service_id;    ///< on fleet/health and in log lines
+  std::string service_kind;  ///< "fleet-solver", "profile-store", "vehicle-agent"
+  transport::DdsConfig dds;
+  std::chrono::milliseconds health_period{2000};
+};
+
+/// What the skeleton sets up for a service's run step: SIGINT/SIGTERM handling, the DDS
+/// participant and the health publisher (state "starting" until run sets "running").
+class ServiceRuntime {
+ public:
+  explicit ServiceRuntime(ServiceIdentity identity);
+  const ServiceIdentity& identity() const { return identity_; }
+  const transport::Participant& participant() const { return participant_; }
+  HealthPublisher& health() { return health_; }
+  const transport::ShutdownSignal& shutdown() const { return shutdown_; }
+
+ private:
+  ServiceIdentity identity_;
+  transport::ShutdownSignal shutdown_;
+  transport::Participant participant_;
+  HealthPublisher health_;
+};
+
+/// The start-up/shutdown skeleton of every service main:
+///   1. parse the command line with `app` (--help: exit 0; an error: kExitBadCommandLine);
+///   2. `configure()` loads and checks the configuration and the files it names; any
+///      exception is logged and exits kExitBadConfiguration;
+///   3. a ServiceRuntime for the identity configure returned;
+///   4. `run(runtime)` wires publishers and subscribers to the service's core, sets health
+///      "running" and serves until runtime.shutdown() is requested or its work is done;
+///      an exception (also from step 3) is logged and exits kExitRuntimeFailure;
+///   5. health "stopping" and kExitClean.
+int run_service(CLI::App& app, int argc, char** argv, const std::function<ServiceIdentity()>& configure,
+                const std::function<void(ServiceRuntime&)>& run);
 
 }  // namespace roadfleet::services

@@ -12,10 +12,11 @@
 //    fast_path is on. Due sections are taken most-distinct-vehicles first so the
 //    CalibrationBook fills on the best covered sections. A solved section gets revision+1
 //    and is published with the calibrations it produced. Query "resolve" {section_id}
-//    re-solves now and replies.
+//    re-solves now and replies (query_protocol.h: bad request without section_id, not
+//    found for an unknown section or one without a profile, internal error if it fails).
 //
-// State DB (SQLite, WAL): passes (accepted with their fleet-pass/1 text, rejected with
-// the reason), pass_sections, sections (revision, dirty), calibrations. On start the
+// State DB (state_db.h; SQLite, WAL): passes (accepted with their fleet-pass/1 text,
+// rejected with the reason), pass_sections, sections (revision, dirty), calibrations. On start the
 // accepted passes are segmented again, the book restored and dirty sections re-queued:
 // nothing acked is lost.
 #include <chrono>
@@ -31,15 +32,17 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "roadfleet.h"
 #include "roadfleet/fleet_solver/pass_validation.h"
-#include "roadfleet/fleet_solver/sqlite_db.h"
+#include "roadfleet/fleet_solver/state_db.h"
 #include "roadfleet/geo/map_matching.h"
 #include "roadfleet/geo/road_network.h"
 #include "roadfleet/pipeline/section_solver.h"
 #include "roadfleet/services/pass_convert.h"
+#include "roadfleet/services/query_protocol.h"
 
 namespace roadfleet::services {
 
@@ -73,6 +76,10 @@ struct SolverStats {
   std::size_t partial_passes = 0;
   std::size_t sections_with_data = 0;
   std::size_t stored_passes = 0;       ///< accepted passes in the state DB
+  /// fleet/health counters: passes_received, passes_accepted, passes_rejected,
+  /// passes_duplicate, chunks_received, sections_solved, sections_with_data,
+  /// solve_seconds_total, queue_length, partial_passes.
+  std::vector<std::pair<std::string, double>> health_counters() const;
 };
 
 class SolverCore {
@@ -106,15 +113,15 @@ class SolverCore {
   bool solvable_locked(const std::string& section_id) const;
   std::size_t distinct_vehicles_locked(const std::string& section_id) const;
   void solve_one(const Request& request);
-  void reply_error(const fleet::Query& q, int status, const std::string& error);
+  void reply_error(const fleet::Query& q, QueryStatus status, const std::string& error);
 
   RoadNetwork net_;
   NetworkProjector projector_;
   PipelineConfig config_;
   SolverSettings settings_;
   SolverOutputs out_;
-  sql::Database db_;
-  std::mutex db_mu_;
+  SolverStateDb state_;
+  std::mutex db_mu_;  // state_ is used by one thread at a time
 
   mutable std::mutex mu_;
   std::condition_variable cv_;       // ingest queue / solve work / idle

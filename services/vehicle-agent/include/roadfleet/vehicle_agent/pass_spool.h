@@ -1,6 +1,7 @@
 #pragma once
-// The vehicle agent's local spool (SQLite, WAL): every pass stays until the solver acks
-// it. An acked pass keeps a row without its data (so replaying the same source after a
+// The vehicle agent's local spool (libs/sqlite: WAL; schema
+// services/vehicle-agent/schema/NNNN_*.sql): every pass stays until the solver acks it.
+// An acked pass keeps a row without its data (so replaying the same source after a
 // restart does not send it again); unacked passes are resent after reconnects/restarts.
 #include <cstddef>
 #include <filesystem>
@@ -9,16 +10,21 @@
 #include <string>
 #include <vector>
 
-#include "roadfleet/fleet_solver/sqlite_db.h"
 #include "roadfleet/passfile/pass.h"
+#include "roadfleet/sqlite/database.h"
+#include "roadfleet/sqlite/migrations.h"
 
 namespace roadfleet::services {
+
+/// The spool's migrations, embedded from services/vehicle-agent/schema/*.sql.
+const std::vector<sqlite::Migration>& spool_migrations();
 
 class PassSpool {
  public:
   struct Counts {
     std::size_t pending = 0, accepted = 0, rejected = 0;
   };
+  /// Opens (creating it and its directory) and migrates the file; throws sqlite::Error.
   explicit PassSpool(const std::filesystem::path& file);
 
   /// Stores a pass (fleet-pass/1 text) unless its id is already known; true if added.
@@ -34,7 +40,7 @@ class PassSpool {
 
  private:
   mutable std::mutex mu_;
-  mutable sql::Database db_;
+  mutable sqlite::Database db_;
 };
 
 /// Passes of a source for one vehicle: a fleet-pass/1 file, a directory of them, or

@@ -1,0 +1,89 @@
+#pragma once
+// The profile store's work without DDS (src/main.cpp wires it): section profiles and
+// calibrations from DDS are validated (services/common store_records.h), stored in the
+// ProfileStore when newer than the stored revision, and then republished (the service's
+// writers are transient-local, keep-last 1: late joiners get every section at once);
+// queries are answered (query_handler.h) when they are the store's.
+//
+// Samples arrive on listener threads (push: cheap, any thread) and are handled one at a
+// time by the thread calling process_next, so that SQLite and the writers are used from
+// one thread. A failure on one sample (store error, failed write) is logged and counted
+// in `errors`; it never stops the service.
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "roadfleet.h"
+#include "roadfleet/geo/road_network.h"
+#include "roadfleet/store/profile_store.h"
+
+namespace roadfleet::profile_store {
+
+/// Where results go (DDS writers in the service, vectors in tests); each returns false
+/// when the write failed. Called from the thread that calls process_next/republish.
+struct StoreOutputs {
+  std::function<bool(const fleet::SectionProfile&)> profile;
+  std::function<bool(const fleet::VehicleCalibration&)> calibration;
+  std::function<bool(const fleet::QueryReply&)> reply;
+};
+
+struct StoreCounters {
+  StoreCounts stored;                ///< what the file holds (after the last stored sample)
+  std::size_t queries_answered = 0;  ///< replies sent (any status)
+  std::size_t bad_queries = 0;       ///< replies with QueryStatus::kBadRequest
+  std::size_t errors = 0;            ///< invalid samples, store failures, failed writes
+  std::size_t samples_ignored = 0;   ///< revision not newer than the stored one (redelivery, own republication)
+  std::size_t republished = 0;       ///< samples written by republish()
+  /// fleet/health counters: profiles_stored, revisions, vehicles_stored,
+  /// calibration_revisions, queries_answered, bad_queries, errors, samples_ignored, republished.
+  std::vector<std::pair<std::string, double>> health_counters() const;
+};
+
+class StoreCore {
+ public:
+  /// `network` (optional) gives stored sections their bounding boxes (bbox queries).
+  StoreCore(ProfileStore& store, std::optional<RoadNetwork> network, std::string service_id, StoreOutputs outputs);
+
+  /// Boxes for stored sections that have none yet (roads given after they were stored).
+  void fill_missing_bboxes();
+  /// Writes every stored section's and vehicle's latest revision; returns how many.
+  std::size_t republish();
+
+  void push(fleet::SectionProfile sample);
+  void push(fleet::VehicleCalibration sample);
+  void push(fleet::Query query);
+  /// Handles the oldest queued sample, waiting up to `timeout` for one; false if none came.
+  bool process_next(std::chrono::milliseconds timeout);
+
+  StoreCounters counters() const;
+
+ private:
+  using Item = std::variant<fleet::SectionProfile, fleet::VehicleCalibration, fleet::Query>;
+  void enqueue(Item item);
+  void handle(const fleet::SectionProfile& sample);
+  void handle(const fleet::VehicleCalibration& sample);
+  void handle(const fleet::Query& query);
+  void count(std::size_t StoreCounters::*counter, std::size_t n = 1);
+
+  ProfileStore& store_;
+  std::optional<RoadNetwork> network_;
+  std::string service_id_;
+  StoreOutputs out_;
+
+  std::mutex queue_mu_;
+  std::condition_variable queue_cv_;
+  std::deque<Item> queue_;
+
+  mutable std::mutex counters_mu_;
+  StoreCounters counters_;
+};
+
+}  // namespace roadfleet::profile_store

@@ -1,0 +1,141 @@
+#include "roadfleet/profile_store/store_core.h"
+
+#include <spdlog/spdlog.h>
+
+#include "roadfleet/profile_store/query_handler.h"
+#include "roadfleet/services/store_records.h"
+
+namespace roadfleet::profile_store {
+
+std::vector<std::pair<std::string, double>> StoreCounters::health_counters() const {
+  const auto d = [](std::size_t n) { return static_cast<double>(n); };
+  return {{"profiles_stored", d(stored.sections)},
+          {"revisions", d(stored.section_revisions)},
+          {"vehicles_stored", d(stored.vehicles)},
+          {"calibration_revisions", d(stored.calibration_revisions)},
+          {"queries_answered", d(queries_answered)},
+          {"bad_queries", d(bad_queries)},
+          {"errors", d(errors)},
+          {"samples_ignored", d(samples_ignored)},
+          {"republished", d(republished)}};
+}
+
+StoreCore::StoreCore(ProfileStore& store, std::optional<RoadNetwork> network, std::string service_id,
+                     StoreOutputs outputs)
+    : store_(store), network_(std::move(network)), service_id_(std::move(service_id)), out_(std::move(outputs)) {
+  counters_.stored = store_.counts();
+}
+
+void StoreCore::fill_missing_bboxes() {
+  if (!network_) return;
+  for (const auto& r : store_.sections())
+    if (!r.bbox)
+      if (auto b = section_bbox(*network_, r.section_id)) store_.set_section_bbox(r.section_id, *b);
+}
+
+std::size_t StoreCore::republish() {
+  std::size_t n = 0;
+  for (const auto& r : store_.sections()) n += out_.profile(services::to_dds(r)) ? 1 : 0;
+  for (const auto& c : store_.calibrations()) n += out_.calibration(services::to_dds(c)) ? 1 : 0;
+  count(&StoreCounters::republished, n);
+  return n;
+}
+
+void StoreCore::push(fleet::SectionProfile sample) { enqueue(std::move(sample)); }
+void StoreCore::push(fleet::VehicleCalibration sample) { enqueue(std::move(sample)); }
+void StoreCore::push(fleet::Query query) { enqueue(std::move(query)); }
+
+void StoreCore::enqueue(Item item) {
+  {
+    std::lock_guard lk(queue_mu_);
+    queue_.push_back(std::move(item));
+  }
+  queue_cv_.notify_one();
+}
+
+bool StoreCore::process_next(std::chrono::milliseconds timeout) {
+  std::optional<Item> item;
+  {
+    std::unique_lock lk(queue_mu_);
+    if (!queue_cv_.wait_for(lk, timeout, [&] { return !queue_.empty(); })) return false;
+    item = std::move(queue_.front());
+    queue_.pop_front();
+  }
+  try {
+    std::visit([this](const auto& sample) { handle(sample); }, *item);
+  } catch (const std::exception& e) {  // a store failure must not stop the service
+    spdlog::error("{}: {}", service_id_, e.what());
+    count(&StoreCounters::errors);
+  }
+  return true;
+}
+
+void StoreCore::handle(const fleet::SectionProfile& s) {
+  if (const auto err = services::validate(s); !err.empty()) {
+    spdlog::warn("{}: section profile '{}' rejected: {}", service_id_, s.section_id(), err);
+    count(&StoreCounters::errors);
+    return;
+  }
+  auto rec = services::to_record(s);
+  if (network_) rec.bbox = section_bbox(*network_, rec.section_id);
+  if (!store_.put_section(rec)) {
+    count(&StoreCounters::samples_ignored);  // revision <= stored (redelivery, our own republication)
+    return;
+  }
+  spdlog::debug("{}: stored {} revision {}", service_id_, rec.section_id, rec.revision);
+  const StoreCounts stored = store_.counts();
+  {
+    std::lock_guard lk(counters_mu_);
+    counters_.stored = stored;
+  }
+  if (!out_.profile(s)) {
+    spdlog::error("{}: republishing {} failed", service_id_, rec.section_id);
+    count(&StoreCounters::errors);
+  }
+}
+
+void StoreCore::handle(const fleet::VehicleCalibration& c) {
+  if (const auto err = services::validate(c); !err.empty()) {
+    spdlog::warn("{}: calibration of '{}' rejected: {}", service_id_, c.vehicle_id(), err);
+    count(&StoreCounters::errors);
+    return;
+  }
+  if (!store_.put_calibration(services::to_record(c))) {
+    count(&StoreCounters::samples_ignored);
+    return;
+  }
+  const StoreCounts stored = store_.counts();
+  {
+    std::lock_guard lk(counters_mu_);
+    counters_.stored = stored;
+  }
+  if (!out_.calibration(c)) count(&StoreCounters::errors);
+}
+
+void StoreCore::handle(const fleet::Query& q) {
+  auto reply = answer_query(store_, q);
+  if (!reply) return;  // another service's kind
+  const QueryStatus status = services::status_of(*reply);
+  spdlog::debug("{}: query {} '{}' from {}: status {}, {} profiles, {} calibrations", service_id_, q.correlation_id(),
+                q.kind(), q.client_id(), services::to_string(status), reply->profiles().size(),
+                reply->calibrations().size());
+  if (status == QueryStatus::kBadRequest) count(&StoreCounters::bad_queries);
+  if (status == QueryStatus::kInternalError) count(&StoreCounters::errors);
+  if (!out_.reply(*reply)) {
+    spdlog::error("{}: reply to {} failed", service_id_, q.correlation_id());
+    count(&StoreCounters::errors);
+  }
+  count(&StoreCounters::queries_answered);
+}
+
+void StoreCore::count(std::size_t StoreCounters::*counter, std::size_t n) {
+  std::lock_guard lk(counters_mu_);
+  counters_.*counter += n;
+}
+
+StoreCounters StoreCore::counters() const {
+  std::lock_guard lk(counters_mu_);
+  return counters_;
+}
+
+}  // namespace roadfleet::profile_store
