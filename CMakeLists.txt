@@ -14,7 +14,9 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
-option(ROADFLEET_BUILD_DDS "Build the DDS transport, services and interop tests" ON)
+# Every part below is required: a missing package or directory is a configure error, never
+# a smaller build. The two options are explicit opt-outs (default ON; CI uses the defaults).
+option(ROADFLEET_BUILD_DDS "Build the DDS transport, services, fleetctl's DDS commands and interop tests" ON)
 option(ROADFLEET_BUILD_BENCHMARKS "Build Google Benchmark executables" ON)
 
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -34,6 +36,7 @@ endif()
 if(ROADFLEET_BUILD_DDS)
   find_package(fastcdr REQUIRED)
   find_package(fastrtps REQUIRED)
+  find_package(CycloneDDS REQUIRED)  # independent DDS peer of the interop and e2e tests (cyclonedds-dev)
 endif()
 
 include(CTest)
@@ -42,23 +45,17 @@ include(roadfleet)
 
 # Libraries in dependency order: each depends only on those above it.
 set(ROADFLEET_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE PATH "Root holding tests/data and config/paper")
-set(ROADFLEET_LIBS signal vehicle road simulation inverse roughness optim consensus passfile geo scenario pipeline store)
+set(ROADFLEET_LIBS signal vehicle road paper simulation inverse roughness optim consensus passfile geo scenario pipeline store)
 foreach(lib IN LISTS ROADFLEET_LIBS)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/libs/${lib}/CMakeLists.txt)
-    add_subdirectory(libs/${lib})
-  endif()
+  add_subdirectory(libs/${lib})
 endforeach()
 
 if(ROADFLEET_BUILD_DDS)
   foreach(dir idl libs/transport services/common services/vehicle-agent services/fleet-solver services/profile-store)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-      add_subdirectory(${dir})
-    endif()
+    add_subdirectory(${dir})
   endforeach()
 endif()
 
 foreach(dir tools/fleetctl tools/studies tests)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

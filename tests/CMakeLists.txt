@@ -1,9 +1,6 @@
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/interop/CMakeLists.txt)
+# Cross-component tests. The DDS ones (interop, services) are part of the DDS build.
+if(ROADFLEET_BUILD_DDS)
   add_subdirectory(interop)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/services/CMakeLists.txt)
   add_subdirectory(services)
 endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND TARGET fleetctl)
-  add_subdirectory(cli)
-endif()
+add_subdirectory(cli)

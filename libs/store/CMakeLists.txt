@@ -2,9 +2,6 @@
 # Pure library (no DDS). The schema lives in schema/NNNN_*.sql (single source of truth),
 # embedded here at configure time as versioned migrations (version = NNNN).
 roadfleet_library(store DEPS SQLite::SQLite3 spdlog::spdlog)
-if(NOT TARGET roadfleet_store)
-  return()
-endif()
 
 file(GLOB _schema_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/schema/*.sql)
 list(SORT _schema_files)

@@ -17,10 +17,9 @@ samples=$(grep -vc '^#' "$pass")
 [ "$rows" -eq $((samples - 1)) ] || { echo "rows $rows != samples $((samples - 1))"; exit 1; }
 # distance starts at 0 and grows
 awk -F, 'NR==2 && $2 != "0.0000" {exit 1} NR>2 && $2+0 < prev {exit 1} {prev=$2+0}' "$dir/profile.csv"
-if "$fleetctl" solve --help >/dev/null 2>&1; then
-  "$fleetctl" solve --roads "$dir/s/roads.geojson" --passes "$dir/s/passes" --out "$dir/o"
-  head -1 "$dir/o/sections.csv" | grep -q '^section_id,road_id,direction,start_m,end_m,n_passes,n_vehicles,iri_m_per_km,iso8608_class'
-fi
+"$fleetctl" solve --roads "$dir/s/roads.geojson" --passes "$dir/s/passes" --out "$dir/o"
+head -1 "$dir/o/sections.csv" | grep -q '^section_id,road_id,direction,start_m,end_m,n_passes,n_vehicles,iri_m_per_km,iso8608_class' \
+  || { echo "sections.csv header: $(head -1 "$dir/o/sections.csv")"; exit 1; }
 # bad input: exit code 3 and the message names the file and line
 echo "not a pass" > "$dir/bad.csv"
 set +e

@@ -1,12 +1,5 @@
 # Cyclone DDS <-> Fast DDS interop test (late-joining Cyclone reader of fleet/section_profiles).
-if(NOT ROADFLEET_BUILD_DDS)
-  return()
-endif()
-find_package(CycloneDDS QUIET)
-if(NOT CycloneDDS_FOUND)
-  message(STATUS "Cyclone DDS not found: interop test skipped")
-  return()
-endif()
+# CycloneDDS is found (REQUIRED) by the top-level CMakeLists.txt whenever DDS is built.
 
 # C types from the same IDL, final extensibility (XCDR1) like fastddsgen's.
 idlc_generate(TARGET roadfleet_cyclone_types FILES ${PROJECT_SOURCE_DIR}/idl/roadfleet.idl

@@ -7,7 +7,6 @@
 //   paper_studies table5  --out DIR   Table 4 half-car fleet: parameter errors, band error, SVD
 //   paper_studies noise   --out DIR   band / IRI error vs SNR and vs fleet size
 #include <CLI/CLI.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include <Eigen/Dense>
 #include <chrono>
@@ -24,10 +23,10 @@
 #include "roadfleet/consensus/fleet_simulation.h"
 #include "roadfleet/inverse/band_limit.h"
 #include "roadfleet/inverse/drift_removal.h"
-#include "roadfleet/signal/band_pass.h"
-#ifdef ROADFLEET_HAVE_ROUGHNESS
+#include "roadfleet/paper/keenahan2019.h"
+#include "roadfleet/road/tyre_patch.h"
 #include "roadfleet/roughness/iri.h"
-#endif
+#include "roadfleet/signal/band_pass.h"
 
 namespace fs = std::filesystem;
 using namespace roadfleet;
@@ -36,6 +35,7 @@ namespace {
 
 struct Common {
   std::string yaml = std::string(ROADFLEET_SOURCE_DIR) + "/config/paper/keenahan2019.yaml";
+  Keenahan2019 paper;  ///< read from `yaml` once the command line is parsed
   fs::path out = "studies-out";
   unsigned threads = 1;
   std::uint64_t seed = 8;
@@ -45,12 +45,6 @@ struct Common {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-HalfCarParameters hc_node(const YAML::Node& n, double d1, double d2) {
-  return {n["ms"].as<double>(),  n["Is"].as<double>(),  n["mu1"].as<double>(), n["mu2"].as<double>(),
-          n["Ks1"].as<double>(), n["Ks2"].as<double>(), n["Cs1"].as<double>(), n["Cs2"].as<double>(),
-          n["Kt1"].as<double>(), n["Kt2"].as<double>(), d1,                     d2};
 }
 
 void plot(const fs::path& dir, const std::string& name, const std::string& script) {
@@ -74,14 +68,21 @@ struct Sim {
   FleetData calibration_data;
 };
 
-// Passes at 20, 21, 22 m/s in turn (the exact model, recorded mid-road).
-Sim simulate(std::uint64_t road_seed, const std::vector<HalfCarParameters>* hc,
+// The paper's road (its length recorded, after a 30 m lead-in) sampled at its dt; passes
+// at 20, 21, 22 m/s in turn (the exact model, recorded mid-road).
+Sim simulate(const Keenahan2019& paper, std::uint64_t road_seed, const std::vector<HalfCarParameters>* hc,
              const std::vector<SprungMassParameters>* sm, double snr, std::uint64_t noise_seed) {
-  Sim s{testing::paper_road(road_seed), {}, {}};
+  const double road_m = paper.road.length_m + 60.0;  // lead-in, record and margin
+  Sim s{tyre_patch_filter(generate_iso8608_profile(paper.road.iso8608_class, road_m, 0.01, road_seed),
+                          paper.road.tyre_patch_moving_average_m),
+        {},
+        {}};
   std::vector<FleetPassInput> passes;
   const std::size_t n = hc ? hc->size() : sm->size();
   for (std::size_t v = 0; v < n; ++v) {
     testing::PassSimulation ps;
+    ps.dt_s = paper.newmark.dt_s;
+    ps.recorded_m = paper.road.length_m;
     ps.speed_mps = 20.0 + static_cast<double>(v % 3);
     ps.snr = snr;
     ps.noise_seed = noise_seed * 1000 + v;
@@ -103,13 +104,9 @@ struct Accuracy {
 
 Accuracy accuracy(const Sim& s, const ConsensusResult& r) {
   const auto truth = testing::truth_on_grid(s.road, s.data);
-  Accuracy a{band_error(r.consensus_m, remove_drift(truth, s.data.spacing_m), s.data.spacing_m), NAN, NAN};
-#ifdef ROADFLEET_HAVE_ROUGHNESS
   const auto grid = s.data.grid_m();
-  a.iri_est = iri_m_per_km(grid, r.consensus_m);
-  a.iri_true = iri_m_per_km(grid, truth);
-#endif
-  return a;
+  return {band_error(r.consensus_m, remove_drift(truth, s.data.spacing_m), s.data.spacing_m),
+          iri_m_per_km(grid, r.consensus_m), iri_m_per_km(grid, truth)};
 }
 
 void write_profiles(const fs::path& file, const Sim& s, const std::vector<std::pair<std::string, const ConsensusResult*>>& rs) {
@@ -140,15 +137,15 @@ CrossEntropyCallback progress_line() {
   };
 }
 
-ConsensusOptions paper_ce(const Common& c, const YAML::Node& y) {
+ConsensusOptions paper_ce(const Common& c) {
   ConsensusOptions o;
   o.progress = progress_line();
   o.mode = ConsensusMode::PaperCrossEntropy;
   o.objective.threads = c.threads;
-  o.cross_entropy.elite_fraction = y["cross_entropy"]["elite_fraction"].as<double>();
+  o.cross_entropy.elite_fraction = c.paper.cross_entropy_elite_fraction;
   o.cross_entropy.population = c.population;
   o.cross_entropy.max_generations = c.generations;
-  o.cross_entropy.max_injections = 5;  // yaml: injection when converged (Botev & Kroese)
+  o.cross_entropy.max_injections = 5;  // the paper: injection when converged (Botev & Kroese); no count given
   o.cross_entropy.std_tolerance = 1e-3;
   o.cross_entropy.seed = c.seed;
   return o;
@@ -156,17 +153,11 @@ ConsensusOptions paper_ce(const Common& c, const YAML::Node& y) {
 
 // ---------------------------------------------------------------------------- table3
 int table3(const Common& c) {
-  const auto y = YAML::LoadFile(c.yaml);
-  const auto t2 = y["sprung_mass_fleet_table2"];
-  std::vector<SprungMassParameters> truth;
-  std::vector<double> paper_found;
-  for (const auto& n : t2["vehicles"]) {
-    truth.push_back({n["m_kg"].as<double>(), n["k_N_per_m"].as<double>()});
-    paper_found.push_back(n["paper_found_m_over_k"].as<double>());
-  }
-  const Sim s = simulate(c.seed, nullptr, &truth, INFINITY, 1);
-  ConsensusOptions ce = paper_ce(c, y);
-  ce.sprung_initial = {t2["initial_mean"]["m_kg"].as<double>(), t2["initial_mean"]["k_N_per_m"].as<double>()};
+  const auto& truth = c.paper.table2.vehicles;
+  const auto& paper_found = c.paper.table2.paper_found_m_over_k_s2;
+  const Sim s = simulate(c.paper, c.seed, nullptr, &truth, INFINITY, 1);
+  ConsensusOptions ce = paper_ce(c);
+  ce.sprung_initial = c.paper.table2.initial_mean;
   auto t0 = std::chrono::steady_clock::now();
   const auto r_ce = solve_consensus(s.data, ce);
   const double t_ce = seconds_since(t0);
@@ -211,20 +202,20 @@ int table3(const Common& c) {
 
 // ---------------------------------------------------------------------------- figure7
 int figure7(const Common& c) {
-  const auto y = YAML::LoadFile(c.yaml)["objective_contours_figure7"];
-  const double mt = y["true"]["m_kg"].as<double>(), kt = y["true"]["k_N_per_m"].as<double>();
-  const double dm = y["delta"]["m_kg"].as<double>(), dk = y["delta"]["k_N_per_m"].as<double>();
+  const auto& y = c.paper.figure7;
+  const double mt = y.truth.m_kg, kt = y.truth.k_N_per_m;
+  const double dm = y.delta.m_kg, dk = y.delta.k_N_per_m;
   auto local_fleet = [&](double m0, double k0) {
     return std::vector<SprungMassParameters>{{m0 - dm, k0 - dk}, {m0 + dm, k0 - dk}, {m0 - dm, k0 + dk}, {m0 + dm, k0 + dk}};
   };
   const auto truth = local_fleet(mt, kt);
-  const Sim s = simulate(c.seed, nullptr, &truth, INFINITY, 1);
+  const Sim s = simulate(c.paper, c.seed, nullptr, &truth, INFINITY, 1);
   const FleetObjective obj(s.data);
-  const auto mr = y["m0_range_kg"], kr = y["k0_range_N_per_m"];
+  const auto &mr = y.m0_kg, &kr = y.k0_N_per_m;
   std::ofstream f(c.out / "figure7.csv");
   f << "m0_kg,k0_N_per_m,m0_over_k0,objective\n";
-  for (double m0 = mr[0].as<double>(); m0 <= mr[1].as<double>() + 1e-6; m0 += mr[2].as<double>()) {
-    for (double k0 = kr[0].as<double>(); k0 <= kr[1].as<double>() + 1e-6; k0 += kr[2].as<double>()) {
+  for (double m0 = mr.first; m0 <= mr.last + 1e-6; m0 += mr.step) {
+    for (double k0 = kr.first; k0 <= kr.last + 1e-6; k0 += kr.step) {
       std::vector<double> mk;
       for (const auto& p : local_fleet(m0, k0)) mk.push_back(p.m_over_k_s2());
       f << m0 << "," << k0 << "," << m0 / k0 << "," << obj(mk) << "\n";
@@ -236,8 +227,8 @@ int figure7(const Common& c) {
   std::vector<double> mk_true;
   for (const auto& p : truth) mk_true.push_back(p.m_over_k_s2());
   std::printf("  at the truth: J %.3e\n", obj(mk_true));
-  for (const char* point : {"point_A", "point_B"}) {
-    const double m0 = y[point]["m_kg"].as<double>(), k0 = y[point]["k_N_per_m"].as<double>();
+  for (const auto& [point, at] : {std::pair{"point_A", y.point_a}, std::pair{"point_B", y.point_b}}) {
+    const double m0 = at.m_kg, k0 = at.k_N_per_m;
     std::vector<double> mk;
     for (const auto& p : local_fleet(m0, k0)) mk.push_back(p.m_over_k_s2());
     const auto r = evaluate_consensus(obj, mk);
@@ -262,11 +253,13 @@ int figure7(const Common& c) {
   plot(c.out, "figure7",
        "set xlabel 'm0 (kg)'; set ylabel 'k0 (N/m)'; set title 'log10 objective, local fleets of 4 (Figure 7)'\n"
        "set view map; set pm3d at b interpolate 4,4; unset surface\n"
-       "set label 1 'A' at " + std::to_string(y["point_A"]["m_kg"].as<double>()) + "," +
-           std::to_string(y["point_A"]["k_N_per_m"].as<double>()) + " front tc rgb 'white'\n"
-       "set label 2 'B' at " + std::to_string(y["point_B"]["m_kg"].as<double>()) + "," +
-           std::to_string(y["point_B"]["k_N_per_m"].as<double>()) + " front tc rgb 'white'\n"
-       "set arrow from 12800,3.2e6 to 20000,5.0e6 nohead front lc rgb 'white' dt 2\n"
+       "set label 1 'A' at " + std::to_string(y.point_a.m_kg) + "," + std::to_string(y.point_a.k_N_per_m) +
+           " front tc rgb 'white'\n"
+       "set label 2 'B' at " + std::to_string(y.point_b.m_kg) + "," + std::to_string(y.point_b.k_N_per_m) +
+           " front tc rgb 'white'\n"
+       // the line of the truth's m/k across the k0 range: equal m/k, equal profiles
+       "set arrow from " + std::to_string(mt / kt * kr.first) + "," + std::to_string(kr.first) + " to " +
+           std::to_string(mt / kt * kr.last) + "," + std::to_string(kr.last) + " nohead front lc rgb 'white' dt 2\n"
        "splot '" + (c.out / "figure7.csv").string() + "' using 1:2:(log10($4)) notitle\n");
   return 0;
 }
@@ -277,7 +270,7 @@ int figure7(const Common& c) {
 Eigen::VectorXd jacobian_singular_values(const FleetObjective& obj, const std::vector<HalfCarParameters>& truth,
                                          bool groups) {
   const std::size_t V = truth.size();
-  const int per = groups ? kHalfCarGroupCount : 12;
+  const int per = groups ? kHalfCarGroupCount : static_cast<int>(kHalfCarParameterCount);
   auto residual = [&](const std::vector<HalfCarParameters>& p) {
     Eigen::MatrixXd R = obj.profiles(p);
     obj.detrend_columns(R);
@@ -309,14 +302,9 @@ Eigen::VectorXd jacobian_singular_values(const FleetObjective& obj, const std::v
 }
 
 int table5(const Common& c, bool run_paper) {
-  const auto y = YAML::LoadFile(c.yaml);
-  const auto t4 = y["half_car_fleet_table4"];
-  const double d = y["half_car_table1"]["D1_m"].as<double>();  // Table 4: D1 = D2 = 2.375 m
-  std::vector<HalfCarParameters> truth;
-  for (const auto& n : t4["vehicles"]) truth.push_back(hc_node(n, d, d));
-  const auto iv = t4["initial_values"];
-  const HalfCarParameters initial = hc_node(iv, iv["D1"].as<double>(), iv["D2"].as<double>());
-  const Sim s = simulate(c.seed, &truth, nullptr, INFINITY, 1);
+  const auto& truth = c.paper.table4.vehicles;  // D1 = D2 = Table 1's
+  const HalfCarParameters initial = c.paper.table4.initial_values;
+  const Sim s = simulate(c.paper, c.seed, &truth, nullptr, INFINITY, 1);
   const FleetObjective obj(s.data);
   std::printf("Table 5 fleet: %zu half-cars, %zu samples per pass, grid %zu points (%.1f m)\n", truth.size(),
               s.data.passes[0].body.x_m.size(), s.data.grid_size, s.data.spacing_m * (s.data.grid_size - 1));
@@ -331,7 +319,7 @@ int table5(const Common& c, bool run_paper) {
   ConsensusResult r_ce;
   double t_ce = 0;
   if (run_paper) {
-    ConsensusOptions ce = paper_ce(c, y);
+    ConsensusOptions ce = paper_ce(c);
     ce.half_car_initial = initial;
     t0 = std::chrono::steady_clock::now();
     r_ce = solve_consensus(s.data, ce);
@@ -358,8 +346,8 @@ int table5(const Common& c, bool run_paper) {
     std::printf("  vehicle %zu:", v + 1);
     for (std::size_t i = 0; i < kHalfCarParameterCount; ++i) {
       const bool lever = i >= 10;
-      auto raw = [&](const std::array<double, 12>& x) { return 100 * (x[i] / t[i] - 1); };
-      auto ratio = [&](const std::array<double, 12>& x) {
+      auto raw = [&](const std::array<double, kHalfCarParameterCount>& x) { return 100 * (x[i] / t[i] - 1); };
+      auto ratio = [&](const std::array<double, kHalfCarParameterCount>& x) {
         return lever ? raw(x) : 100 * ((x[i] / x[0]) / (t[i] / t[0]) - 1);
       };
       f << v + 1 << "," << kHalfCarParameterNames[i] << "," << t[i] << "," << im[i] << "," << raw(im) << ","
@@ -433,15 +421,11 @@ std::vector<SprungMassParameters> sprung_fleet(const std::vector<SprungMassParam
 }
 
 int noise(const Common& c, int repeats) {
-  const auto y = YAML::LoadFile(c.yaml);
-  std::vector<SprungMassParameters> sm;
-  for (const auto& n : y["sprung_mass_fleet_table2"]["vehicles"])
-    sm.push_back({n["m_kg"].as<double>(), n["k_N_per_m"].as<double>()});
-  const auto t4 = y["half_car_fleet_table4"];
-  std::vector<HalfCarParameters> hc;
-  for (const auto& n : t4["vehicles"]) hc.push_back(hc_node(n, 2.375, 2.375));
-  const auto iv = t4["initial_values"];
-  const HalfCarParameters initial = hc_node(iv, iv["D1"].as<double>(), iv["D2"].as<double>());
+  const auto& sm = c.paper.table2.vehicles;
+  const auto& hc = c.paper.table4.vehicles;
+  const HalfCarParameters initial = c.paper.table4.initial_values;
+  const std::size_t paper_fleet = hc.size();            // the paper's fleet size (6)
+  const double paper_snr = c.paper.noise_snr_power_ratio;  // the paper's "1 % noise" (SNR 100)
   std::ofstream f(c.out / "noise.csv");
   f << "study,model,snr,fleet_size,repeat,band_error,band_error_true_parameters,iri_true_m_per_km,iri_est_m_per_km,iri_error,objective\n";
   auto run = [&](const std::string& study, bool half, double snr, std::size_t n, int rep) {
@@ -454,10 +438,12 @@ int noise(const Common& c, int repeats) {
     o.half_car_initial = initial;
     if (half) {
       const auto fleet = half_car_fleet(hc, n, rng);
-      s = simulate(c.seed + static_cast<std::uint64_t>(rep), &fleet, nullptr, snr, 17 + static_cast<std::uint64_t>(rep));
+      s = simulate(c.paper, c.seed + static_cast<std::uint64_t>(rep), &fleet, nullptr, snr,
+                   17 + static_cast<std::uint64_t>(rep));
     } else {
       const auto fleet = sprung_fleet(sm, n, rng);
-      s = simulate(c.seed + static_cast<std::uint64_t>(rep), nullptr, &fleet, snr, 17 + static_cast<std::uint64_t>(rep));
+      s = simulate(c.paper, c.seed + static_cast<std::uint64_t>(rep), nullptr, &fleet, snr,
+                   17 + static_cast<std::uint64_t>(rep));
     }
     r = std::isfinite(snr) ? solve_consensus_two_band(s.data, s.calibration_data, o) : solve_consensus(s.data, o);
     const auto a = accuracy(s, r);
@@ -479,41 +465,36 @@ int noise(const Common& c, int repeats) {
                 study.c_str(), half ? "half_car" : "sprung_mass", snr, n, rep, a.band_error, oracle, iri_err);
     return std::pair{a.band_error, iri_err};
   };
+  // One point of a study: the mean over the seeded repetitions, printed.
+  auto point = [&](const std::string& study, bool half, double snr, std::size_t n) {
+    double be = 0, ie = 0;
+    for (int rep = 0; rep < repeats; ++rep) {
+      const auto [b, i] = run(study, half, snr, n, rep);
+      be += b / repeats, ie += i / repeats;
+    }
+    std::printf("%-12s %-11s %5.0f  %5zu  %.4f                   %.4f\n", study.c_str(),
+                half ? "half_car" : "sprung_mass", snr, n, be, ie);
+  };
   std::printf("study        model        SNR   fleet  band error (mean of %d)  IRI error\n", repeats);
   for (bool half : {false, true}) {
-    for (double snr : {double(INFINITY), 1000.0, 100.0, 30.0, 10.0}) {
-      double be = 0, ie = 0;
-      for (int rep = 0; rep < repeats; ++rep) {
-        const auto [b, i] = run("snr", half, snr, 6, rep);
-        be += b / repeats, ie += i / repeats;
-      }
-      std::printf("snr          %-11s %5.0f  %5d  %.4f                   %.4f\n", half ? "half_car" : "sprung_mass",
-                  snr, 6, be, ie);
-    }
-    for (std::size_t n : {std::size_t{2}, std::size_t{4}, std::size_t{6}, std::size_t{12}, std::size_t{24}}) {
-      double be = 0, ie = 0;
-      for (int rep = 0; rep < repeats; ++rep) {
-        const auto [b, i] = run("fleet_size", half, 100.0, n, rep);
-        be += b / repeats, ie += i / repeats;
-      }
-      std::printf("fleet_size   %-11s %5.0f  %5zu  %.4f                   %.4f\n", half ? "half_car" : "sprung_mass",
-                  100.0, n, be, ie);
-    }
+    for (double snr : {double(INFINITY), 1000.0, 100.0, 30.0, 10.0}) point("snr", half, snr, paper_fleet);
+    for (std::size_t n : {std::size_t{2}, std::size_t{4}, std::size_t{6}, std::size_t{12}, std::size_t{24}})
+      point("fleet_size", half, paper_snr, n);
   }
   f.close();
-#ifndef ROADFLEET_HAVE_ROUGHNESS
-  std::printf("libs/roughness not built: IRI columns are NaN (band error only)\n");
-#endif
   const std::string csv = (c.out / "noise.csv").string();
   plot(c.out, "noise_snr",
        "set logscale x; set logscale y; set xlabel 'SNR (power ratio; inf plotted at 1e5)'; set ylabel 'error'\n"
-       "set title 'Consensus error vs SNR, 6 vehicles'\n"
-       "plot '" + csv + "' using ($4==6 && strcol(1) eq 'snr' && strcol(2) eq 'sprung_mass' ? ($3>1e30?1e5:$3) : 1/0):6 "
-       "with points title 'sprung band', '' using ($4==6 && strcol(1) eq 'snr' && strcol(2) eq 'half_car' ? ($3>1e30?1e5:$3) : 1/0):6 "
+       "set title 'Consensus error vs SNR, " + std::to_string(paper_fleet) + " vehicles'\n"
+       "plot '" + csv + "' using ($4==" + std::to_string(paper_fleet) +
+           " && strcol(1) eq 'snr' && strcol(2) eq 'sprung_mass' ? ($3>1e30?1e5:$3) : 1/0):6 "
+       "with points title 'sprung band', '' using ($4==" + std::to_string(paper_fleet) +
+           " && strcol(1) eq 'snr' && strcol(2) eq 'half_car' ? ($3>1e30?1e5:$3) : 1/0):6 "
        "with points title 'half-car band', '' using (strcol(1) eq 'snr' && strcol(2) eq 'half_car' ? ($3>1e30?1e5:$3) : 1/0):10 "
        "with points title 'half-car IRI'\n");
   plot(c.out, "noise_fleet_size",
-       "set logscale x; set logscale y; set xlabel 'fleet size'; set ylabel 'error'; set title 'SNR 100'\n"
+       "set logscale x; set logscale y; set xlabel 'fleet size'; set ylabel 'error'; set title 'SNR " +
+           std::to_string(static_cast<int>(paper_snr)) + "'\n"
        "plot '" + csv + "' using (strcol(1) eq 'fleet_size' && strcol(2) eq 'sprung_mass' ? $4 : 1/0):6 with points "
        "title 'sprung band', '' using (strcol(1) eq 'fleet_size' && strcol(2) eq 'half_car' ? $4 : 1/0):6 with points "
        "title 'half-car band', '' using (strcol(1) eq 'fleet_size' && strcol(2) eq 'half_car' ? $4 : 1/0):10 with points "
@@ -544,6 +525,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   fs::create_directories(c.out);
   try {
+    c.paper = load_keenahan2019(c.yaml);
     if (*t3) return table3(c);
     if (*f7) return figure7(c);
     if (*t5) return table5(c, !skip_paper);

@@ -3,38 +3,29 @@
 // and per full consensus solve, paper-faithful and improved, on 1 and 2 threads.
 // Reference (task brief): NumPy paper-faithful CE vectorised over 500 trials, 3.6 s per generation.
 #include <benchmark/benchmark.h>
-#include <yaml-cpp/yaml.h>
 
 #include "roadfleet/consensus/consensus.h"
 #include "roadfleet/consensus/fleet_simulation.h"
+#include "roadfleet/paper/keenahan2019.h"
 
 namespace roadfleet {
 namespace {
-
-HalfCarParameters node(const YAML::Node& n, double d1, double d2) {
-  return {n["ms"].as<double>(),  n["Is"].as<double>(),  n["mu1"].as<double>(), n["mu2"].as<double>(),
-          n["Ks1"].as<double>(), n["Ks2"].as<double>(), n["Cs1"].as<double>(), n["Cs2"].as<double>(),
-          n["Kt1"].as<double>(), n["Kt2"].as<double>(), d1,                     d2};
-}
 
 struct PaperCase {
   FleetData data;
   HalfCarParameters initial;
   PaperCase() {
-    const auto y = YAML::LoadFile(std::string(ROADFLEET_SOURCE_DIR) + "/config/paper/keenahan2019.yaml");
-    const auto t4 = y["half_car_fleet_table4"];
+    const auto t4 = load_keenahan2019(std::string(ROADFLEET_SOURCE_DIR) + "/config/paper/keenahan2019.yaml").table4;
     const auto road = testing::paper_road(8);
     std::vector<FleetPassInput> passes;
     int v = 0;
-    for (const auto& n : t4["vehicles"]) {
-      const auto p = node(n, 2.375, 2.375);
+    for (const auto& p : t4.vehicles) {
       testing::PassSimulation s;
       s.speed_mps = 20.0 + v % 3;
       passes.push_back(testing::simulate_pass(road, "veh-" + std::to_string(v++), &p, nullptr, s));
     }
     data = prepare_fleet_data(passes);
-    const auto iv = t4["initial_values"];
-    initial = node(iv, iv["D1"].as<double>(), iv["D2"].as<double>());
+    initial = t4.initial_values;
   }
 };
 

@@ -1,7 +1,6 @@
 // Fleet consensus on data from the exact (state-space) model of the paper's fleets,
 // read from config/paper/keenahan2019.yaml (Table 2, Table 4).
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdio>
@@ -11,37 +10,19 @@
 #include "roadfleet/inverse/chainage_mapping.h"
 #include "roadfleet/inverse/drift_removal.h"
 #include "roadfleet/inverse/invert_half_car.h"
+#include "roadfleet/paper/keenahan2019.h"
 #include "roadfleet/signal/band_pass.h"
 
 namespace roadfleet {
 namespace {
 
-YAML::Node paper() { return YAML::LoadFile(std::string(ROADFLEET_SHARED_DIR) + "/config/paper/keenahan2019.yaml"); }
-
-std::vector<SprungMassParameters> table2() {
-  std::vector<SprungMassParameters> v;
-  for (const auto& n : paper()["sprung_mass_fleet_table2"]["vehicles"])
-    v.push_back({n["m_kg"].as<double>(), n["k_N_per_m"].as<double>()});
-  return v;
+const Keenahan2019& paper() {
+  static const Keenahan2019 p = load_keenahan2019(std::string(ROADFLEET_SHARED_DIR) + "/config/paper/keenahan2019.yaml");
+  return p;
 }
-
-HalfCarParameters half_car_node(const YAML::Node& n, double d1, double d2) {
-  return {n["ms"].as<double>(),  n["Is"].as<double>(),  n["mu1"].as<double>(), n["mu2"].as<double>(),
-          n["Ks1"].as<double>(), n["Ks2"].as<double>(), n["Cs1"].as<double>(), n["Cs2"].as<double>(),
-          n["Kt1"].as<double>(), n["Kt2"].as<double>(), d1,                     d2};
-}
-
-std::vector<HalfCarParameters> table4() {
-  std::vector<HalfCarParameters> v;
-  const double d = paper()["half_car_table1"]["D1_m"].as<double>();  // Table 4: D1 = D2 = 2.375 m
-  for (const auto& n : paper()["half_car_fleet_table4"]["vehicles"]) v.push_back(half_car_node(n, d, d));
-  return v;
-}
-
-HalfCarParameters table4_initial() {
-  const auto n = paper()["half_car_fleet_table4"]["initial_values"];
-  return half_car_node(n, n["D1"].as<double>(), n["D2"].as<double>());
-}
+std::vector<SprungMassParameters> table2() { return paper().table2.vehicles; }
+std::vector<HalfCarParameters> table4() { return paper().table4.vehicles; }  // D1 = D2 = Table 1's 2.375 m
+HalfCarParameters table4_initial() { return paper().table4.initial_values; }
 
 struct Fleet {
   RoadProfile road;
@@ -179,9 +160,8 @@ TEST(SprungMassConsensus, Table2PaperCrossEntropyReducedBudget) {
   const Fleet f = sprung_fleet(vehicles, 60.0);
   ConsensusOptions o;
   o.mode = ConsensusMode::PaperCrossEntropy;
-  const auto init = paper()["sprung_mass_fleet_table2"]["initial_mean"];
-  o.sprung_initial = {init["m_kg"].as<double>(), init["k_N_per_m"].as<double>()};
-  o.cross_entropy.elite_fraction = paper()["cross_entropy"]["elite_fraction"].as<double>();
+  o.sprung_initial = paper().table2.initial_mean;
+  o.cross_entropy.elite_fraction = paper().cross_entropy_elite_fraction;
   o.cross_entropy.population = 200;
   o.cross_entropy.max_generations = 150;
   o.cross_entropy.max_injections = 3;

@@ -1,7 +1,6 @@
 // Two-band consensus (fleet_consensus.h) against single-band calibration, with sensor
 // noise, on the Table 4 half-car fleet at varying speed: the noise-induced bias.
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdio>
@@ -9,6 +8,7 @@
 #include "roadfleet/consensus/fleet_consensus.h"
 #include "roadfleet/consensus/fleet_simulation.h"
 #include "roadfleet/inverse/drift_removal.h"
+#include "roadfleet/paper/keenahan2019.h"
 #include "roadfleet/roughness/iri.h"
 #include "roadfleet/signal/band_pass.h"
 
@@ -16,14 +16,7 @@ namespace roadfleet {
 namespace {
 
 std::vector<HalfCarParameters> table4_fleet() {
-  const auto y = YAML::LoadFile(std::string(ROADFLEET_SHARED_DIR) + "/config/paper/keenahan2019.yaml");
-  const double d = y["half_car_table1"]["D1_m"].as<double>();
-  std::vector<HalfCarParameters> v;
-  for (const auto& n : y["half_car_fleet_table4"]["vehicles"])
-    v.push_back({n["ms"].as<double>(), n["Is"].as<double>(), n["mu1"].as<double>(), n["mu2"].as<double>(),
-                 n["Ks1"].as<double>(), n["Ks2"].as<double>(), n["Cs1"].as<double>(), n["Cs2"].as<double>(),
-                 n["Kt1"].as<double>(), n["Kt2"].as<double>(), d, d});
-  return v;
+  return load_keenahan2019(std::string(ROADFLEET_SHARED_DIR) + "/config/paper/keenahan2019.yaml").table4.vehicles;
 }
 
 TEST(FleetConsensus, CalibrationBandRemovesNoiseBias) {

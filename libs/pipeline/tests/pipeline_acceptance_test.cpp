@@ -3,7 +3,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 
 #include "roadfleet/pipeline/evaluation.h"
 #include "roadfleet/pipeline/section_solver.h"
@@ -130,33 +129,5 @@ TEST(PipelineAcceptance, Slow_SprungMass1kmSixVehicles) {
   EXPECT_GE(sum.worst_band_correlation, 0.9);
 }
 
-}  // namespace
-}  // namespace roadfleet
-
-namespace roadfleet {
-namespace {
-double env_or(const char* name, double def) {
-  const char* v = std::getenv(name);
-  return v ? std::atof(v) : def;
-}
-// Sweep driver (not run by default): ROADFLEET_SWEEP_{SNR,GPS,VEHICLES,SPRUNG,SHORTEST,CALIBRATION,CE,
-// ALIGN,FAST,CALSECTIONS,KNOWN,SEED,REVERSE}.
-TEST(PipelineAcceptance, DISABLED_Sweep) {
-  ScenarioConfig sc;
-  PipelineConfig pc;
-  sc.snr_power_ratio = env_or("ROADFLEET_SWEEP_SNR", sc.snr_power_ratio);
-  sc.gps_error_m = env_or("ROADFLEET_SWEEP_GPS", sc.gps_error_m);
-  sc.vehicles = static_cast<std::size_t>(env_or("ROADFLEET_SWEEP_VEHICLES", 6));
-  sc.seed = static_cast<std::uint64_t>(env_or("ROADFLEET_SWEEP_SEED", 2026));
-  sc.reverse_passes_per_vehicle = static_cast<std::size_t>(env_or("ROADFLEET_SWEEP_REVERSE", 0));
-  if (env_or("ROADFLEET_SWEEP_SPRUNG", 0) > 0) sc.model = VehicleModel::sprung_mass;
-  pc.shortest_wavelength_m = env_or("ROADFLEET_SWEEP_SHORTEST", pc.shortest_wavelength_m);
-  pc.calibration_shortest_wavelength_m = env_or("ROADFLEET_SWEEP_CALIBRATION", pc.calibration_shortest_wavelength_m);
-  pc.consensus.improved_ce_generations = static_cast<int>(env_or("ROADFLEET_SWEEP_CE", 0));
-  pc.alignment.enabled = env_or("ROADFLEET_SWEEP_ALIGN", 1) > 0;
-  pc.fast_path = env_or("ROADFLEET_SWEEP_FAST", 1) > 0;
-  pc.calibrate_sections = static_cast<std::size_t>(env_or("ROADFLEET_SWEEP_CALSECTIONS", 2));
-  run(sc, pc, nullptr, env_or("ROADFLEET_SWEEP_KNOWN", 0) > 0);
-}
 }  // namespace
 }  // namespace roadfleet

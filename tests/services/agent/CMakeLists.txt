@@ -1,6 +1,3 @@
-if(NOT TARGET roadfleet_vehicle_agent_core)
-  return()
-endif()
 file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(vehicle_agent_tests ${_sources})
 target_link_libraries(vehicle_agent_tests PRIVATE roadfleet_vehicle_agent_core GTest::gtest_main)

@@ -18,6 +18,11 @@ while [[ $# -gt 0 ]]; do
   esac
   shift 2
 done
+# Every part is required (built by tests/services/e2e/CMakeLists.txt): a missing one fails.
+for arg in fleetctl solver agent store cyclone; do
+  [[ -x ${!arg:-} ]] || { echo "run_e2e.sh: --$arg: executable missing or not found"; exit 2; }
+done
+[[ -d ${src:-} ]] || { echo "run_e2e.sh: --source-dir: directory missing or not found"; exit 2; }
 export ROADFLEET_DDS_DOMAIN=$(( ($$ + 31) % 230 ))
 work=$(mktemp -d /tmp/rf_e2e.XXXXXX)
 pids=()
@@ -37,7 +42,6 @@ wait_log() {  # wait_log FILE PATTERN SECONDS
   for _ in $(seq 1 $(( $3 * 10 ))); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done
   fail "'$2' not seen in $1 within $3 s"
 }
-[[ -n ${store:-} ]] || { echo "SKIP: profile-store not built"; exit 0; }
 scenario=$src/tests/services/e2e/small_scenario.yaml
 echo "domain $ROADFLEET_DDS_DOMAIN, work dir $work"
 "$fleetctl" simulate --out "$work/sc" --config "$scenario" > "$work/simulate.log" 2>&1
@@ -103,10 +107,9 @@ sys.exit(0 if len(rows) >= 3 and statistics.median(corr) >= 0.85 and max(iri) <=
 PY
 
 # 4. Cyclone DDS late joiner vs fleetctl.
-if [[ -n ${cyclone:-} ]]; then
-  CYCLONEDDS_URI="file://$src/tests/interop/cyclonedds_loopback.xml" "$cyclone" "$ROADFLEET_DDS_DOMAIN" \
-    "$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))))' "$work/sections.json")" 30 > "$work/cyclone.txt" || fail "Cyclone late joiner: $(cat "$work/cyclone.txt")"
-  python3 - "$work/sections.json" "$work/cyclone.txt" <<'PY' || fail "Cyclone values differ from fleetctl's"
+CYCLONEDDS_URI="file://$src/tests/interop/cyclonedds_loopback.xml" "$cyclone" "$ROADFLEET_DDS_DOMAIN" \
+  "$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))))' "$work/sections.json")" 30 > "$work/cyclone.txt" || fail "Cyclone late joiner: $(cat "$work/cyclone.txt")"
+python3 - "$work/sections.json" "$work/cyclone.txt" <<'PY' || fail "Cyclone values differ from fleetctl's"
 import json, sys
 stored = {s["section_id"]: s for s in json.load(open(sys.argv[1]))}
 seen = 0
@@ -119,9 +122,6 @@ for line in open(sys.argv[2]):
 assert seen == len(stored), (seen, len(stored))
 print(f"Cyclone DDS late joiner: {seen} sections, revision/IRI/samples/vehicles equal to fleetctl's")
 PY
-else
-  echo "Cyclone DDS not built: late-joiner check skipped"
-fi
 
 # 5. clean shutdown.
 stop "$solver_pid" fleet-solver

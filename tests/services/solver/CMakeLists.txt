@@ -1,6 +1,3 @@
-if(NOT TARGET roadfleet_fleet_solver_core)
-  return()
-endif()
 file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(fleet_solver_tests ${_sources})
 target_link_libraries(fleet_solver_tests PRIVATE roadfleet_fleet_solver_core roadfleet::scenario GTest::gtest_main)

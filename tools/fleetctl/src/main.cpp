@@ -13,15 +13,11 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
   fleetctl::add_invert_command(app);
   fleetctl::add_simulate_command(app);
-#ifdef FLEETCTL_HAS_SOLVE_COMMAND
   fleetctl::add_solve_command(app);
-#endif
-#ifdef FLEETCTL_HAS_DDS_COMMANDS
+#ifdef FLEETCTL_HAS_DDS_COMMANDS  // ROADFLEET_BUILD_DDS
   fleetctl::add_dds_commands(app);
 #endif
-#ifdef FLEETCTL_HAS_EVALUATE_COMMAND
   fleetctl::add_evaluate_command(app);
-#endif
   app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
   try {
     app.parse(argc, argv);
