@@ -6,22 +6,17 @@
 #include <algorithm>
 #include <bit>
 #include <tuple>
-#include <chrono>
 #include <cstring>
 #include <functional>
 #include <mutex>
 
 #include "roadfleet/store/schema.h"
+#include "roadfleet/store/unix_time.h"
 
 namespace roadfleet {
 namespace {
 
 static_assert(std::endian::native == std::endian::little, "blob encoding assumes a little-endian host");
-
-std::int64_t now_unix_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 std::string join_list(const std::vector<std::string>& v) {
   std::string out;
@@ -329,7 +324,7 @@ bool ProfileStore::put_section(const SectionProfileRecord& r) {
         .bind(14, static_cast<std::int64_t>(r.n_passes))
         .bind(15, join_list(r.vehicle_ids))
         .bind(16, r.updated_unix_ns)
-        .bind(17, now_unix_ns());
+        .bind(17, unix_now_ns());
     ins.run();
     Stmt up(im.db, im.where,
             "INSERT INTO sections (section_id, latest_revision, road_id, iri_m_per_km, min_lat_deg, min_lon_deg, "
@@ -387,7 +382,7 @@ bool ProfileStore::put_calibration(const VehicleCalibrationRecord& r) {
         .bind(6, static_cast<std::int64_t>(r.n_sections))
         .bind(7, r.objective)
         .bind(8, r.updated_unix_ns)
-        .bind(9, now_unix_ns());
+        .bind(9, unix_now_ns());
     ins.run();
     Stmt up(im.db, im.where,
             "INSERT INTO vehicles (vehicle_id, latest_revision) VALUES (?1, ?2) "

@@ -31,11 +31,6 @@ std::int64_t utc_to_unix_ns(const std::string& s) {
   return ns;
 }
 
-std::int64_t unix_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 std::string dds_pass_id(const Pass& pass) { return pass.pass_id(); }
 
 std::vector<fleet::Pass> to_dds_chunks(const Pass& pass, const std::string& agent_id, std::size_t max_samples) {

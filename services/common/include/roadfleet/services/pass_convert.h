@@ -19,6 +19,7 @@
 
 #include "roadfleet.h"  // fastddsgen types (fleet::Pass, ...)
 #include "roadfleet/passfile/pass.h"
+#include "roadfleet/store/unix_time.h"  // unix_now_ns()
 
 namespace roadfleet::services {
 
@@ -30,8 +31,6 @@ class PassConvertError : public std::runtime_error {
 
 /// `YYYY-MM-DDTHH:MM:SS[.fff]Z` -> Unix nanoseconds; throws PassConvertError otherwise.
 std::int64_t utc_to_unix_ns(const std::string& iso8601);
-/// Wall clock now, Unix nanoseconds.
-std::int64_t unix_now_ns();
 
 /// Pass id used on the wire: Pass::pass_id() (`<vehicle_id>@<start_utc>`).
 std::string dds_pass_id(const Pass& pass);
