@@ -5,7 +5,7 @@
   Profile names are used from code only through roadfleet/transport/names.h
   (single source of truth); keep the two in step. Code never sets QoS itself.
 
-  Notes (see DESIGN.md (the design card, ../shared/DESIGN.md), "Fast DDS 2.9 on these machines"):
+  Notes (see docs/topics.md, "Fast DDS 2.9 on these machines"):
   - Keyed state topics need explicit resource limits (default 10 instances). Fast DDS
     requires max_samples >= max_instances * max_samples_per_instance, and
     history depth <= max_samples_per_instance, or create_datawriter returns null.

@@ -155,7 +155,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
                   "sprung_initial"});
     auto& o = c.consensus;
     // Starting point of the search: the nominal vehicle of the fleet's class, with the
-    // parameter names of the vehicle YAML (DESIGN.md).
+    // parameter names of the vehicle YAML (docs/formats.md).
     if (const auto n = k["half_car_initial"]) {
       r.check_keys(n, "consensus.half_car_initial",
                    std::set<std::string>(kHalfCarParameterNames.begin(), kHalfCarParameterNames.end()));

@@ -1,4 +1,4 @@
-// fleetctl evaluate: accuracy of a solve against a simulated truth (DESIGN.md measures).
+// fleetctl evaluate: accuracy of a solve against a simulated truth (docs/accuracy.md).
 #include <cstdio>
 
 #include "commands.h"

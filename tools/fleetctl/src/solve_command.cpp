@@ -1,4 +1,4 @@
-// fleetctl solve: the section pipeline offline (libs/pipeline), outputs of DESIGN.md.
+// fleetctl solve: the section pipeline offline (libs/pipeline), outputs of docs/formats.md.
 #include <spdlog/spdlog.h>
 
 #include <chrono>

@@ -1,5 +1,5 @@
 #pragma once
-// Road network of DESIGN.md: GeoJSON FeatureCollection of LineString roads ([lon, lat],
+// Road network (docs/formats.md): GeoJSON FeatureCollection of LineString roads ([lon, lat],
 // RFC 7946), chainage along each road, and its sections.
 //
 // Chainage runs from the first vertex; the chainage of vertex i is the sum of the WGS84

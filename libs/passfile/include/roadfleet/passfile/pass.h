@@ -1,6 +1,6 @@
 #pragma once
 // One recorded drive of one vehicle: the in-memory form of a `fleet-pass/1` file
-// (DESIGN.md). Samples are at a constant rate; GPS fixes are sparse and attached to
+// (docs/formats.md). Samples are at a constant rate; GPS fixes are sparse and attached to
 // the sample at which they were taken.
 #include <cstddef>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Reader and writer of the `fleet-pass/1` CSV of DESIGN.md.
+// Reader and writer of the `fleet-pass/1` CSV (docs/formats.md).
 //
 // Accepted input (everything else is a PassFormatError naming source, line and field):
 //   line 1          `# fleet-pass/1` (trailing blanks / CR ignored)

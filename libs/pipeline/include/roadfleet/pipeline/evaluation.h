@@ -1,5 +1,5 @@
 #pragma once
-// Accuracy of a solve against the truth of a simulated scenario (DESIGN.md measures):
+// Accuracy of a solve against the truth of a simulated scenario (docs/accuracy.md):
 // per section, the consensus profile vs the true profile on the same chainage grid:
 // band error and band correlation in 0.5-30 m (signal/band_pass.h), and the IRI error
 // |IRI(estimate) - IRI(true)| / IRI(true), the true IRI computed by the same code over

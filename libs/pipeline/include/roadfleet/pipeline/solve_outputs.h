@@ -1,5 +1,5 @@
 #pragma once
-// The files of `fleetctl solve` (DESIGN.md "Offline solve"):
+// The files of `fleetctl solve` (docs/formats.md, "Offline solve"):
 //   OUT/sections.csv   section_id,road_id,direction,start_m,end_m,n_passes,n_vehicles,
 //                      iri_m_per_km,iso8608_class, then status,gd_n0_m3,objective,
 //                      mean_spread_m,solve_seconds,alignment_offsets_m (';'-separated)

@@ -1,5 +1,5 @@
 #pragma once
-// Spectral band-pass in the distance domain, used by the accuracy measures of DESIGN.md
+// Spectral band-pass in the distance domain, used by the accuracy measures (docs/accuracy.md)
 // (band error, band correlation) so every figure is computed the same way.
 #include <span>
 #include <vector>
@@ -12,7 +12,7 @@ namespace roadfleet {
 std::vector<double> band_pass_wavelength(std::span<const double> profile_m, double spacing_m,
                                          double min_wavelength_m, double max_wavelength_m);
 
-/// DESIGN.md band error: both signals band-passed to [min, max] wavelength, then
+/// Band error (docs/accuracy.md): both signals band-passed to [min, max] wavelength, then
 /// RMS(estimate - truth) / RMS(truth). Signals must be on the same grid.
 double band_error(std::span<const double> estimate_m, std::span<const double> truth_m, double spacing_m,
                   double min_wavelength_m = 0.5, double max_wavelength_m = 30.0);

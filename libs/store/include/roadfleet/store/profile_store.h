@@ -1,5 +1,5 @@
 #pragma once
-// The profile store (DESIGN.md "Shape"): one SQLite file holding every revision of every
+// The profile store (docs/architecture.md): one SQLite file holding every revision of every
 // section profile and vehicle calibration, plus each one's latest revision, for the
 // profile-store service and offline tools. No DDS here.
 //

@@ -7,7 +7,7 @@ namespace roadfleet::transport {
 
 /// A topic with the XML profiles its writers and readers are created from.
 struct TopicSpec {
-  std::string_view name;            ///< DDS topic name (fixed by DESIGN.md)
+  std::string_view name;            ///< DDS topic name (fixed; docs/topics.md)
   std::string_view writer_profile;  ///< <data_writer profile_name=...>
   std::string_view reader_profile;  ///< <data_reader profile_name=...>
 };

@@ -31,7 +31,7 @@ struct HalfCarParameters {
 };
 
 inline constexpr std::size_t kHalfCarParameterCount = 12;
-/// Field names as in the vehicle YAML of DESIGN.md, in the order of to_array().
+/// Field names as in the vehicle YAML (docs/formats.md), in the order of to_array().
 inline constexpr std::array<std::string_view, kHalfCarParameterCount> kHalfCarParameterNames{
     "ms_kg", "Is_kgm2", "mu1_kg", "mu2_kg", "Ks1_N_per_m", "Ks2_N_per_m",
     "Cs1_Ns_per_m", "Cs2_Ns_per_m", "Kt1_N_per_m", "Kt2_N_per_m", "D1_m", "D2_m"};

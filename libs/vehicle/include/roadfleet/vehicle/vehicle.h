@@ -12,7 +12,7 @@ namespace roadfleet {
 
 enum class VehicleModel { sprung_mass, half_car };
 
-/// "sprung_mass" / "half_car", the spelling of DESIGN.md's files.
+/// "sprung_mass" / "half_car", the spelling of the files (docs/formats.md).
 std::string_view to_string(VehicleModel m);
 /// Inverse of to_string; std::nullopt for anything else.
 std::optional<VehicleModel> parse_vehicle_model(std::string_view s);

@@ -1,5 +1,5 @@
 #pragma once
-// Vehicle parameter YAML of DESIGN.md: one vehicle per document, or a list under
+// Vehicle parameter YAML (docs/formats.md): one vehicle per document, or a list under
 // `vehicles:`. Errors name the file, the vehicle and the field.
 #include <filesystem>
 #include <string>

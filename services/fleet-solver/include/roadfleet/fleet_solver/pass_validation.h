@@ -10,7 +10,7 @@
 namespace roadfleet::services {
 
 struct PassLimits {
-  double min_rate_hz = 100.0;      ///< DESIGN.md fleet-pass/1: 100 Hz .. 5 kHz
+  double min_rate_hz = 100.0;      ///< fleet-pass/1 (docs/formats.md): 100 Hz .. 5 kHz
   double max_rate_hz = 5000.0;
   std::size_t min_samples = 100;
   std::size_t max_samples = 10'000'000;
