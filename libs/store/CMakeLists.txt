@@ -2,9 +2,6 @@
 # Pure library (no DDS). The schema lives in schema/NNNN_*.sql (single source of truth),
 # embedded at configure time as versioned migrations (libs/sqlite, version = NNNN).
 roadfleet_library(store DEPS roadfleet::sqlite spdlog::spdlog)
-if(NOT TARGET roadfleet_store)
-  return()
-endif()
 
 roadfleet_sql_migrations(roadfleet_store DIR ${CMAKE_CURRENT_SOURCE_DIR}/schema NAMESPACE roadfleet
                          FUNCTION schema_migrations HEADER roadfleet/store/schema.h)

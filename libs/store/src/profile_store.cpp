@@ -14,16 +14,12 @@
 #include "roadfleet/sqlite/statement.h"
 #include "roadfleet/sqlite/transaction.h"
 #include "roadfleet/store/schema.h"
+#include "roadfleet/store/unix_time.h"
 
 namespace roadfleet {
 namespace {
 
 static_assert(std::endian::native == std::endian::little, "blob encoding assumes a little-endian host");
-
-std::int64_t now_unix_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 std::string join_list(const std::vector<std::string>& v) {
   std::string out;
@@ -207,7 +203,7 @@ bool ProfileStore::put_section(const SectionProfileRecord& r) {
       .bind(14, static_cast<std::int64_t>(r.n_passes))
       .bind(15, join_list(r.vehicle_ids))
       .bind(16, r.updated_unix_ns)
-      .bind(17, now_unix_ns());
+      .bind(17, unix_now_ns());
   bind_doubles(ins, 8, r.elevations_m);
   bind_doubles(ins, 9, r.band_spread_m);
   ins.run();
@@ -266,7 +262,7 @@ bool ProfileStore::put_calibration(const VehicleCalibrationRecord& r) {
       .bind(6, static_cast<std::int64_t>(r.n_sections))
       .bind(7, r.objective)
       .bind(8, r.updated_unix_ns)
-      .bind(9, now_unix_ns());
+      .bind(9, unix_now_ns());
   bind_doubles(ins, 5, r.parameters);
   ins.run();
   Statement up(im.db,
