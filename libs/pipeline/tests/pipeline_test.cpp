@@ -10,7 +10,6 @@
 #include "roadfleet/pipeline/pipeline_config.h"
 #include "roadfleet/pipeline/section_solver.h"
 #include "roadfleet/pipeline/solve_outputs.h"
-#include "roadfleet/pipeline/svg_plot.h"
 #include "roadfleet/road/iso8608.h"
 #include "roadfleet/scenario/scenario.h"
 
@@ -100,22 +99,6 @@ TEST(Alignment, WindowedFollowsAChainageStretch) {
   for (std::size_t j = 400; j + 400 < n; ++j) worst = std::max(worst, std::abs(off[j] - truth[j]));
   std::printf("windowed alignment of a 0.5 %% stretch (+-0.35 m): worst error %.3f m\n", worst);
   EXPECT_LT(worst, 0.05);
-}
-
-TEST(SvgPlot, NiceTicksAndDocument) {
-  const auto t = nice_ticks(0.0, 100.0, 5);
-  ASSERT_EQ(t.size(), 6u);
-  EXPECT_DOUBLE_EQ(t[1], 20.0);
-  const auto u = nice_ticks(-3.2, 4.9, 6);
-  EXPECT_DOUBLE_EQ(u.front(), -2.0);
-  EXPECT_DOUBLE_EQ(u[1] - u[0], 2.0);
-  SvgPlot p;
-  p.title = "a < b";
-  p.series.push_back({{0, 1, 2}, {0, 1, NAN}, "#000", 1, 1, "line"});
-  const std::string svg = render_svg(p);
-  EXPECT_NE(svg.find("<svg"), std::string::npos);
-  EXPECT_NE(svg.find("a &lt; b"), std::string::npos);
-  EXPECT_NE(svg.find("</svg>"), std::string::npos);
 }
 
 // A small campaign: 400 m road, sprung-mass vehicles (fast consensus).

@@ -12,7 +12,6 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -23,8 +22,10 @@
 
 #include "commands.h"
 #include "roadfleet.h"
+#include "roadfleet/export/export_files.h"
+#include "roadfleet/export/from_store.h"
 #include "roadfleet/geo/road_network.h"
-#include "roadfleet/pipeline/svg_plot.h"
+#include "roadfleet/services/store_records.h"
 #include "roadfleet/transport/config.h"
 #include "roadfleet/transport/endpoint.h"
 #include "roadfleet/transport/names.h"
@@ -244,11 +245,6 @@ std::vector<std::string> parse_bbox(const std::string& text) {
   return parts;
 }
 
-std::string file_stem(std::string id) {
-  std::replace(id.begin(), id.end(), '/', '_');
-  return id;
-}
-
 // ---------------------------------------------------------------- commands
 
 void run_status(const DdsOptions& o) {
@@ -405,31 +401,6 @@ struct ExportOptions {
   std::string out, roads;
 };
 
-std::string section_svg(const fleet::SectionProfile& s) {
-  roadfleet::SvgPlot plot;
-  plot.title = s.section_id() + "  IRI " + fmt("%.2f", s.iri_m_per_km()) + " m/km, class " + s.iso8608_class() +
-               ", " + std::to_string(s.n_vehicles()) + " vehicles";
-  plot.x_label = "chainage (m)";
-  plot.y_label = "elevation (mm)";
-  roadfleet::SvgSeries line;
-  line.label = "consensus";
-  roadfleet::SvgBand band;
-  band.label = "spread";
-  for (std::size_t k = 0; k < s.elevations_m().size(); ++k) {
-    const double x = s.start_m() + s.spacing_m() * static_cast<double>(k), z = s.elevations_m()[k] * 1e3;
-    line.x.push_back(x);
-    line.y.push_back(z);
-    if (s.band_spread_m().size() == s.elevations_m().size()) {
-      band.x.push_back(x);
-      band.lower.push_back(z - s.band_spread_m()[k] * 1e3);
-      band.upper.push_back(z + s.band_spread_m()[k] * 1e3);
-    }
-  }
-  if (!band.x.empty()) plot.bands.push_back(band);
-  plot.series.push_back(line);
-  return roadfleet::render_svg(plot);
-}
-
 void run_export(const ExportOptions& o) {
   std::optional<roadfleet::RoadNetwork> net;
   if (!o.roads.empty()) {
@@ -445,87 +416,26 @@ void run_export(const ExportOptions& o) {
   const auto vehicles = client.ask("vehicles", {}, timeout_of(o.dds));
   check_reply(vehicles);
 
+  std::vector<roadfleet::SectionExport> section_rows;
+  for (const auto& s : sections.profiles())
+    section_rows.push_back(roadfleet::to_section_export(roadfleet::services::to_record(s)));
+  std::vector<roadfleet::VehicleExport> vehicle_rows;
+  for (const auto& c : vehicles.calibrations())
+    vehicle_rows.push_back(roadfleet::to_vehicle_export(roadfleet::services::to_record(c)));
   const fs::path out(o.out);
-  fs::create_directories(out / "profiles");
-  {
-    std::ofstream f(out / "sections.csv");
-    f << "section_id,road_id,direction,start_m,end_m,n_passes,n_vehicles,iri_m_per_km,iso8608_class,revision,"
-         "band_uncertainty_m,updated_unix_ns\n";
-    for (const auto& s : sections.profiles())
-      f << s.section_id() << ',' << s.road_id() << ',' << s.direction() << ',' << fmt("%.3f", s.start_m()) << ','
-        << fmt("%.3f", s.end_m()) << ',' << s.n_passes() << ',' << s.n_vehicles() << ','
-        << fmt("%.6g", s.iri_m_per_km()) << ',' << s.iso8608_class() << ',' << s.revision() << ','
-        << fmt("%.6g", s.band_uncertainty_m()) << ',' << s.updated_unix_ns() << '\n';
-  }
-  for (const auto& s : sections.profiles()) {
-    std::ofstream f(out / "profiles" / (file_stem(s.section_id()) + ".csv"));
-    f << "chainage_m,elevation_m\n";
-    for (std::size_t k = 0; k < s.elevations_m().size(); ++k)
-      f << fmt("%.4f", s.start_m() + s.spacing_m() * static_cast<double>(k)) << ','
-        << fmt("%.9e", s.elevations_m()[k]) << '\n';
-  }
-  {
-    std::vector<std::string> cols;  // union of parameter names, first-seen order
-    for (const auto& c : vehicles.calibrations())
-      for (const auto& n : c.parameter_names())
-        if (std::find(cols.begin(), cols.end(), n) == cols.end()) cols.push_back(n);
-    std::ofstream f(out / "vehicles.csv");
-    f << "vehicle_id,model";
-    for (const auto& n : cols) f << ',' << n;
-    f << ",n_sections,objective,revision\n";
-    for (const auto& c : vehicles.calibrations()) {
-      f << c.vehicle_id() << ',' << c.model();
-      for (const auto& n : cols) {
-        f << ',';
-        const auto it = std::find(c.parameter_names().begin(), c.parameter_names().end(), n);
-        const auto i = static_cast<std::size_t>(it - c.parameter_names().begin());
-        if (it != c.parameter_names().end() && i < c.parameters().size()) f << fmt("%.9g", c.parameters()[i]);
-      }
-      f << ',' << c.n_sections() << ',' << fmt("%.9g", c.objective()) << ',' << c.revision() << '\n';
-    }
-  }
-  std::size_t n_geo = 0;
-  if (net) {
-    std::vector<roadfleet::SectionFeature> features;
-    for (const auto& s : sections.profiles()) {
-      const auto sec = net->find_section(s.section_id());
-      if (!sec) {
-        spdlog::warn("export: section {} is not in {}", s.section_id(), o.roads);
-        continue;
-      }
-      features.push_back({*sec, json{{"iri_m_per_km", s.iri_m_per_km()},
-                                     {"iso8608_class", s.iso8608_class()},
-                                     {"n_passes", s.n_passes()},
-                                     {"n_vehicles", s.n_vehicles()},
-                                     {"revision", s.revision()}}});
-    }
-    roadfleet::write_sections_geojson(out / "sections.geojson", *net, features);
-    n_geo = features.size();
-  }
-  std::size_t n_plots = 0;
-  try {
-    for (const auto& s : sections.profiles()) {
-      if (s.elevations_m().empty()) continue;
-      const auto svg = section_svg(s);
-      fs::create_directories(out / "plots");
-      std::ofstream(out / "plots" / (file_stem(s.section_id()) + ".svg")) << svg;
-      ++n_plots;
-    }
-  } catch (const std::exception& e) {
-    spdlog::warn("export: no plots ({})", e.what());
-  }
+  const auto written = roadfleet::write_export(out, section_rows, vehicle_rows, net ? &*net : nullptr);
+  for (const auto& id : written.not_in_network) spdlog::warn("export: section {} is not in {}", id, o.roads);
   if (o.dds.json) {
     std::cout << json{{"out", out.string()},
-                      {"sections", sections.profiles().size()},
-                      {"vehicles", vehicles.calibrations().size()},
-                      {"geojson_sections", n_geo},
-                      {"plots", n_plots}}
+                      {"sections", written.sections},
+                      {"vehicles", written.vehicles},
+                      {"geojson_sections", written.geojson_features},
+                      {"plots", written.profiles}}
                      .dump(2)
               << "\n";
   } else {
-    std::cout << "wrote " << sections.profiles().size() << " sections, " << vehicles.calibrations().size()
-              << " vehicles, " << n_plots << " plots" << (net ? ", sections.geojson" : "") << " to " << out.string()
-              << "\n";
+    std::cout << "wrote " << written.sections << " sections, " << written.vehicles << " vehicles, "
+              << written.profiles << " plots" << (net ? ", sections.geojson" : "") << " to " << out.string() << "\n";
   }
 }
 

@@ -1,34 +1,30 @@
 #pragma once
-// The files of `fleetctl solve` (DESIGN.md "Offline solve"):
-//   OUT/sections.csv   section_id,road_id,direction,start_m,end_m,n_passes,n_vehicles,
-//                      iri_m_per_km,iso8608_class, then status,gd_n0_m3,objective,
-//                      mean_spread_m,solve_seconds,alignment_offsets_m (';'-separated)
-//   OUT/profiles/<section_id with / as _>.csv   chainage_m,elevation_m
-//   OUT/vehicles.csv   vehicle_id,model,<parameter columns>,n_sections,objective,known
-//                      (half-car columns kHalfCarParameterNames, then m_kg,k_N_per_m;
-//                      empty where not applicable)
-//   OUT/sections.geojson   sections as LineStrings with iri_m_per_km, n_passes,
-//                      n_vehicles, iso8608_class, status
-//   OUT/plots/<section_id with / as _>.svg   consensus, each pass, +-spread band
+// `fleetctl solve` results as exports (export/section_export.h) and their files
+// (export/export_files.h: DESIGN.md "Offline solve", the same files `fleetctl export`
+// writes from the profile store).
+//
+// Section: the reported stretch (SectionResult::reported_start_m/_end_m), status, counts,
+// vehicle ids, objective, solve time and alignment offsets always; with a profile
+// (has_profile()) also IRI, the consensus, spread, each pass's profile, Gd(n0), the RMS
+// spread (band_uncertainty_m) and the ISO 8608 class when Gd(n0) is finite.
+// Vehicle: the model's parameters by their vehicle YAML names (half-car
+// kHalfCarParameterNames; sprung mass m_kg, k_N_per_m), n_sections, objective, known.
 #include <filesystem>
-#include <string>
-#include <string_view>
 #include <vector>
 
+#include "roadfleet/export/export_files.h"  // also section_file_stem, for readers of these files
+#include "roadfleet/export/section_export.h"
 #include "roadfleet/geo/road_network.h"
 #include "roadfleet/pipeline/section_solver.h"
 
 namespace roadfleet {
 
-/// `R1/fwd/3` -> `R1_fwd_3`.
-std::string section_file_stem(std::string_view section_id);
+SectionExport to_section_export(const SectionResult& result);
+VehicleExport to_vehicle_export(const VehicleCalibration& calibration);
 
-/// Writes every output; creates OUT and its subdirectories. Sections without a profile
-/// appear in sections.csv (empty IRI/class) and the GeoJSON, with no profile or plot.
-void write_solve_outputs(const std::filesystem::path& out, const RoadNetwork& net, const SolveReport& report,
-                         const CalibrationBook& book);
-
-/// The section's plot as an SVG document.
-std::string section_plot_svg(const SectionResult& result);
+/// Every section of the report (its order) and every calibration of the book, written
+/// into OUT with write_export (sections.geojson from `net`).
+ExportSummary write_solve_outputs(const std::filesystem::path& out, const RoadNetwork& net, const SolveReport& report,
+                                  const CalibrationBook& book);
 
 }  // namespace roadfleet

@@ -1,4 +1,4 @@
-#include "roadfleet/pipeline/svg_plot.h"
+#include "roadfleet/export/svg_plot.h"
 
 #include <algorithm>
 #include <cmath>
