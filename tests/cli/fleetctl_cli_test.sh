@@ -20,6 +20,11 @@ awk -F, 'NR==2 && $2 != "0.0000" {exit 1} NR>2 && $2+0 < prev {exit 1} {prev=$2+
 if "$fleetctl" solve --help >/dev/null 2>&1; then
   "$fleetctl" solve --roads "$dir/s/roads.geojson" --passes "$dir/s/passes" --out "$dir/o"
   head -1 "$dir/o/sections.csv" | grep -q '^section_id,road_id,direction,start_m,end_m,n_passes,n_vehicles,iri_m_per_km,iso8608_class'
+  # the files of DESIGN.md "Offline solve", a profile and plot per solved section
+  head -1 "$dir/o/vehicles.csv" | grep -q '^vehicle_id,model,'
+  head -1 "$dir/o/profiles/R1_fwd_1.csv" | grep -q '^chainage_m,elevation_m'
+  grep -q '"FeatureCollection"' "$dir/o/sections.geojson"
+  grep -q '</svg>' "$dir/o/plots/R1_fwd_1.svg"
 fi
 # bad input: exit code 3 and the message names the file and line
 echo "not a pass" > "$dir/bad.csv"

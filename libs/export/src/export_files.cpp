@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "roadfleet/export/section_plot.h"
-#include "roadfleet/vehicle/half_car.h"
+#include "roadfleet/vehicle/vehicle_parameters.h"
 
 namespace roadfleet {
 
@@ -79,8 +79,8 @@ void write_file(const std::filesystem::path& path, const std::string& content) {
 }
 
 std::vector<std::string> parameter_columns(std::span<const VehicleExport> vehicles) {
-  std::vector<std::string> cols(kHalfCarParameterNames.begin(), kHalfCarParameterNames.end());
-  cols.insert(cols.end(), {"m_kg", "k_N_per_m"});
+  std::vector<std::string> cols = vehicle_parameter_names(VehicleModel::half_car);
+  for (const auto& n : vehicle_parameter_names(VehicleModel::sprung_mass)) cols.push_back(n);
   for (const auto& v : vehicles)
     for (const auto& n : v.parameter_names)
       if (std::find(cols.begin(), cols.end(), n) == cols.end()) cols.push_back(n);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "roadfleet/vehicle/vehicle_parameters.h"
+
 namespace roadfleet {
 
 SectionExport to_section_export(const SectionResult& r) {
@@ -34,15 +36,9 @@ VehicleExport to_vehicle_export(const VehicleCalibration& c) {
   VehicleExport e;
   e.vehicle_id = c.vehicle_id;
   e.model = std::string(to_string(c.model));
-  if (const auto* hc = std::get_if<HalfCarParameters>(&c.parameters.parameters)) {
-    e.parameter_names.assign(kHalfCarParameterNames.begin(), kHalfCarParameterNames.end());
-    const auto values = to_array(*hc);
-    e.parameters.assign(values.begin(), values.end());
-  } else {
-    const auto& sm = std::get<SprungMassParameters>(c.parameters.parameters);
-    e.parameter_names = {"m_kg", "k_N_per_m"};
-    e.parameters = {sm.m_kg, sm.k_N_per_m};
-  }
+  auto [names, values] = named_parameters(c.parameters);
+  e.parameter_names = std::move(names);
+  e.parameters = std::move(values);
   e.n_sections = c.n_sections;
   e.objective = c.objective;
   e.known = c.known;

@@ -14,6 +14,8 @@
 #include "roadfleet/export/from_store.h"
 #include "roadfleet/pipeline/evaluation.h"
 #include "roadfleet/pipeline/solve_outputs.h"
+#include "roadfleet/vehicle/reference_vehicles.h"
+#include "roadfleet/vehicle/vehicle_parameters.h"
 
 namespace roadfleet {
 namespace {
@@ -74,46 +76,22 @@ SectionProfileRecord stored(const SectionResult& r) {
   return s;
 }
 
-VehicleCalibration half_car_calibration() {
+VehicleCalibration calibration(std::string id, Vehicle parameters, std::size_t n_sections, double objective) {
   VehicleCalibration c;
-  c.vehicle_id = "veh-01";
-  c.model = VehicleModel::half_car;
-  c.parameters.vehicle_id = c.vehicle_id;
-  c.parameters.parameters = HalfCarParameters{16200, 93457, 700, 1100, 4e5, 1e6, 1e4, 2e4, 1.75e6, 3.5e6, 2.375, 2.375};
-  c.n_sections = 4;
-  c.objective = 0.02;
+  c.vehicle_id = id;
+  c.model = parameters.model();
+  c.parameters = std::move(parameters);
+  c.parameters.vehicle_id = std::move(id);
+  c.n_sections = n_sections;
+  c.objective = objective;
   return c;
 }
 
-VehicleCalibration sprung_mass_calibration() {
-  VehicleCalibration c;
-  c.vehicle_id = "veh-02";
-  c.model = VehicleModel::sprung_mass;
-  c.parameters.vehicle_id = c.vehicle_id;
-  c.parameters.parameters = SprungMassParameters{0.05, 1.0};
-  c.n_sections = 2;
-  c.objective = 0.04;
-  return c;
-}
-
+/// The store's record of a published calibration (services::to_dds, then to_record).
 VehicleCalibrationRecord stored(const VehicleCalibration& c) {
-  VehicleCalibrationRecord v;
-  v.vehicle_id = c.vehicle_id;
-  v.model = std::string(to_string(c.model));
-  if (const auto* hc = std::get_if<HalfCarParameters>(&c.parameters.parameters)) {
-    v.parameter_names.assign(kHalfCarParameterNames.begin(), kHalfCarParameterNames.end());
-    const auto a = to_array(*hc);
-    v.parameters.assign(a.begin(), a.end());
-  } else {
-    const auto& sm = std::get<SprungMassParameters>(c.parameters.parameters);
-    v.parameter_names = {"m_kg", "k_N_per_m"};
-    v.parameters = {sm.m_kg, sm.k_N_per_m};
-  }
-  v.n_sections = static_cast<std::uint32_t>(c.n_sections);
-  v.objective = c.objective;
-  v.revision = 2;
-  v.updated_unix_ns = 1'800'000'000'000'000'000LL;
-  return v;
+  const NamedParameters p = named_parameters(c.parameters);
+  return {c.vehicle_id, std::string(to_string(c.model)), p.names, p.values, static_cast<std::uint32_t>(c.n_sections),
+          c.objective, 2, 1'800'000'000'000'000'000LL};
 }
 
 std::set<std::string> files_under(const fs::path& dir) {
@@ -156,7 +134,9 @@ class SolveOutputs : public ::testing::Test {
 TEST_F(SolveOutputs, SolveAndStoreWriteTheSameFiles) {
   const RoadNetwork net = one_road();
   const SectionResult solved = solved_section(net);
-  const std::vector<VehicleCalibration> calibrations{half_car_calibration(), sprung_mass_calibration()};
+  const std::vector<VehicleCalibration> calibrations{
+      calibration("veh-01", {"", kTable1HalfCar}, 4, 0.02),
+      calibration("veh-02", {"", SprungMassParameters{0.05, 1.0}}, 2, 0.04)};
 
   const fs::path from_solve = root_ / "solve", from_store = root_ / "store";
   std::vector<SectionExport> a{to_section_export(solved)};

@@ -3,6 +3,9 @@
 // spring k, no damping. Equation of motion
 //     m y'' + k (y - r) = 0                                           (Eq. 1-2)
 // with y the body displacement and r the road elevation under the wheel.
+#include <array>
+#include <string_view>
+
 namespace roadfleet {
 
 struct SprungMassParameters {
@@ -13,6 +16,9 @@ struct SprungMassParameters {
   double m_over_k_s2() const { return m_kg / k_N_per_m; }
   friend bool operator==(const SprungMassParameters&, const SprungMassParameters&) = default;
 };
+
+/// Field names as in the vehicle YAML of DESIGN.md: m_kg, k_N_per_m.
+inline constexpr std::array<std::string_view, 2> kSprungMassParameterNames{"m_kg", "k_N_per_m"};
 
 /// Throws std::invalid_argument naming the field unless m and k are finite and > 0.
 void validate(const SprungMassParameters& p);
