@@ -42,7 +42,7 @@ include(roadfleet)
 
 # Libraries in dependency order: each depends only on those above it.
 set(ROADFLEET_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE PATH "Root holding tests/data and config/paper")
-set(ROADFLEET_LIBS signal vehicle road simulation inverse roughness optim consensus passfile geo scenario pipeline store)
+set(ROADFLEET_LIBS signal vehicle road simulation inverse roughness optim consensus passfile geo scenario campaign pipeline store)
 foreach(lib IN LISTS ROADFLEET_LIBS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/libs/${lib}/CMakeLists.txt)
     add_subdirectory(libs/${lib})

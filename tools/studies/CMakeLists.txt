@@ -13,3 +13,18 @@ if(TARGET roadfleet_roughness)
   target_compile_definitions(paper_studies PRIVATE ROADFLEET_HAVE_ROUGHNESS=1)
 endif()
 target_compile_options(paper_studies PRIVATE -Wall -Wextra)
+
+# campaign_matrix: accuracy on the randomised campaigns of config/studies/campaign_matrix.yaml.
+find_package(Threads REQUIRED)
+if(TARGET roadfleet_campaign AND TARGET roadfleet_pipeline)
+  add_executable(campaign_matrix campaign_matrix.cpp)
+  target_link_libraries(campaign_matrix PRIVATE roadfleet::campaign roadfleet::pipeline CLI11::CLI11 spdlog::spdlog
+                        Threads::Threads)
+  target_compile_options(campaign_matrix PRIVATE -Wall -Wextra)
+  # Sanity of the matrix on the first 3 tuning campaigns (no accuracy targets yet).
+  add_test(NAME campaign_matrix_sanity
+           COMMAND campaign_matrix --config config/studies/campaign_matrix.yaml --set tune --only 3 --threads 2
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_matrix_sanity --check
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(campaign_matrix_sanity PROPERTIES LABELS accuracy TIMEOUT 600)
+endif()

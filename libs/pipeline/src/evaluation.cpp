@@ -12,6 +12,7 @@
 #include "roadfleet/geo/road_network.h"
 #include "roadfleet/pipeline/solve_outputs.h"
 #include "roadfleet/roughness/iri.h"
+#include "roadfleet/roughness/iri_filtered_correlation.h"
 #include "roadfleet/signal/band_pass.h"
 
 namespace roadfleet {
@@ -78,12 +79,17 @@ SectionEvaluation evaluate_profile(const std::string& section_id, std::span<cons
       e.chainage_offset_m = k * kStep_m;
     }
   }
+  IriFilteredCorrelationOptions ifc;
+  ifc.max_offset_m = kMaxChainageOffset_m;
+  const IriFilteredCorrelation c = iri_filtered_correlation(chainage_m, elevation_m, truth, reverse, ifc);
+  e.iri_filtered_correlation = c.rho;
+  e.iri_filtered_offset_m = c.best_offset_m;
   return e;
 }
 
 EvaluationSummary summarise(std::vector<SectionEvaluation> sections) {
   EvaluationSummary s;
-  std::vector<double> be, bc, ie;
+  std::vector<double> be, bc, ie, ifc;
   for (const auto& e : sections) {
     if (!std::isfinite(e.band_error)) {
       ++s.sections_without_profile;
@@ -92,6 +98,7 @@ EvaluationSummary summarise(std::vector<SectionEvaluation> sections) {
     be.push_back(e.band_error);
     bc.push_back(e.band_correlation);
     ie.push_back(e.iri_error);
+    ifc.push_back(e.iri_filtered_correlation);
   }
   s.sections = std::move(sections);
   if (!be.empty()) {
@@ -101,6 +108,8 @@ EvaluationSummary summarise(std::vector<SectionEvaluation> sections) {
     s.worst_band_correlation = *std::min_element(bc.begin(), bc.end());
     s.median_iri_error = median(ie);
     s.worst_iri_error = *std::max_element(ie.begin(), ie.end());
+    s.median_iri_filtered_correlation = median(ifc);
+    s.worst_iri_filtered_correlation = *std::min_element(ifc.begin(), ifc.end());
     s.worst_shifted_band_correlation = 1.0;
     for (const auto& e : s.sections)
       if (std::isfinite(e.band_error)) {
@@ -156,6 +165,9 @@ EvaluationSummary evaluate_solve(const std::filesystem::path& solve_dir, const s
   std::map<std::string, RoadProfile> truths;
   std::vector<SectionEvaluation> evals;
   std::vector<std::string> cols;
+  // Column index by header name; npos for an optional column that is absent.
+  constexpr std::size_t npos = static_cast<std::size_t>(-1);
+  std::size_t c_id = npos, c_road = npos, c_dir = npos, c_start = npos, c_end = npos, c_status = npos;
   while (std::getline(in, line)) {
     ++ln;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -164,21 +176,32 @@ EvaluationSummary evaluate_solve(const std::filesystem::path& solve_dir, const s
     const auto f = split_csv(line);
     if (cols.empty()) {
       cols = f;
-      if (cols.size() < 9 || cols[0] != "section_id") throw std::runtime_error(where + ": not a sections.csv header");
+      const auto column = [&](const char* name, bool required) {
+        const auto it = std::find(cols.begin(), cols.end(), name);
+        if (it == cols.end() && required)
+          throw std::runtime_error(where + ": header: no column '" + name + "' (not a sections.csv header)");
+        return it == cols.end() ? npos : static_cast<std::size_t>(it - cols.begin());
+      };
+      c_id = column("section_id", true);
+      c_road = column("road_id", true);
+      c_dir = column("direction", true);
+      c_start = column("start_m", true);
+      c_end = column("end_m", true);
+      c_status = column("status", false);
       continue;
     }
-    if (f.size() < 9) throw std::runtime_error(where + ": expected at least 9 fields");
-    const std::string& id = f[0];
-    const std::string& road = f[1];
-    const std::string& dir = f[2];
-    std::string status;
-    for (std::size_t c = 9; c < cols.size() && c < f.size(); ++c)
-      if (cols[c] == "status") status = f[c];
+    if (f.size() < cols.size())
+      throw std::runtime_error(where + ": expected " + std::to_string(cols.size()) + " fields as in the header, got " +
+                               std::to_string(f.size()));
+    const std::string& id = f[c_id];
+    const std::string& road = f[c_road];
+    const std::string& dir = f[c_dir];
+    const std::string status = c_status == npos ? std::string() : f[c_status];
     const auto prof_path = solve_dir / "profiles" / (section_file_stem(id) + ".csv");
     SectionEvaluation e;
     e.section_id = id;
-    e.start_m = parse_number(f[3], where + ": start_m");
-    e.end_m = parse_number(f[4], where + ": end_m");
+    e.start_m = parse_number(f[c_start], where + ": start_m");
+    e.end_m = parse_number(f[c_end], where + ": end_m");
     e.status = status;
     std::string truth_dir_name = dir;
     if (dir == "rev" && rev_uses_fwd_truth) truth_dir_name = "fwd";
@@ -203,12 +226,13 @@ void write_evaluation_csv(const std::filesystem::path& path, const EvaluationSum
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path.string() + ": cannot write");
   out << "section_id,start_m,end_m,status,band_error,band_correlation,iri_estimate_m_per_km,iri_true_m_per_km,iri_error,"
-         "chainage_offset_m,shifted_band_correlation\n";
+         "chainage_offset_m,shifted_band_correlation,iri_filtered_correlation,iri_filtered_offset_m\n";
   out.precision(8);
   for (const auto& e : summary.sections)
     out << e.section_id << ',' << e.start_m << ',' << e.end_m << ',' << e.status << ',' << e.band_error << ','
         << e.band_correlation << ',' << e.iri_estimate_m_per_km << ',' << e.iri_true_m_per_km << ',' << e.iri_error
-        << ',' << e.chainage_offset_m << ',' << e.shifted_band_correlation << '\n';
+        << ',' << e.chainage_offset_m << ',' << e.shifted_band_correlation << ',' << e.iri_filtered_correlation << ','
+        << e.iri_filtered_offset_m << '\n';
 }
 
 }  // namespace roadfleet

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <unistd.h>
 
 #include "roadfleet/pipeline/alignment.h"
 #include "roadfleet/pipeline/evaluation.h"
@@ -249,6 +250,54 @@ TEST(SectionSolver, InsufficientVehiclesAndFastPathCarry) {
   const RoadProfile p = read_profile_csv(out / "profiles" / "R1_fwd_1.csv");
   EXPECT_NEAR(p.start_m, 100.0, 1e-6);
   fs::remove_all(out);
+}
+
+TEST(Evaluation, SolveColumnsByHeaderNameAndIriFilteredCorrelation) {
+  // sections.csv with its columns in another order (and an extra one): read by name.
+  const fs::path dir = fs::temp_directory_path() / ("rf_eval_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "solve" / "profiles");
+  fs::create_directories(dir / "truth");
+  Iso8608Options o;
+  o.start_m = -10.0;
+  const RoadProfile truth = generate_iso8608_profile(Iso8608Class::B, 230.0, 0.02, 11, o);
+  {
+    std::ofstream t(dir / "truth" / "profile_R1_fwd.csv");
+    t << "chainage_m,elevation_m\n";
+    t.precision(12);
+    for (std::size_t i = 0; i < truth.size(); ++i) t << truth.chainage_m(i) << ',' << truth.elevation_m[i] << '\n';
+    std::ofstream p(dir / "solve" / "profiles" / "R1_fwd_1.csv");
+    p << "chainage_m,elevation_m\n";
+    p.precision(12);
+    // The estimate reads its chainage 0.6 m short: truth(x + 0.6) = estimate(x).
+    for (int i = 0; i <= 2000; ++i) p << 100.0 + 0.05 * i << ',' << truth.at(100.6 + 0.05 * i) << '\n';
+    std::ofstream s(dir / "solve" / "sections.csv");
+    s << "road_id,section_id,extra,end_m,start_m,direction,status\n";
+    s << "R1,R1/fwd/1,x,200,100,fwd,solved\n";
+  }
+  const EvaluationSummary sum = evaluate_solve(dir / "solve", dir / "truth");
+  ASSERT_EQ(sum.sections.size(), 1u);
+  const SectionEvaluation& e = sum.sections[0];
+  EXPECT_EQ(e.section_id, "R1/fwd/1");
+  EXPECT_EQ(e.status, "solved");
+  EXPECT_NEAR(e.iri_filtered_offset_m, 0.6, 1e-6);
+  EXPECT_NEAR(e.iri_filtered_correlation, 1.0, 1e-6);
+  EXPECT_NEAR(e.chainage_offset_m, 0.6, 1e-6);
+  EXPECT_NEAR(sum.median_iri_filtered_correlation, 1.0, 1e-6);
+  write_evaluation_csv(dir / "eval.csv", sum);
+  std::ifstream in(dir / "eval.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_NE(header.find(",iri_filtered_correlation,iri_filtered_offset_m"), std::string::npos);
+  // A header without a required column names it.
+  std::ofstream(dir / "solve" / "sections.csv") << "section_id,road_id,start_m,end_m\nR1/fwd/1,R1,100,200\n";
+  try {
+    evaluate_solve(dir / "solve", dir / "truth");
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& err) {
+    EXPECT_NE(std::string(err.what()).find("'direction'"), std::string::npos) << err.what();
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

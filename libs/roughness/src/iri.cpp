@@ -25,6 +25,18 @@ QuarterCarStep quarter_car_step(double dx_m, const IriOptions& o) {
   return {e.block<4, 4>(0, 0), e.block<4, 1>(0, 4)};
 }
 
+GoldenCar::GoldenCar(double initial_slope, const IriOptions& options)
+    : options_(options), z_(initial_slope, 0.0, initial_slope, 0.0) {}
+
+double GoldenCar::step(double dx_m, double slope) {
+  if (std::abs(dx_m - last_dx_m_) > 1e-12 * dx_m) {
+    step_ = quarter_car_step(dx_m, options_);
+    last_dx_m_ = dx_m;
+  }
+  z_ = step_.st * z_ + step_.pr * slope;
+  return z_(0) - z_(2);
+}
+
 namespace {
 
 void validate_input(std::span<const double> x, std::span<const double> y) {
@@ -136,11 +148,9 @@ std::vector<IriSegment> iri_segments(std::span<const double> x, std::span<const 
   const double l0 = std::min(o.initial_slope_length_m, x.back() - start);
   std::size_t j0 = j;
   const double slope0 = (interp(x, y, start + l0, j0) - y_start) / l0;
-  Eigen::Vector4d z(slope0, 0.0, slope0, 0.0);
+  GoldenCar car(slope0, o);
 
   // Walk the points: start, every sample strictly inside, boundaries inserted.
-  double last_dx = -1.0;
-  QuarterCarStep step{Eigen::Matrix4d::Identity(), Eigen::Vector4d::Zero()};
   double xp = start, yp = y_start, acc = 0.0;
   std::size_t k = 1;  // next boundary index
   std::size_t i = j;
@@ -164,14 +174,7 @@ std::vector<IriSegment> iri_segments(std::span<const double> x, std::span<const 
       }
     }
     const double dx = xn - xp;
-    if (dx > 0) {
-      if (std::abs(dx - last_dx) > 1e-12 * dx) {
-        step = quarter_car_step(dx, o);
-        last_dx = dx;
-      }
-      z = step.st * z + step.pr * ((yn - yp) / dx);
-      acc += std::abs(z(0) - z(2)) * dx;
-    }
+    if (dx > 0) acc += std::abs(car.step(dx, (yn - yp) / dx)) * dx;
     xp = xn;
     yp = yn;
     if (at_boundary) {
@@ -180,6 +183,21 @@ std::vector<IriSegment> iri_segments(std::span<const double> x, std::span<const 
       acc = 0.0;
       ++k;
     }
+  }
+  return out;
+}
+
+std::vector<double> iri_filtered_slope(std::span<const double> x, std::span<const double> y_in, const IriOptions& o) {
+  validate_input(x, y_in);
+  const std::vector<double> smoothed = smooth(x, y_in, o);
+  const std::span<const double> y = smoothed.empty() ? y_in : std::span<const double>(smoothed);
+  const double l0 = std::min(o.initial_slope_length_m, x.back() - x.front());
+  std::size_t j = 0;
+  GoldenCar car((interp(x, y, x.front() + l0, j) - y.front()) / l0, o);
+  std::vector<double> out(x.size(), 0.0);
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    const double dx = x[i] - x[i - 1];
+    out[i] = car.step(dx, (y[i] - y[i - 1]) / dx);
   }
   return out;
 }

@@ -3,7 +3,9 @@
 // per section, the consensus profile vs the true profile on the same chainage grid:
 // band error and band correlation in 0.5-30 m (signal/band_pass.h), and the IRI error
 // |IRI(estimate) - IRI(true)| / IRI(true), the true IRI computed by the same code over
-// the same stretch [start_m, end_m] of the true profile.
+// the same stretch [start_m, end_m] of the true profile; and the IRI-filtered
+// cross-correlation (roughness/iri_filtered_correlation.h, AASHTO R 56: >= 0.90 is
+// "accurate") at the best offset within +-3 m, the truth read over [start - 3, end + 3].
 #include <filesystem>
 #include <limits>
 #include <span>
@@ -28,6 +30,10 @@ struct SectionEvaluation {
   /// correlation. Diagnostic only: band_error and band_correlation are at d = 0.
   double chainage_offset_m = std::numeric_limits<double>::quiet_NaN();
   double shifted_band_correlation = std::numeric_limits<double>::quiet_NaN();
+  /// IRI-filtered cross-correlation rho at the best offset (|offset| <= 3 m, 0.05 m
+  /// steps) and that offset: truth(x + offset) matches estimate(x), the datum error.
+  double iri_filtered_correlation = std::numeric_limits<double>::quiet_NaN();
+  double iri_filtered_offset_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 inline constexpr double kMaxChainageOffset_m = 3.0;
@@ -40,6 +46,7 @@ struct EvaluationSummary {
   double median_iri_error = 0, worst_iri_error = 0;
   double worst_chainage_offset_m = 0;        ///< largest |chainage_offset_m|
   double worst_shifted_band_correlation = 0;  ///< lowest
+  double median_iri_filtered_correlation = 0, worst_iri_filtered_correlation = 0;  ///< worst = lowest
 };
 
 /// One section: estimate (chainage increasing, uniform spacing) vs truth; the IRI of both
@@ -52,7 +59,8 @@ SectionEvaluation evaluate_profile(const std::string& section_id, std::span<cons
 /// Medians and worst values over `sections`.
 EvaluationSummary summarise(std::vector<SectionEvaluation> sections);
 
-/// Reads OUT/sections.csv and OUT/profiles/*.csv of a solve and TRUTH/profile_<road>_<dir>.csv
+/// Reads OUT/sections.csv (columns found by header name: section_id, road_id, direction,
+/// start_m, end_m required, status optional) and OUT/profiles/*.csv of a solve and TRUTH/profile_<road>_<dir>.csv
 /// (rev sections fall back to the fwd truth only if `rev_uses_fwd_truth`). Throws
 /// std::runtime_error naming file and line on malformed input.
 EvaluationSummary evaluate_solve(const std::filesystem::path& solve_dir, const std::filesystem::path& truth_dir,
@@ -62,7 +70,8 @@ EvaluationSummary evaluate_solve(const std::filesystem::path& solve_dir, const s
 RoadProfile read_profile_csv(const std::filesystem::path& path);
 
 /// CSV of the evaluation: section_id,start_m,end_m,status,band_error,band_correlation,
-/// iri_estimate_m_per_km,iri_true_m_per_km,iri_error,chainage_offset_m,shifted_band_correlation.
+/// iri_estimate_m_per_km,iri_true_m_per_km,iri_error,chainage_offset_m,shifted_band_correlation,
+/// iri_filtered_correlation,iri_filtered_offset_m.
 void write_evaluation_csv(const std::filesystem::path& path, const EvaluationSummary& summary);
 
 }  // namespace roadfleet

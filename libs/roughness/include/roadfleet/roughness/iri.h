@@ -76,6 +76,31 @@ struct QuarterCarStep {
 /// Exact ST and PR of the header comment for a step of dx_m at options.speed_mps.
 QuarterCarStep quarter_car_step(double dx_m, const IriOptions& options = {});
 
+/// The Golden Car driven by the profile slope, one step at a time (the recursion of the
+/// header comment); ST and PR are recomputed only when the step length changes.
+class GoldenCar {
+ public:
+  /// ASTM E1926 initial state: Z1 = Z3 = initial_slope, Z2 = Z4 = 0.
+  explicit GoldenCar(double initial_slope, const IriOptions& options = {});
+  /// Advances over dx_m > 0 with constant slope; returns the suspension rate Z1 - Z3
+  /// (m/m: the IRI-filtered slope) at the end of the step.
+  double step(double dx_m, double slope);
+
+ private:
+  IriOptions options_;
+  Eigen::Vector4d z_;
+  QuarterCarStep step_{Eigen::Matrix4d::Identity(), Eigen::Vector4d::Zero()};
+  double last_dx_m_ = -1.0;
+};
+
+/// The IRI-filtered slope profile: the Golden Car's suspension rate Z1 - Z3 at every
+/// sample (0 at the first), after the smoothing of `options` and from the ASTM initial
+/// state of the first sample, for samples at strictly increasing chainages. The IRI of
+/// the whole profile is the mean of |result| weighted by the intervals, x 1000. Throws as
+/// iri_segments on bad input.
+std::vector<double> iri_filtered_slope(std::span<const double> chainage_m, std::span<const double> elevation_m,
+                                       const IriOptions& options = {});
+
 struct IriSegment {
   double start_m = 0.0;
   double end_m = 0.0;

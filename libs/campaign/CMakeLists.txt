@@ -1,0 +1,3 @@
+roadfleet_library(campaign DEPS roadfleet::road roadfleet::simulation roadfleet::vehicle roadfleet::passfile roadfleet::geo
+                  yaml-cpp ${GeographicLib_LIBRARIES})
+roadfleet_tests(campaign)

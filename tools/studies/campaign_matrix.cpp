@@ -1,0 +1,376 @@
+// campaign_matrix: accuracy of the pipeline on randomised campaigns (libs/campaign), the
+// tuning set or the held-out set of config/studies/campaign_matrix.yaml.
+//
+// Per campaign: generate it in memory, solve it exactly as `fleetctl solve` does
+// (solve_offline with the pipeline config, no vehicle known), evaluate every solved
+// section against the truth (pipeline/evaluation.h: IRI error, IRI-filtered
+// cross-correlation and its offset, the chainage datum error), and compare with the
+// sections the passes should let it solve (campaign.h: expected_sections). Writes
+//   OUT/sections.csv   one row per section solved or expected
+//   OUT/summary.csv    per group: distributions of the measures
+//   OUT/summary.md     the same as a markdown table (also printed)
+// Groups: all; SNR >= 30 with >= 6 vehicles; SNR 10 with >= 20 vehicles; per family.
+// Datum error: |offset of the IRI-filtered correlation| against the GNSS bound
+// sigma / sqrt(N), N the section's passes.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "roadfleet/campaign/campaign.h"
+#include "roadfleet/campaign/campaign_matrix.h"
+#include "roadfleet/pipeline/evaluation.h"
+#include "roadfleet/pipeline/pipeline_config.h"
+#include "roadfleet/pipeline/section_solver.h"
+
+namespace {
+
+using namespace roadfleet;
+namespace fs = std::filesystem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Row {
+  // Campaign
+  std::string campaign_id;
+  std::uint64_t seed = 0;
+  std::string family, road_class, speed_mode, gnss_kind;
+  double snr = 0, gnss_sigma_m = 0, gnss_tau_s = 0, gnss_rate_hz = 0;
+  std::size_t vehicles = 0, passes = 0;
+  // Section
+  std::string section_id, direction, status;
+  bool expected = false;
+  std::size_t section_passes = 0, section_vehicles = 0;
+  double iri_estimate = kNaN, iri_true = kNaN, iri_signed_error = kNaN, band_correlation = kNaN;
+  double rho = kNaN, offset_m = kNaN, datum_bound_m = kNaN, datum_ratio = kNaN;
+  bool solved() const { return std::isfinite(iri_estimate); }
+};
+
+struct CampaignRun {
+  CampaignSpec spec;
+  std::vector<Row> rows;
+  std::size_t passes = 0, expected = 0, solved_expected = 0, solved = 0;
+  double generate_s = 0, solve_s = 0;
+  std::string error;
+};
+
+CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, const PipelineConfig& config,
+                         const fs::path& write_dir) {
+  CampaignRun run;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    run.spec = draw_campaign(matrix, seed);
+    const CampaignSpec& s = run.spec;
+    const Campaign campaign = generate_campaign(s);
+    if (!write_dir.empty()) write_campaign(write_dir / s.campaign_id, campaign);
+    const auto t1 = std::chrono::steady_clock::now();
+    run.generate_s = std::chrono::duration<double>(t1 - t0).count();
+
+    CalibrationBook book = make_calibration_book(config);
+    const SolveReport report = solve_offline(campaign.network.network, campaign.passes, config, book);
+    run.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+
+    Row base;
+    base.campaign_id = s.campaign_id;
+    base.seed = s.seed;
+    base.family = std::string(to_string(s.family));
+    base.road_class = to_string(s.road_class);
+    base.speed_mode = std::string(to_string(s.speed_mode));
+    base.gnss_kind = std::string(to_string(s.gnss.kind));
+    base.snr = s.snr_power_ratio;
+    base.gnss_sigma_m = s.gnss.sigma_m;
+    base.gnss_tau_s = s.gnss.tau_s;
+    base.gnss_rate_hz = s.gnss.rate_hz;
+    base.vehicles = s.vehicles;
+    base.passes = run.passes = campaign.passes.size();
+
+    std::map<std::string, ExpectedSection> expected;
+    for (const auto& e : expected_sections(campaign, config.min_distinct_vehicles, config.min_coverage_margin_m,
+                                           config.road_end_allowance_m))
+      expected.emplace(e.section_id, e);
+    run.expected = expected.size();
+    std::set<std::string> seen;
+    for (const SectionResult& r : report.sections) {
+      const bool is_expected = expected.count(r.section.section_id) > 0;
+      if (!r.has_profile() && !is_expected) continue;
+      Row row = base;
+      row.section_id = r.section.section_id;
+      row.direction = std::string(to_string(r.section.direction));
+      row.status = r.status;
+      row.expected = is_expected;
+      row.section_passes = r.n_passes;
+      row.section_vehicles = r.n_vehicles;
+      seen.insert(row.section_id);
+      if (r.has_profile()) {
+        const LaneTruth* truth = campaign.truth(r.section.road_id, r.section.direction);
+        if (!truth) throw std::runtime_error("no truth for " + r.section.section_id);
+        const SectionEvaluation e = evaluate_profile(r.section.section_id, r.chainage_m, r.elevation_m, truth->profile,
+                                                     r.section.direction == TravelDirection::reverse);
+        row.iri_estimate = e.iri_estimate_m_per_km;
+        row.iri_true = e.iri_true_m_per_km;
+        row.iri_signed_error = (e.iri_estimate_m_per_km - e.iri_true_m_per_km) / e.iri_true_m_per_km;
+        row.band_correlation = e.band_correlation;
+        row.rho = e.iri_filtered_correlation;
+        row.offset_m = e.iri_filtered_offset_m;
+        row.datum_bound_m = s.gnss.sigma_m / std::sqrt(static_cast<double>(std::max<std::size_t>(1, r.n_passes)));
+        row.datum_ratio = std::abs(row.offset_m) / row.datum_bound_m;
+        ++run.solved;
+        run.solved_expected += is_expected;
+      }
+      run.rows.push_back(row);
+    }
+    for (const auto& [id, e] : expected) {
+      if (seen.count(id)) continue;
+      Row row = base;
+      row.section_id = id;
+      row.direction = id.find("/rev/") != std::string::npos ? "rev" : "fwd";
+      row.status = "not_attempted";
+      row.expected = true;
+      row.section_passes = e.passes;
+      row.section_vehicles = e.vehicles;
+      run.rows.push_back(row);
+    }
+  } catch (const std::exception& e) {
+    run.error = e.what();
+  }
+  return run;
+}
+
+// Quantile (linear between order statistics); NaN when empty.
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t j = std::min(i + 1, v.size() - 1);
+  return v[i] + (pos - static_cast<double>(i)) * (v[j] - v[i]);
+}
+
+struct GroupSummary {
+  std::string group;
+  std::size_t campaigns = 0, failed = 0, expected = 0, solved_expected = 0, solved = 0;
+  double iri_err_median = kNaN, iri_err_p90 = kNaN, iri_err_worst = kNaN, iri_bias = kNaN;
+  double rho_median = kNaN, rho_p10 = kNaN, rho_worst = kNaN, rho_accurate_fraction = kNaN;
+  double datum_ratio_median = kNaN, datum_ratio_p90 = kNaN;
+};
+
+GroupSummary summarise_group(const std::string& name, const std::vector<const CampaignRun*>& runs) {
+  GroupSummary g;
+  g.group = name;
+  std::vector<double> abs_err, err, rho, ratio;
+  for (const CampaignRun* r : runs) {
+    ++g.campaigns;
+    if (!r->error.empty()) {
+      ++g.failed;
+      continue;
+    }
+    g.expected += r->expected;
+    g.solved_expected += r->solved_expected;
+    g.solved += r->solved;
+    for (const Row& row : r->rows) {
+      if (!row.solved()) continue;
+      abs_err.push_back(std::abs(row.iri_signed_error));
+      err.push_back(row.iri_signed_error);
+      rho.push_back(row.rho);
+      ratio.push_back(row.datum_ratio);
+    }
+  }
+  if (!err.empty()) {
+    g.iri_err_median = quantile(abs_err, 0.5);
+    g.iri_err_p90 = quantile(abs_err, 0.9);
+    g.iri_err_worst = *std::max_element(abs_err.begin(), abs_err.end());
+    g.iri_bias = std::accumulate(err.begin(), err.end(), 0.0) / static_cast<double>(err.size());
+    g.rho_median = quantile(rho, 0.5);
+    g.rho_p10 = quantile(rho, 0.1);
+    g.rho_worst = *std::min_element(rho.begin(), rho.end());
+    g.rho_accurate_fraction =
+        static_cast<double>(std::count_if(rho.begin(), rho.end(), [](double x) { return x >= 0.90; })) /
+        static_cast<double>(rho.size());
+    g.datum_ratio_median = quantile(ratio, 0.5);
+    g.datum_ratio_p90 = quantile(ratio, 0.9);
+  }
+  return g;
+}
+
+std::string fmt(double v, const char* f = "%.3f") {
+  if (!std::isfinite(v)) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+std::string pct(double v) { return fmt(100 * v, "%.1f%%"); }
+
+void write_sections_csv(const fs::path& path, const std::vector<CampaignRun>& runs) {
+  std::ofstream o(path);
+  if (!o) throw std::runtime_error(path.string() + ": cannot write");
+  o << "campaign_id,seed,family,road_class,speed_mode,snr_power_ratio,gnss_kind,gnss_sigma_m,gnss_tau_s,gnss_rate_hz,"
+       "n_vehicles,n_passes,section_id,direction,status,expected,section_passes,section_vehicles,iri_estimate_m_per_km,"
+       "iri_true_m_per_km,iri_signed_error,band_correlation,iri_filtered_correlation,iri_filtered_offset_m,"
+       "datum_bound_m,datum_error_over_bound\n";
+  o.precision(6);
+  for (const auto& r : runs)
+    for (const Row& x : r.rows)
+      o << x.campaign_id << ',' << x.seed << ',' << x.family << ',' << x.road_class << ',' << x.speed_mode << ','
+        << x.snr << ',' << x.gnss_kind << ',' << x.gnss_sigma_m << ',' << x.gnss_tau_s << ',' << x.gnss_rate_hz << ','
+        << x.vehicles << ',' << x.passes << ',' << x.section_id << ',' << x.direction << ',' << x.status << ','
+        << (x.expected ? 1 : 0) << ',' << x.section_passes << ',' << x.section_vehicles << ',' << x.iri_estimate << ','
+        << x.iri_true << ',' << x.iri_signed_error << ',' << x.band_correlation << ',' << x.rho << ',' << x.offset_m
+        << ',' << x.datum_bound_m << ',' << x.datum_ratio << '\n';
+}
+
+std::string summary_markdown(const std::vector<GroupSummary>& groups) {
+  std::ostringstream o;
+  o << "| group | campaigns (failed) | solved / expected | solved total | IRI err median | p90 | worst | IRI bias "
+       "| rho median | p10 | worst | rho>=0.90 | datum/(σ/√N) median | p90 |\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& g : groups)
+    o << "| " << g.group << " | " << g.campaigns << " (" << g.failed << ") | " << g.solved_expected << " / "
+      << g.expected << " | " << g.solved << " | " << pct(g.iri_err_median) << " | " << pct(g.iri_err_p90) << " | "
+      << pct(g.iri_err_worst) << " | " << fmt(100 * g.iri_bias, "%+.1f%%") << " | " << fmt(g.rho_median) << " | "
+      << fmt(g.rho_p10) << " | " << fmt(g.rho_worst) << " | " << pct(g.rho_accurate_fraction) << " | "
+      << fmt(g.datum_ratio_median, "%.2f") << " | " << fmt(g.datum_ratio_p90, "%.2f") << " |\n";
+  return o.str();
+}
+
+void write_summary_csv(const fs::path& path, const std::vector<GroupSummary>& groups) {
+  std::ofstream o(path);
+  if (!o) throw std::runtime_error(path.string() + ": cannot write");
+  o << "group,campaigns,failed,expected_sections,solved_expected,solved_sections,iri_abs_error_median,"
+       "iri_abs_error_p90,iri_abs_error_worst,iri_signed_error_mean,rho_median,rho_p10,rho_worst,rho_accurate_fraction,"
+       "datum_ratio_median,datum_ratio_p90\n";
+  o.precision(6);
+  for (const auto& g : groups)
+    o << g.group << ',' << g.campaigns << ',' << g.failed << ',' << g.expected << ',' << g.solved_expected << ','
+      << g.solved << ',' << g.iri_err_median << ',' << g.iri_err_p90 << ',' << g.iri_err_worst << ',' << g.iri_bias
+      << ',' << g.rho_median << ',' << g.rho_p10 << ',' << g.rho_worst << ',' << g.rho_accurate_fraction << ','
+      << g.datum_ratio_median << ',' << g.datum_ratio_p90 << '\n';
+}
+
+struct Args {
+  std::string config = "config/studies/campaign_matrix.yaml";
+  std::string pipeline_config = "config/pipeline.yaml";
+  std::string set = "tune";
+  std::string out;
+  std::size_t only = 0;
+  unsigned threads = 2;
+  bool write_campaigns = false;
+  bool check = false;
+};
+
+int run(const Args& a) {
+  const CampaignMatrixSpec matrix = load_campaign_matrix(a.config);
+  PipelineConfig config = load_pipeline_config(a.pipeline_config);
+  std::vector<std::uint64_t> seeds = a.set == "heldout" ? matrix.heldout_seeds : matrix.tuning_seeds;
+  if (seeds.empty()) throw std::runtime_error(a.config + ": no " + a.set + " seeds");
+  if (a.only > 0 && a.only < seeds.size()) seeds.resize(a.only);
+  const fs::path out = a.out.empty() ? fs::path("out/campaign_matrix") / a.set : fs::path(a.out);
+  fs::create_directories(out);
+  const fs::path write_dir = a.write_campaigns ? out / "campaigns" : fs::path();
+
+  std::vector<CampaignRun> runs(seeds.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex print;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto worker = [&] {
+    for (std::size_t i = next++; i < seeds.size(); i = next++) {
+      runs[i] = run_campaign(matrix, seeds[i], config, write_dir);
+      const CampaignRun& r = runs[i];
+      const std::lock_guard lock(print);
+      if (!r.error.empty()) {
+        std::printf("%-5s seed %-4llu FAILED: %s\n", r.spec.campaign_id.c_str(),
+                    static_cast<unsigned long long>(seeds[i]), r.error.c_str());
+      } else {
+        const CampaignSpec& s = r.spec;
+        std::printf("%-5s %-15s class %s %4.0f m%s %-11s SNR %-4g %2zu veh %3zu passes GNSS %s %.1f m %4.1f s %2g Hz: "
+                    "%zu/%zu expected solved (%zu total); generate %.1f s, solve %.1f s\n",
+                    s.campaign_id.c_str(), std::string(to_string(s.family)).c_str(), to_string(s.road_class).c_str(),
+                    s.road_length_m, s.network ? "+net" : "    ", std::string(to_string(s.speed_mode)).c_str(),
+                    s.snr_power_ratio, s.vehicles, r.passes,
+                    s.gnss.kind == GnssErrorKind::white ? "white" : "GM", s.gnss.sigma_m, s.gnss.tau_s, s.gnss.rate_hz,
+                    r.solved_expected, r.expected, r.solved, r.generate_s, r.solve_s);
+      }
+      std::fflush(stdout);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned k = 0; k < std::max(1u, a.threads); ++k) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::vector<const CampaignRun*> all, good_snr, poor_snr;
+  std::map<std::string, std::vector<const CampaignRun*>> by_family;
+  for (const auto& r : runs) {
+    all.push_back(&r);
+    if (r.spec.snr_power_ratio >= 30 && r.spec.vehicles >= 6) good_snr.push_back(&r);
+    if (r.spec.snr_power_ratio <= 10 && r.spec.vehicles >= 20) poor_snr.push_back(&r);
+    by_family[std::string(to_string(r.spec.family))].push_back(&r);
+  }
+  std::vector<GroupSummary> groups{summarise_group("all", all), summarise_group("SNR>=30, >=6 vehicles", good_snr),
+                                   summarise_group("SNR 10, >=20 vehicles", poor_snr)};
+  for (const auto& [family, rs] : by_family) groups.push_back(summarise_group("family " + family, rs));
+
+  write_sections_csv(out / "sections.csv", runs);
+  write_summary_csv(out / "summary.csv", groups);
+  const std::string md = summary_markdown(groups);
+  {
+    std::ofstream o(out / "summary.md");
+    o << "# Campaign matrix, " << a.set << " set (" << runs.size() << " campaigns)\n\n" << md;
+    o << "\nTotal " << fmt(total_s, "%.0f") << " s on " << a.threads << " thread(s).\n";
+  }
+  std::printf("\n%s\n%zu campaign(s) in %.0f s (%.1f s per campaign on %u thread(s)); outputs in %s\n", md.c_str(),
+              runs.size(), total_s, total_s / static_cast<double>(runs.size()), a.threads, out.string().c_str());
+
+  if (a.check) {
+    // Sanity only (targets come with the method): something solved, finite figures.
+    const GroupSummary& g = groups.front();
+    const bool ok = g.solved > 0 && g.failed == 0 && std::isfinite(g.iri_err_median) && std::isfinite(g.rho_median) &&
+                    std::isfinite(g.datum_ratio_median) && fs::exists(out / "summary.md") &&
+                    fs::exists(out / "summary.csv");
+    if (!ok) {
+      std::fprintf(stderr, "campaign_matrix --check: failed (solved %zu, failed campaigns %zu, medians %s/%s/%s)\n",
+                   g.solved, g.failed, fmt(g.iri_err_median).c_str(), fmt(g.rho_median).c_str(),
+                   fmt(g.datum_ratio_median).c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  CLI::App app{"Accuracy of the pipeline on the randomised campaigns of the campaign matrix"};
+  app.add_option("--config", a.config, "campaign matrix YAML")->check(CLI::ExistingFile)->capture_default_str();
+  app.add_option("--pipeline-config", a.pipeline_config, "pipeline YAML, as fleetctl solve --config")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  app.add_option("--set", a.set, "seed set")->check(CLI::IsMember({"tune", "heldout"}))->capture_default_str();
+  app.add_option("--out", a.out, "output directory (default out/campaign_matrix/<set>)");
+  app.add_option("--only", a.only, "first N campaigns of the set only");
+  app.add_option("--threads", a.threads, "campaigns run in parallel")->capture_default_str();
+  app.add_flag("--write-campaigns", a.write_campaigns, "also write each campaign to OUT/campaigns/<id> (fleetctl solve input)");
+  app.add_flag("--check", a.check, "exit 1 unless sections were solved and the figures are finite");
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::warn);
+  try {
+    return run(a);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "campaign_matrix: %s\n", e.what());
+    return 3;
+  }
+}
