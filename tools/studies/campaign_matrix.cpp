@@ -11,8 +11,10 @@
 //   OUT/summary.md     the same as a markdown table (also printed)
 // Groups: all; SNR >= 30 with >= 6 vehicles; SNR 10 with >= 20 vehicles; per family.
 // Datum error: |offset of the IRI-filtered correlation| against the GNSS bound
-// sigma / sqrt(N), N the section's passes.
+// sigma / sqrt(N), N the section's passes. Sections solved on less than --min-length (50 m,
+// clipped at a road end) are counted but left out of the distributions.
 #include <CLI/CLI.hpp>
+#include <time.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -53,6 +55,7 @@ struct Row {
   std::size_t vehicles = 0, passes = 0;
   // Section
   std::string section_id, direction, status;
+  double reported_length_m = 0;  ///< of the stretch solved (clipped at road ends)
   bool expected = false;
   std::size_t section_passes = 0, section_vehicles = 0;
   double iri_estimate = kNaN, iri_true = kNaN, iri_signed_error = kNaN, band_correlation = kNaN;
@@ -64,14 +67,21 @@ struct CampaignRun {
   CampaignSpec spec;
   std::vector<Row> rows;
   std::size_t passes = 0, expected = 0, solved_expected = 0, solved = 0;
-  double generate_s = 0, solve_s = 0;
+  double generate_s = 0, solve_s = 0, cpu_s = 0;  ///< wall clock; cpu: this thread's CPU time (shared machines)
   std::string error;
 };
+
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, const PipelineConfig& config,
                          const fs::path& write_dir) {
   CampaignRun run;
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_s();
   try {
     run.spec = draw_campaign(matrix, seed);
     const CampaignSpec& s = run.spec;
@@ -114,6 +124,7 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
       row.expected = is_expected;
       row.section_passes = r.n_passes;
       row.section_vehicles = r.n_vehicles;
+      row.reported_length_m = r.reported_end_m() - r.reported_start_m();
       seen.insert(row.section_id);
       if (r.has_profile()) {
         const LaneTruth* truth = campaign.truth(r.section.road_id, r.section.direction);
@@ -142,11 +153,13 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
       row.expected = true;
       row.section_passes = e.passes;
       row.section_vehicles = e.vehicles;
+      if (const auto sec = campaign.network.network.find_section(id)) row.reported_length_m = sec->length_m();
       run.rows.push_back(row);
     }
   } catch (const std::exception& e) {
     run.error = e.what();
   }
+  run.cpu_s = thread_cpu_s() - cpu0;
   return run;
 }
 
@@ -163,12 +176,14 @@ double quantile(std::vector<double> v, double q) {
 struct GroupSummary {
   std::string group;
   std::size_t campaigns = 0, failed = 0, expected = 0, solved_expected = 0, solved = 0;
+  std::size_t short_solved = 0;  ///< solved on less than min_length_m: not in the distributions
   double iri_err_median = kNaN, iri_err_p90 = kNaN, iri_err_worst = kNaN, iri_bias = kNaN;
   double rho_median = kNaN, rho_p10 = kNaN, rho_worst = kNaN, rho_accurate_fraction = kNaN;
   double datum_ratio_median = kNaN, datum_ratio_p90 = kNaN;
 };
 
-GroupSummary summarise_group(const std::string& name, const std::vector<const CampaignRun*>& runs) {
+GroupSummary summarise_group(const std::string& name, const std::vector<const CampaignRun*>& runs,
+                              double min_length_m) {
   GroupSummary g;
   g.group = name;
   std::vector<double> abs_err, err, rho, ratio;
@@ -183,6 +198,10 @@ GroupSummary summarise_group(const std::string& name, const std::vector<const Ca
     g.solved += r->solved;
     for (const Row& row : r->rows) {
       if (!row.solved()) continue;
+      if (row.reported_length_m < min_length_m) {
+        ++g.short_solved;
+        continue;
+      }
       abs_err.push_back(std::abs(row.iri_signed_error));
       err.push_back(row.iri_signed_error);
       rho.push_back(row.rho);
@@ -218,7 +237,7 @@ void write_sections_csv(const fs::path& path, const std::vector<CampaignRun>& ru
   std::ofstream o(path);
   if (!o) throw std::runtime_error(path.string() + ": cannot write");
   o << "campaign_id,seed,family,road_class,speed_mode,snr_power_ratio,gnss_kind,gnss_sigma_m,gnss_tau_s,gnss_rate_hz,"
-       "n_vehicles,n_passes,section_id,direction,status,expected,section_passes,section_vehicles,iri_estimate_m_per_km,"
+       "n_vehicles,n_passes,section_id,direction,reported_length_m,status,expected,section_passes,section_vehicles,iri_estimate_m_per_km,"
        "iri_true_m_per_km,iri_signed_error,band_correlation,iri_filtered_correlation,iri_filtered_offset_m,"
        "datum_bound_m,datum_error_over_bound\n";
   o.precision(6);
@@ -226,7 +245,7 @@ void write_sections_csv(const fs::path& path, const std::vector<CampaignRun>& ru
     for (const Row& x : r.rows)
       o << x.campaign_id << ',' << x.seed << ',' << x.family << ',' << x.road_class << ',' << x.speed_mode << ','
         << x.snr << ',' << x.gnss_kind << ',' << x.gnss_sigma_m << ',' << x.gnss_tau_s << ',' << x.gnss_rate_hz << ','
-        << x.vehicles << ',' << x.passes << ',' << x.section_id << ',' << x.direction << ',' << x.status << ','
+        << x.vehicles << ',' << x.passes << ',' << x.section_id << ',' << x.direction << ',' << x.reported_length_m << ',' << x.status << ','
         << (x.expected ? 1 : 0) << ',' << x.section_passes << ',' << x.section_vehicles << ',' << x.iri_estimate << ','
         << x.iri_true << ',' << x.iri_signed_error << ',' << x.band_correlation << ',' << x.rho << ',' << x.offset_m
         << ',' << x.datum_bound_m << ',' << x.datum_ratio << '\n';
@@ -234,12 +253,12 @@ void write_sections_csv(const fs::path& path, const std::vector<CampaignRun>& ru
 
 std::string summary_markdown(const std::vector<GroupSummary>& groups) {
   std::ostringstream o;
-  o << "| group | campaigns (failed) | solved / expected | solved total | IRI err median | p90 | worst | IRI bias "
+  o << "| group | campaigns (failed) | solved / expected | solved total (short) | IRI err median | p90 | worst | IRI bias "
        "| rho median | p10 | worst | rho>=0.90 | datum/(σ/√N) median | p90 |\n";
   o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& g : groups)
     o << "| " << g.group << " | " << g.campaigns << " (" << g.failed << ") | " << g.solved_expected << " / "
-      << g.expected << " | " << g.solved << " | " << pct(g.iri_err_median) << " | " << pct(g.iri_err_p90) << " | "
+      << g.expected << " | " << g.solved << " (" << g.short_solved << ") | " << pct(g.iri_err_median) << " | " << pct(g.iri_err_p90) << " | "
       << pct(g.iri_err_worst) << " | " << fmt(100 * g.iri_bias, "%+.1f%%") << " | " << fmt(g.rho_median) << " | "
       << fmt(g.rho_p10) << " | " << fmt(g.rho_worst) << " | " << pct(g.rho_accurate_fraction) << " | "
       << fmt(g.datum_ratio_median, "%.2f") << " | " << fmt(g.datum_ratio_p90, "%.2f") << " |\n";
@@ -249,13 +268,13 @@ std::string summary_markdown(const std::vector<GroupSummary>& groups) {
 void write_summary_csv(const fs::path& path, const std::vector<GroupSummary>& groups) {
   std::ofstream o(path);
   if (!o) throw std::runtime_error(path.string() + ": cannot write");
-  o << "group,campaigns,failed,expected_sections,solved_expected,solved_sections,iri_abs_error_median,"
+  o << "group,campaigns,failed,expected_sections,solved_expected,solved_sections,short_solved_sections,iri_abs_error_median,"
        "iri_abs_error_p90,iri_abs_error_worst,iri_signed_error_mean,rho_median,rho_p10,rho_worst,rho_accurate_fraction,"
        "datum_ratio_median,datum_ratio_p90\n";
   o.precision(6);
   for (const auto& g : groups)
     o << g.group << ',' << g.campaigns << ',' << g.failed << ',' << g.expected << ',' << g.solved_expected << ','
-      << g.solved << ',' << g.iri_err_median << ',' << g.iri_err_p90 << ',' << g.iri_err_worst << ',' << g.iri_bias
+      << g.solved << ',' << g.short_solved << ',' << g.iri_err_median << ',' << g.iri_err_p90 << ',' << g.iri_err_worst << ',' << g.iri_bias
       << ',' << g.rho_median << ',' << g.rho_p10 << ',' << g.rho_worst << ',' << g.rho_accurate_fraction << ','
       << g.datum_ratio_median << ',' << g.datum_ratio_p90 << '\n';
 }
@@ -267,6 +286,7 @@ struct Args {
   std::string out;
   std::size_t only = 0;
   unsigned threads = 2;
+  double min_length_m = 50.0;
   bool write_campaigns = false;
   bool check = false;
 };
@@ -296,12 +316,12 @@ int run(const Args& a) {
       } else {
         const CampaignSpec& s = r.spec;
         std::printf("%-5s %-15s class %s %4.0f m%s %-11s SNR %-4g %2zu veh %3zu passes GNSS %s %.1f m %4.1f s %2g Hz: "
-                    "%zu/%zu expected solved (%zu total); generate %.1f s, solve %.1f s\n",
+                    "%zu/%zu expected solved (%zu total); generate %.1f s, solve %.1f s (CPU %.1f s)\n",
                     s.campaign_id.c_str(), std::string(to_string(s.family)).c_str(), to_string(s.road_class).c_str(),
                     s.road_length_m, s.network ? "+net" : "    ", std::string(to_string(s.speed_mode)).c_str(),
                     s.snr_power_ratio, s.vehicles, r.passes,
                     s.gnss.kind == GnssErrorKind::white ? "white" : "GM", s.gnss.sigma_m, s.gnss.tau_s, s.gnss.rate_hz,
-                    r.solved_expected, r.expected, r.solved, r.generate_s, r.solve_s);
+                    r.solved_expected, r.expected, r.solved, r.generate_s, r.solve_s, r.cpu_s);
       }
       std::fflush(stdout);
     }
@@ -310,6 +330,8 @@ int run(const Args& a) {
   for (unsigned k = 0; k < std::max(1u, a.threads); ++k) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double cpu_s = 0;
+  for (const auto& r : runs) cpu_s += r.cpu_s;
 
   std::vector<const CampaignRun*> all, good_snr, poor_snr;
   std::map<std::string, std::vector<const CampaignRun*>> by_family;
@@ -319,9 +341,11 @@ int run(const Args& a) {
     if (r.spec.snr_power_ratio <= 10 && r.spec.vehicles >= 20) poor_snr.push_back(&r);
     by_family[std::string(to_string(r.spec.family))].push_back(&r);
   }
-  std::vector<GroupSummary> groups{summarise_group("all", all), summarise_group("SNR>=30, >=6 vehicles", good_snr),
-                                   summarise_group("SNR 10, >=20 vehicles", poor_snr)};
-  for (const auto& [family, rs] : by_family) groups.push_back(summarise_group("family " + family, rs));
+  const double l = a.min_length_m;
+  std::vector<GroupSummary> groups{summarise_group("all", all, l),
+                                   summarise_group("SNR>=30, >=6 vehicles", good_snr, l),
+                                   summarise_group("SNR 10, >=20 vehicles", poor_snr, l)};
+  for (const auto& [family, rs] : by_family) groups.push_back(summarise_group("family " + family, rs, l));
 
   write_sections_csv(out / "sections.csv", runs);
   write_summary_csv(out / "summary.csv", groups);
@@ -329,10 +353,16 @@ int run(const Args& a) {
   {
     std::ofstream o(out / "summary.md");
     o << "# Campaign matrix, " << a.set << " set (" << runs.size() << " campaigns)\n\n" << md;
-    o << "\nTotal " << fmt(total_s, "%.0f") << " s on " << a.threads << " thread(s).\n";
+    o << "\nIRI error |est - true| / true per section (bias: mean of the signed error); rho: IRI-filtered "
+         "cross-correlation (>= 0.90 accurate); datum: |rho's offset| / (GNSS sigma / sqrt(section passes)). "
+         "Distributions over sections solved on >= "
+      << fmt(a.min_length_m, "%.0f") << " m; (short): solved on less.\n";
+    o << "\nTotal " << fmt(total_s, "%.0f") << " s wall on " << a.threads << " thread(s), " << fmt(cpu_s, "%.0f")
+      << " s CPU.\n";
   }
-  std::printf("\n%s\n%zu campaign(s) in %.0f s (%.1f s per campaign on %u thread(s)); outputs in %s\n", md.c_str(),
-              runs.size(), total_s, total_s / static_cast<double>(runs.size()), a.threads, out.string().c_str());
+  std::printf("\n%s\n%zu campaign(s) in %.0f s wall on %u thread(s), %.0f s CPU (%.1f s per campaign); outputs in %s\n",
+              md.c_str(), runs.size(), total_s, a.threads, cpu_s, cpu_s / static_cast<double>(runs.size()),
+              out.string().c_str());
 
   if (a.check) {
     // Sanity only (targets come with the method): something solved, finite figures.
@@ -363,6 +393,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", a.out, "output directory (default out/campaign_matrix/<set>)");
   app.add_option("--only", a.only, "first N campaigns of the set only");
   app.add_option("--threads", a.threads, "campaigns run in parallel")->capture_default_str();
+  app.add_option("--min-length", a.min_length_m,
+                 "sections solved on a shorter stretch (road ends) are counted, not in the distributions")
+      ->capture_default_str();
   app.add_flag("--write-campaigns", a.write_campaigns, "also write each campaign to OUT/campaigns/<id> (fleetctl solve input)");
   app.add_flag("--check", a.check, "exit 1 unless sections were solved and the figures are finite");
   CLI11_PARSE(app, argc, argv);

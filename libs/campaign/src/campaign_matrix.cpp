@@ -201,10 +201,14 @@ CampaignSpec draw_campaign(const CampaignMatrixSpec& m, std::uint64_t seed) {
   c.passes_max = static_cast<std::size_t>(m.passes_per_vehicle.max);
   c.reverse_probability = m.reverse_probability;
   c.road_class = pick(m.road_classes, rng);
-  c.road_length_m = uniform(m.road_length_m, rng);
+  // Whole sections: a tail of a few metres would be judged on a stretch too short for an IRI.
+  const auto whole_sections = [&](double length_m) {
+    return std::max(1.0, std::round(length_m / m.section_length_m)) * m.section_length_m;
+  };
+  c.road_length_m = whole_sections(uniform(m.road_length_m, rng));
   c.turn_deg = uniform(m.turn_deg, rng);
   c.network = std::bernoulli_distribution(m.network_probability)(rng);
-  c.second_road_length_m = uniform(m.second_road_length_m, rng);
+  c.second_road_length_m = whole_sections(uniform(m.second_road_length_m, rng));
   c.branch_road_length_m = m.branch_road_length_m;
   c.section_length_m = m.section_length_m;
   c.heading_deg = uniform({0, 360}, rng);

@@ -138,6 +138,7 @@ TEST(Campaign, SameSeedSameCampaignOtherSeedOther) {
     EXPECT_LE(x.vehicles, 30u);
     EXPECT_GE(x.road_length_m, 400);
     EXPECT_LE(x.road_length_m, 800);
+    EXPECT_EQ(std::fmod(x.road_length_m, 100.0), 0.0);
     EXPECT_GE(x.gnss.sigma_m, 0.5);
     EXPECT_LE(x.gnss.sigma_m, 5.0);
     EXPECT_GE(x.speed_min_mps, 5.0 - 1e-9);

@@ -5,7 +5,7 @@
 //
 // draw_campaign(matrix, seed) draws, from std::mt19937_64 seeded by the seed, in this
 // order: family (by weight), vehicles (log-uniform integer in [min, max]), road class
-// (uniform over the list), road length (uniform), turn (uniform), network (Bernoulli),
+// (uniform over the list), road length (uniform, rounded to whole sections), turn (uniform), network (Bernoulli),
 // speed mode (by weight), speed band, sensor SNR and sample rate (uniform over the lists),
 // GNSS rate (list), error kind (Bernoulli), sigma (log-uniform), tau (log-uniform).
 // Speed band: stop_and_go uses stop_and_go_speed_mps as it is; constant and varying draw
