@@ -67,7 +67,7 @@ struct CampaignRun {
   CampaignSpec spec;
   std::vector<Row> rows;
   std::size_t passes = 0, expected = 0, solved_expected = 0, solved = 0;
-  double generate_s = 0, solve_s = 0, cpu_s = 0;  ///< wall clock; cpu: this thread's CPU time (shared machines)
+  double generate_s = 0, solve_s = 0, evaluate_s = 0, cpu_s = 0;  ///< wall clock; cpu: this thread's CPU time (shared machines)
   std::string error;
 };
 
@@ -92,7 +92,8 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
 
     CalibrationBook book = make_calibration_book(config);
     const SolveReport report = solve_offline(campaign.network.network, campaign.passes, config, book);
-    run.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    const auto t2 = std::chrono::steady_clock::now();
+    run.solve_s = std::chrono::duration<double>(t2 - t1).count();
 
     Row base;
     base.campaign_id = s.campaign_id;
@@ -156,6 +157,7 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
       if (const auto sec = campaign.network.network.find_section(id)) row.reported_length_m = sec->length_m();
       run.rows.push_back(row);
     }
+    run.evaluate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count();
   } catch (const std::exception& e) {
     run.error = e.what();
   }
@@ -316,12 +318,12 @@ int run(const Args& a) {
       } else {
         const CampaignSpec& s = r.spec;
         std::printf("%-5s %-15s class %s %4.0f m%s %-11s SNR %-4g %2zu veh %3zu passes GNSS %s %.1f m %4.1f s %2g Hz: "
-                    "%zu/%zu expected solved (%zu total); generate %.1f s, solve %.1f s (CPU %.1f s)\n",
+                    "%zu/%zu expected solved (%zu total); generate %.1f s, solve %.1f s, evaluate %.1f s (CPU %.1f s)\n",
                     s.campaign_id.c_str(), std::string(to_string(s.family)).c_str(), to_string(s.road_class).c_str(),
                     s.road_length_m, s.network ? "+net" : "    ", std::string(to_string(s.speed_mode)).c_str(),
                     s.snr_power_ratio, s.vehicles, r.passes,
                     s.gnss.kind == GnssErrorKind::white ? "white" : "GM", s.gnss.sigma_m, s.gnss.tau_s, s.gnss.rate_hz,
-                    r.solved_expected, r.expected, r.solved, r.generate_s, r.solve_s, r.cpu_s);
+                    r.solved_expected, r.expected, r.solved, r.generate_s, r.solve_s, r.evaluate_s, r.cpu_s);
       }
       std::fflush(stdout);
     }
