@@ -129,7 +129,8 @@ Pass parse_pass_csv(std::istream& in, const std::string& source) {
   }
 
   // Header lines up to the column header.
-  bool have_vehicle = false, have_model = false, have_start = false, have_columns = false;
+  bool have_vehicle = false, have_model = false, have_start = false, have_columns = false, have_wheelbase = false;
+  std::size_t wheelbase_line = 0;
   while (std::getline(in, raw)) {
     ++line_no;
     const std::string_view l = trim(raw);
@@ -167,6 +168,17 @@ Pass parse_pass_csv(std::istream& in, const std::string& source) {
       if (!is_iso8601_utc(value))
         throw fail(line_no, key, "expected ISO 8601 UTC like 2026-12-01T10:00:00Z, got " + quote(value));
       pass.start_utc = value;
+    } else if (key == "wheelbase_m") {
+      once(have_wheelbase);
+      const auto w = parse_number(value);
+      if (!w || *w < kMinPassWheelbase_m || *w > kMaxPassWheelbase_m) {
+        std::ostringstream msg;
+        msg << "expected the wheelbase in metres, a number in [" << kMinPassWheelbase_m << ", " << kMaxPassWheelbase_m
+            << "], got " << quote(value);
+        throw fail(line_no, key, msg.str());
+      }
+      pass.wheelbase_m = *w;
+      wheelbase_line = line_no;
     }
     // Unknown keys are ignored.
   }
@@ -178,6 +190,8 @@ Pass parse_pass_csv(std::istream& in, const std::string& source) {
   }
 
   const bool half_car = pass.model == VehicleModel::half_car;
+  if (have_wheelbase && !half_car)
+    throw fail(wheelbase_line, "wheelbase_m", "only meaningful for model half_car, the pass is sprung_mass");
   std::vector<std::size_t> sample_line;  // for interval errors
   while (std::getline(in, raw)) {
     ++line_no;
@@ -278,14 +292,25 @@ void check_writable(const Pass& p) {
     if (i > 0 && p.fixes[i].sample_index <= p.fixes[i - 1].sample_index)
       bad("fix " + std::to_string(i) + " sample_index not increasing");
   }
+  if (p.wheelbase_m) {
+    if (p.model != VehicleModel::half_car) bad("wheelbase_m given for a sprung_mass pass");
+    if (!(*p.wheelbase_m >= kMinPassWheelbase_m && *p.wheelbase_m <= kMaxPassWheelbase_m))
+      bad("wheelbase_m " + std::to_string(*p.wheelbase_m) + " outside [" + std::to_string(kMinPassWheelbase_m) + ", " +
+          std::to_string(kMaxPassWheelbase_m) + "] m");
+  }
 }
 
 }  // namespace
 
 void write_pass_csv(std::ostream& out, const Pass& p) {
   check_writable(p);
-  out << kPassCsvMagic << "\n# vehicle_id=" << p.vehicle_id << "\n# model=" << to_string(p.model)
-      << "\n# start_utc=" << p.start_utc << "\n" << kPassCsvColumns << "\n";
+  out << kPassCsvMagic << "\n# vehicle_id=" << p.vehicle_id << "\n# model=" << to_string(p.model);
+  if (p.wheelbase_m) {
+    std::string w;
+    append_shortest(w, *p.wheelbase_m, std::chars_format::general);
+    out << "\n# wheelbase_m=" << w;
+  }
+  out << "\n# start_utc=" << p.start_utc << "\n" << kPassCsvColumns << "\n";
   const bool half_car = p.model == VehicleModel::half_car;
   std::string line;
   std::size_t next_fix = 0;

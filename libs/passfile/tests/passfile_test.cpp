@@ -186,6 +186,58 @@ TEST(PassCsv, SprungMassPitchRate) {
   expect_error(head + "0.000,1,,,,\n0.001,1,0.01,,,\n", 7, "pitch_rate_radps", "must be empty for model sprung_mass");
 }
 
+TEST(PassCsv, WheelbaseHeaderRoundTripAndOptional) {
+  // Without the header (every file written before it existed): unknown.
+  Pass p = make_pass(VehicleModel::half_car, 300);
+  const std::string without = to_csv(p);
+  EXPECT_EQ(without.find("wheelbase_m"), std::string::npos);
+  {
+    std::istringstream in(without);
+    EXPECT_FALSE(parse_pass_csv(in, "mem").wheelbase_m.has_value());
+  }
+  // With it: read back exactly, and rewritten to the same bytes.
+  p.wheelbase_m = 4.6;
+  const std::string with = to_csv(p);
+  EXPECT_NE(with.find("\n# wheelbase_m=4.6\n"), std::string::npos) << with.substr(0, 120);
+  std::istringstream in(with);
+  const Pass q = parse_pass_csv(in, "mem");
+  ASSERT_TRUE(q.wheelbase_m.has_value());
+  EXPECT_EQ(*q.wheelbase_m, 4.6);
+  EXPECT_EQ(q.accel_z_mps2, p.accel_z_mps2);
+  EXPECT_EQ(to_csv(q), with);
+  // An awkward double survives exactly too.
+  p.wheelbase_m = 5.912345678901234;
+  std::istringstream in2(to_csv(p));
+  EXPECT_EQ(*parse_pass_csv(in2, "mem").wheelbase_m, 5.912345678901234);
+  // Anywhere among the header lines.
+  std::istringstream in3("# fleet-pass/1\n# wheelbase_m= 3.8 \n# vehicle_id=veh-01\n# model=half_car\n"
+                         "# start_utc=2026-12-01T10:00:00Z\nt_s,accel_z_mps2,pitch_rate_radps,lat_deg,lon_deg,speed_mps\n" +
+                         kRow0 + kRow1);
+  EXPECT_EQ(*parse_pass_csv(in3, "mem").wheelbase_m, 3.8);
+}
+
+TEST(PassCsv, WheelbaseHeaderErrorsNameLineAndField) {
+  const std::string head = "# fleet-pass/1\n# vehicle_id=veh-01\n# model=half_car\n";
+  const std::string rest = "# start_utc=2026-12-01T10:00:00Z\n"
+                           "t_s,accel_z_mps2,pitch_rate_radps,lat_deg,lon_deg,speed_mps\n" + kRow0 + kRow1;
+  expect_error(head + "# wheelbase_m=abc\n" + rest, 4, "wheelbase_m", "in metres");
+  expect_error(head + "# wheelbase_m=\n" + rest, 4, "wheelbase_m", "got ''");
+  expect_error(head + "# wheelbase_m=4750\n" + rest, 4, "wheelbase_m", "[0.5, 30]");  // millimetres
+  expect_error(head + "# wheelbase_m=-4.75\n" + rest, 4, "wheelbase_m", "in metres");
+  expect_error(head + "# wheelbase_m=nan\n" + rest, 4, "wheelbase_m", "in metres");
+  expect_error(head + "# wheelbase_m=4.6\n# wheelbase_m=4.6\n" + rest, 5, "wheelbase_m", "twice");
+  expect_error("# fleet-pass/1\n# vehicle_id=v\n# model=sprung_mass\n# wheelbase_m=4.6\n"
+               "# start_utc=2026-12-01T10:00:00Z\nt_s,accel_z_mps2,pitch_rate_radps,lat_deg,lon_deg,speed_mps\n"
+               "0.000,1,,53.3,-6.2,20\n0.001,1,,,,\n",
+               4, "wheelbase_m", "half_car");
+  Pass p = make_pass(VehicleModel::sprung_mass, 300);
+  p.wheelbase_m = 4.6;
+  EXPECT_THROW(to_csv(p), std::invalid_argument);
+  p = make_pass(VehicleModel::half_car, 300);
+  p.wheelbase_m = 0.0;
+  EXPECT_THROW(to_csv(p), std::invalid_argument);
+}
+
 TEST(PassCsv, WriterRejectsInconsistentPass) {
   Pass p = make_pass(VehicleModel::half_car, 300);
   p.pitch_rate_radps.pop_back();

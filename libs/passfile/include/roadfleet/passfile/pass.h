@@ -3,6 +3,7 @@
 // (DESIGN.md). Samples are at a constant rate; GPS fixes are sparse and attached to
 // the sample at which they were taken.
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,10 @@ struct Pass {
   std::string vehicle_id;
   VehicleModel model = VehicleModel::half_car;
   std::string start_utc;               ///< ISO 8601, e.g. 2026-12-01T10:00:00Z
+  /// Half-car wheelbase D1 + D2 (m) as the recording vehicle knows it (header
+  /// `# wheelbase_m=`); absent when unknown. Where the pipeline takes a vehicle's
+  /// wheelbase from, in order, is documented at resolve_wheelbase (pipeline/wheelbase.h).
+  std::optional<double> wheelbase_m;
   std::vector<double> t_s;             ///< seconds from start_utc, strictly increasing
   std::vector<double> accel_z_mps2;    ///< body vertical acceleration at the CG, up +
   std::vector<double> pitch_rate_radps;///< nose-up +; empty for sprung_mass

@@ -3,7 +3,8 @@
 //
 // Accepted input (everything else is a PassFormatError naming source, line and field):
 //   line 1          `# fleet-pass/1` (trailing blanks / CR ignored)
-//   `# key=value`   header lines; vehicle_id, model, start_utc required, each once.
+//   `# key=value`   header lines; vehicle_id, model, start_utc required, each once;
+//                   wheelbase_m optional, at most once (older files have none).
 //                   Unknown keys are IGNORED (not kept: Pass has no place for them);
 //                   a `#` line without `=` is a comment and ignored.
 //   column header   exactly `t_s,accel_z_mps2,pitch_rate_radps,lat_deg,lon_deg,speed_mps`
@@ -12,6 +13,8 @@
 //   vehicle_id      non-empty, no whitespace, no ',' and no '@' (pass_id separator).
 //   model           half_car | sprung_mass.
 //   start_utc       ISO 8601 UTC `YYYY-MM-DDTHH:MM:SS[.fff…]Z` (only the `Z` form).
+//   wheelbase_m     half-car D1 + D2 in metres, a number in [kMinPassWheelbase_m,
+//                   kMaxPassWheelbase_m] (catches millimetres); only with model half_car.
 //   numbers         decimal/scientific, finite, the whole field (leading '+' allowed).
 //   t_s             strictly increasing; at least 2 samples. With tol = 1 µs + 1e-6·dt
 //                   (1 µs covers the writer's rounding of t_s to 1 µs: each interval
@@ -37,6 +40,9 @@ namespace roadfleet {
 /// The column header line of `fleet-pass/1`.
 inline constexpr const char* kPassCsvColumns = "t_s,accel_z_mps2,pitch_rate_radps,lat_deg,lon_deg,speed_mps";
 inline constexpr const char* kPassCsvMagic = "# fleet-pass/1";
+/// Accepted range of the optional `# wheelbase_m=` header (m).
+inline constexpr double kMinPassWheelbase_m = 0.5;
+inline constexpr double kMaxPassWheelbase_m = 30.0;
 
 /// A malformed pass file. what() reads `<source>:<line>: <field>: <message>`
 /// (line 0 when the problem is not tied to one line, e.g. the file cannot be opened).
@@ -59,9 +65,11 @@ Pass parse_pass_csv(std::istream& in, const std::string& source_name);
 Pass read_pass_csv(const std::filesystem::path& path);
 
 /// Writes `pass` as `fleet-pass/1`: t_s with 6 decimals (1 µs), every other number in
-/// the shortest form that round-trips the double exactly (std::to_chars). Throws
+/// the shortest form that round-trips the double exactly (std::to_chars); the
+/// `# wheelbase_m=` header only when pass.wheelbase_m is set. Throws
 /// std::invalid_argument if the Pass is inconsistent (column sizes, fix indices not
-/// increasing or out of range, missing/extra pitch rate for the model).
+/// increasing or out of range, missing/extra pitch rate for the model, a wheelbase
+/// outside the accepted range or on a sprung-mass pass).
 void write_pass_csv(std::ostream& out, const Pass& pass);
 void write_pass_csv(const std::filesystem::path& path, const Pass& pass);
 
