@@ -10,13 +10,30 @@ shortest_wavelength_m: 1.0    # band limit of the measured signals: cut-off = ma
 calibration_shortest_wavelength_m: 1.5  # vehicle parameters searched on >= 1.5 m only: no noise bias (consensus/fleet_consensus.h)
 settle_time_s: 0.3            # leading inverse samples discarded (unknown initial state)
 drift_cutoff_wavelength_m: 100.0  # remove_drift high-pass: gain 0.9999 at 30 m, keeps the IRI band 1.3-30 m
-default_wheelbase_m: 4.75     # half-car D1 + D2 when the vehicle is not listed below nor known (Table 1)
+# Half-car wheelbase D1 + D2, first found of: known vehicle (vehicles.yaml), wheelbase_m
+# below, the pass file's `# wheelbase_m=` header, the estimate from the data
+# (wheelbase_estimate), default_wheelbase_m (pipeline/wheelbase.h).
+default_wheelbase_m: 4.75     # Table 1
 wheelbase_m: {}               # per vehicle_id, e.g. {veh-01: 4.6}
 fast_path: true               # sections whose vehicles are all calibrated: direct inverse + mean, no search
 min_fast_path_passes: 3       # ... from at least this many passes
 calibration_merge: running_mean   # running_mean | latest
 calibrate_sections: 2         # consensus sections after which a vehicle counts as calibrated
 threads: 1                    # consensus objective threads (0 = all cores)
+
+wheelbase_estimate:           # rear axle = front axle's road one wheelbase later (pipeline/wheelbase_estimate.h)
+  enabled: true               # estimate when nothing gives the wheelbase; check given ones against it
+  min_wheelbase_m: 1.5        # lag search range
+  max_wheelbase_m: 12.0
+  min_wavelength_m: 2.0       # band of the correlated axle slope profiles
+  max_wavelength_m: 15.0
+  grid_spacing_m: 0.05
+  shortest_wavelength_m: 1.0  # band limit before the inverse: max speed / this
+  iterations: 3               # inverse re-run at the latest estimate
+  window_m: 100.0             # windows for the spread
+  min_correlation: 0.3        # a pass estimate below this peak correlation is not used
+  min_distance_m: 60.0        # nor one from a shorter pass
+  disagreement: 0.05          # warn when a given wheelbase differs from the estimate by more
 
 map_matching:
   max_lateral_m: 15.0

@@ -54,7 +54,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   r.check_keys(node, "",
                {"grid_spacing_m", "section_margin_m", "min_coverage_margin_m", "road_end_allowance_m", "min_distinct_vehicles",
                 "map_matching", "shortest_wavelength_m", "calibration_shortest_wavelength_m", "settle_time_s", "drift_cutoff_wavelength_m", "consensus",
-                "alignment", "iri", "default_wheelbase_m", "wheelbase_m", "fast_path", "min_fast_path_passes", "calibration_merge",
+                "alignment", "iri", "default_wheelbase_m", "wheelbase_m", "wheelbase_estimate", "fast_path", "min_fast_path_passes", "calibration_merge",
                 "calibrate_sections", "threads"});
   r.get(node, "", "grid_spacing_m", c.grid_spacing_m);
   r.positive("grid_spacing_m", c.grid_spacing_m);
@@ -99,6 +99,35 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
       r.positive("wheelbase_m." + id, v);
       c.wheelbase_m[id] = v;
     }
+  }
+  if (const auto w = node["wheelbase_estimate"]) {
+    r.check_keys(w, "wheelbase_estimate",
+                 {"enabled", "min_wheelbase_m", "max_wheelbase_m", "min_wavelength_m", "max_wavelength_m",
+                  "grid_spacing_m", "shortest_wavelength_m", "iterations", "window_m", "min_correlation",
+                  "min_distance_m", "disagreement"});
+    auto& o = c.wheelbase_estimate;
+    const std::string p = "wheelbase_estimate";
+    r.get(w, p, "enabled", o.enabled);
+    r.get(w, p, "min_wheelbase_m", o.min_wheelbase_m);
+    r.get(w, p, "max_wheelbase_m", o.max_wheelbase_m);
+    r.get(w, p, "min_wavelength_m", o.min_wavelength_m);
+    r.get(w, p, "max_wavelength_m", o.max_wavelength_m);
+    r.get(w, p, "grid_spacing_m", o.grid_spacing_m);
+    r.get(w, p, "shortest_wavelength_m", o.shortest_wavelength_m);
+    r.get(w, p, "iterations", o.iterations);
+    r.get(w, p, "window_m", o.window_m);
+    r.get(w, p, "min_correlation", o.min_correlation);
+    r.get(w, p, "min_distance_m", o.min_distance_m);
+    r.get(w, p, "disagreement", o.disagreement);
+    r.positive(p + ".min_wheelbase_m", o.min_wheelbase_m);
+    if (!(o.max_wheelbase_m > o.min_wheelbase_m)) r.fail(p + ".max_wheelbase_m", "must be > min_wheelbase_m");
+    if (!(o.min_wavelength_m > 0) || !(o.max_wavelength_m > o.min_wavelength_m))
+      r.fail(p + ".min_wavelength_m", "need 0 < min_wavelength_m < max_wavelength_m");
+    r.positive(p + ".grid_spacing_m", o.grid_spacing_m);
+    r.positive(p + ".shortest_wavelength_m", o.shortest_wavelength_m);
+    if (o.iterations < 1) r.fail(p + ".iterations", "must be >= 1");
+    r.positive(p + ".window_m", o.window_m);
+    r.positive(p + ".disagreement", o.disagreement);
   }
   if (const auto m = node["map_matching"]) {
     r.check_keys(m, "map_matching",
@@ -219,6 +248,7 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& path) {
 }
 
 double wheelbase_for(const PipelineConfig& c, const std::string& id) {
+  if (const auto it = c.known_wheelbase_m.find(id); it != c.known_wheelbase_m.end()) return it->second;
   const auto it = c.wheelbase_m.find(id);
   return it == c.wheelbase_m.end() ? c.default_wheelbase_m : it->second;
 }

@@ -17,6 +17,7 @@
 #include "roadfleet/inverse/drift_removal.h"
 #include "roadfleet/passfile/pass_kinematics.h"
 #include "roadfleet/pipeline/alignment.h"
+#include "roadfleet/pipeline/wheelbase.h"
 #include "roadfleet/roughness/iri.h"
 #include "roadfleet/roughness/iso8608_class.h"
 
@@ -46,7 +47,9 @@ std::vector<PassSegment> segment_pass(const NetworkProjector& projector, const P
   const std::vector<double> speed = speed_at_samples(pass);
   const double dt = nominal_sample_interval_s(pass);
   const bool hc = pass.model == VehicleModel::half_car;
-  const double wb = hc ? wheelbase_for(config, pass.vehicle_id) : 0.0;
+  const WheelbaseChoice wheelbase = hc ? choose_pass_wheelbase(config, pass) : WheelbaseChoice{};
+  if (!wheelbase.warning.empty()) warn(wheelbase.warning);
+  const double wb = hc ? wheelbase.wheelbase_m : 0.0;
   InverseOptions inv;
   inv.settle_time_s = config.settle_time_s;
   const std::size_t settle = settling_samples(inv, dt);
@@ -631,10 +634,12 @@ std::vector<std::string> calibration_order(const RoadNetwork& net,
   return out;
 }
 
-SolveReport solve_offline(const RoadNetwork& net, const std::vector<Pass>& passes, const PipelineConfig& config,
+SolveReport solve_offline(const RoadNetwork& net, const std::vector<Pass>& passes, const PipelineConfig& given_config,
                           CalibrationBook& book, const SolveProgress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   SolveReport rep;
+  // Half-car wheelbases estimated per vehicle from all its passes (wheelbase.h).
+  const PipelineConfig config = with_vehicle_wheelbase_estimates(given_config, passes, &rep.warnings);
   rep.passes = passes.size();
   const NetworkProjector projector(net);
   std::vector<PassSegment> all;

@@ -39,7 +39,14 @@ Vehicle perturbed_vehicle(const ScenarioConfig& c, std::size_t index, std::mt199
   auto a = to_array(kTable1HalfCar);
   for (std::size_t i = 0; i < a.size(); ++i)
     if (!kHalfCarParameterNames[i].starts_with("D")) a[i] *= factor(rng);  // geometry as Table 4: fixed
-  return {id, half_car_from_array(a)};
+  HalfCarParameters p = half_car_from_array(a);
+  if (c.wheelbase_m > 0) {
+    const double f = p.D1_m / p.wheelbase_m(), scale = c.wheelbase_m / p.wheelbase_m();
+    p.D1_m = f * c.wheelbase_m;
+    p.D2_m = (1 - f) * c.wheelbase_m;
+    p.Is_kgm2 *= scale * scale;  // the dynamic index Is / (ms D1 D2) stays Table 1's (1.02)
+  }
+  return {id, p};
 }
 
 // Smooth speed history between the configured bounds: two slow sinusoids.
@@ -149,7 +156,7 @@ ScenarioConfig load_scenario_config(const std::filesystem::path& path) {
   const YAML::Node node = root["scenario"] ? root["scenario"] : root;
   static const std::vector<std::string> known{
       "road_id", "road_length_m", "turn_deg", "origin_lat_deg", "origin_lon_deg", "heading_deg", "section_length_m",
-      "road_class", "model", "vehicles", "passes_per_vehicle", "reverse_passes_per_vehicle", "parameter_spread", "speed_min_mps", "speed_max_mps",
+      "road_class", "model", "vehicles", "passes_per_vehicle", "reverse_passes_per_vehicle", "parameter_spread", "wheelbase_m", "speed_min_mps", "speed_max_mps",
       "sample_rate_hz", "gps_rate_hz", "gps_error_m", "gps_speed_error_mps", "snr_power_ratio", "max_start_offset_m",
       "start_utc_date", "seed"};
   for (const auto& kv : node) {
@@ -172,6 +179,7 @@ ScenarioConfig load_scenario_config(const std::filesystem::path& path) {
   read_field(node, "passes_per_vehicle", c.passes_per_vehicle, source);
   read_field(node, "reverse_passes_per_vehicle", c.reverse_passes_per_vehicle, source);
   read_field(node, "parameter_spread", c.parameter_spread, source);
+  read_field(node, "wheelbase_m", c.wheelbase_m, source);
   read_field(node, "speed_min_mps", c.speed_min_mps, source);
   read_field(node, "speed_max_mps", c.speed_max_mps, source);
   read_field(node, "sample_rate_hz", c.sample_rate_hz, source);
@@ -193,6 +201,7 @@ ScenarioConfig load_scenario_config(const std::filesystem::path& path) {
   c.snr_power_ratio = (snr == "inf" || snr == ".inf") ? INFINITY : std::stod(snr);
   if (!(c.speed_min_mps > 0) || c.speed_max_mps < c.speed_min_mps)
     throw std::runtime_error(source + ": speed_min_mps/speed_max_mps: need 0 < min <= max");
+  if (c.wheelbase_m < 0) throw std::runtime_error(source + ": wheelbase_m: must be > 0 (or 0 for Table 1's)");
   if (c.vehicles == 0 || c.passes_per_vehicle == 0) throw std::runtime_error(source + ": vehicles and passes_per_vehicle must be >= 1");
   if (!(c.road_length_m > c.max_start_offset_m + 50)) throw std::runtime_error(source + ": road_length_m too short for max_start_offset_m");
   return c;

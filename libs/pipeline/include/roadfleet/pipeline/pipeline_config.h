@@ -15,6 +15,7 @@
 #include "roadfleet/consensus/fleet_consensus.h"
 #include "roadfleet/geo/map_matching.h"
 #include "roadfleet/pipeline/alignment.h"
+#include "roadfleet/pipeline/wheelbase_estimate.h"
 #include "roadfleet/inverse/band_limit.h"
 #include "roadfleet/inverse/drift_removal.h"
 #include "roadfleet/roughness/iri.h"
@@ -78,10 +79,19 @@ struct PipelineConfig {
   AlignmentOptions alignment{};
   IriOptions iri{};
   Iso8608FitOptions iso8608{};
-  /// Half-car wheelbase (D1 + D2) used to place the rear axle when the vehicle is not in
-  /// `wheelbase_m` nor known (pass files do not carry it). Table 1: 4.75 m.
+  /// Half-car wheelbase (D1 + D2) places the rear axle; where it comes from, in order of
+  /// precedence, is resolve_wheelbase (wheelbase.h): known vehicle, `wheelbase_m` here,
+  /// pass header, estimate from the data, this default (Table 1: 4.75 m).
   double default_wheelbase_m = 4.75;
-  std::map<std::string, double> wheelbase_m;  ///< per vehicle_id
+  std::map<std::string, double> wheelbase_m;  ///< per vehicle_id (pipeline.yaml)
+  /// Of the operator's known vehicles (vehicles.yaml), filled by add_known_vehicles
+  /// (known_vehicles.h), not read from the YAML.
+  std::map<std::string, double> known_wheelbase_m;
+  /// Per-vehicle estimates from all of a vehicle's passes, filled by solve_offline
+  /// (with_vehicle_wheelbase_estimates, wheelbase.h), not read from the YAML.
+  std::map<std::string, double> estimated_wheelbase_m;
+  /// Wheelbase from the data (wheelbase_estimate.h): YAML `wheelbase_estimate:`.
+  WheelbaseEstimateOptions wheelbase_estimate{};
   /// A section whose vehicles are all calibrated is inverted directly with the known
   /// parameters and averaged (no search), even with fewer than min_distinct_vehicles...
   bool fast_path = true;
@@ -101,7 +111,9 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
 /// Reads a file; throws std::runtime_error naming the file (and key) on any problem.
 PipelineConfig load_pipeline_config(const std::filesystem::path& path);
 
-/// Wheelbase for a half-car vehicle: config.wheelbase_m[id] if present, else the default.
+/// Wheelbase for a half-car vehicle from the configuration alone: known vehicle, else
+/// config.wheelbase_m[id], else the default (no pass header, no estimate; those are
+/// resolve_wheelbase's, wheelbase.h).
 double wheelbase_for(const PipelineConfig& config, const std::string& vehicle_id);
 
 }  // namespace roadfleet

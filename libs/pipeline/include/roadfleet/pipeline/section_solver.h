@@ -61,7 +61,7 @@ struct PassSegment {
   std::vector<double> pitch_rate_radps;  ///< half-car only
   std::vector<double> front_chainage_m;  ///< road chainage of the front axle per sample, monotonic
   bool forward = true;                   ///< chainage grows with time
-  double wheelbase_m = 0.0;              ///< half-car: rear axle placement (config / known vehicle)
+  double wheelbase_m = 0.0;              ///< half-car: rear axle placement (resolve_wheelbase, wheelbase.h)
   double max_speed_mps = 0.0;            ///< highest speed over the segment: band-limit cut-off
   double match_residual_rms_m = 0.0;     ///< map matching's along-road residual
   /// Set by solve_section: subtracted from front_chainage_m before the consensus.
@@ -69,8 +69,10 @@ struct PassSegment {
 };
 
 /// Map matches the pass and cuts it into segments, one per section it covers (in time
-/// order). Problems that do not stop the pass (no span, section only partly covered) are
-/// appended to *warnings. Throws std::invalid_argument if the pass has no GPS fix.
+/// order). A half-car's wheelbase is choose_pass_wheelbase's (wheelbase.h: known vehicle
+/// > config > pass header > estimate > default). Problems that do not stop the pass (no
+/// span, section only partly covered, a given wheelbase disagreeing with the estimate)
+/// are appended to *warnings. Throws std::invalid_argument if the pass has no GPS fix.
 std::vector<PassSegment> segment_pass(const RoadNetwork& net, const Pass& pass, const PipelineConfig& config,
                                       std::vector<std::string>* warnings = nullptr);
 /// Same with a projector built once for many passes.
@@ -179,7 +181,9 @@ using SolveProgress = std::function<void(std::size_t done, std::size_t total, co
 struct SolveReport {
   /// Sections with at least one segment, in network order (RoadNetwork::all_sections).
   std::vector<SectionResult> sections;
-  std::vector<std::string> warnings;  ///< from map matching / segmenting, prefixed by pass id
+  /// From map matching / segmenting, prefixed by pass id; wheelbase notes per vehicle
+  /// (wheelbase.h), prefixed by `vehicle <id>`.
+  std::vector<std::string> warnings;
   std::size_t passes = 0;             ///< passes given
   std::size_t passes_matched = 0;     ///< passes that produced at least one segment
   std::size_t segments = 0;
@@ -195,6 +199,8 @@ std::map<std::string, std::vector<PassSegment>> group_by_section(std::vector<Pas
 std::vector<std::string> calibration_order(const RoadNetwork& net,
                                            const std::map<std::string, std::vector<PassSegment>>& by_section);
 
+/// Half-car wheelbases are first estimated per vehicle over all its passes
+/// (with_vehicle_wheelbase_estimates, wheelbase.h; disagreements go to the warnings).
 SolveReport solve_offline(const RoadNetwork& net, const std::vector<Pass>& passes, const PipelineConfig& config,
                           CalibrationBook& book, const SolveProgress& progress = {});
 

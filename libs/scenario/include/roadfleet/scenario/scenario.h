@@ -35,8 +35,13 @@ struct ScenarioConfig {
   /// Further passes per vehicle in the other direction (towards lower chainage), over the
   /// other lane: its own profile, same class. GPS on the road centreline either way.
   std::size_t reverse_passes_per_vehicle = 0;
-  /// Relative spread (uniform +-) of every parameter around the reference vehicle.
+  /// Relative spread (uniform +-) of every parameter around the reference vehicle
+  /// (half-car: all but the lever arms D1, D2).
   double parameter_spread = 0.10;
+  /// Half-car wheelbase D1 + D2 of every vehicle; 0: Table 1's 4.75 m. D1 / L stays
+  /// Table 1's 0.5 and Is scales with L^2, so the dynamic index Is / (ms D1 D2) stays
+  /// Table 1's 1.02 (a longer body has a larger pitch inertia).
+  double wheelbase_m = 0.0;
   // Driving and recording
   double speed_min_mps = 12.0, speed_max_mps = 25.0;
   double sample_rate_hz = 1000.0;
