@@ -55,6 +55,7 @@ std::vector<fleet::Pass> to_dds_chunks(const Pass& pass, const std::string& agen
     p.vehicle_id(pass.vehicle_id);
     p.agent_id(agent_id);
     p.model(std::string(to_string(pass.model)));
+    p.wheelbase_m(pass.wheelbase_m.value_or(0.0));
     p.start_utc(pass.start_utc);
     p.start_unix_ns(start_ns + std::llround(static_cast<double>(lo) * dt * 1e9));
     p.sample_interval_s(dt);
@@ -88,6 +89,13 @@ Pass from_dds(const fleet::Pass& p) {
   if (!model) throw PassConvertError("model '" + p.model() + "' is not half_car or sprung_mass");
   out.model = *model;
   out.start_utc = p.start_utc();
+  if (const double w = p.wheelbase_m(); w != 0.0 && !std::isnan(w)) {
+    if (out.model != VehicleModel::half_car) throw PassConvertError("sprung_mass pass carries a wheelbase");
+    if (!(w >= kMinPassWheelbase_m && w <= kMaxPassWheelbase_m))
+      throw PassConvertError("wheelbase_m " + std::to_string(w) + " outside [" + std::to_string(kMinPassWheelbase_m) +
+                             ", " + std::to_string(kMaxPassWheelbase_m) + "] m");
+    out.wheelbase_m = w;
+  }
   const std::int64_t utc_ns = utc_to_unix_ns(p.start_utc());
   const double dt = p.sample_interval_s();
   if (!(dt > 0.0) || !std::isfinite(dt)) throw PassConvertError("sample_interval_s must be > 0");
@@ -116,7 +124,9 @@ Pass from_dds(const fleet::Pass& p) {
 
 namespace {
 bool same_header(const fleet::Pass& a, const fleet::Pass& b) {
-  return a.vehicle_id() == b.vehicle_id() && a.model() == b.model() && a.start_utc() == b.start_utc() &&
+  const bool same_wheelbase =
+      a.wheelbase_m() == b.wheelbase_m() || (std::isnan(a.wheelbase_m()) && std::isnan(b.wheelbase_m()));
+  return a.vehicle_id() == b.vehicle_id() && a.model() == b.model() && a.start_utc() == b.start_utc() && same_wheelbase &&
          a.sample_interval_s() == b.sample_interval_s() && a.chunk_count() == b.chunk_count();
 }
 }  // namespace

@@ -28,6 +28,7 @@ void expect_same(const Pass& a, const Pass& b) {
   EXPECT_EQ(a.vehicle_id, b.vehicle_id);
   EXPECT_EQ(a.model, b.model);
   EXPECT_EQ(a.start_utc, b.start_utc);
+  EXPECT_EQ(a.wheelbase_m, b.wheelbase_m);
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_NEAR(a.t_s[i], b.t_s[i], 1e-9) << i;
     ASSERT_EQ(a.accel_z_mps2[i], b.accel_z_mps2[i]);
@@ -55,6 +56,48 @@ TEST(PassConvert, SingleChunkRoundTrip) {
   EXPECT_EQ(chunks[0].pass_id(), "veh-07@2026-12-01T10:00:00Z");
   EXPECT_EQ(chunks[0].start_unix_ns(), utc_to_unix_ns(p.start_utc) + 2'500'000'000LL);
   expect_same(p, from_dds(chunks[0]));
+}
+
+TEST(PassConvert, WheelbaseRoundTripAndUnknown) {
+  Pass p = make_pass(2500);
+  // Unknown: 0 on the wire, absent again after the round trip.
+  auto c = to_dds_chunks(p, "agent-1", 5000);
+  EXPECT_EQ(c[0].wheelbase_m(), 0.0);
+  EXPECT_FALSE(from_dds(c[0]).wheelbase_m.has_value());
+  c[0].wheelbase_m(std::nan(""));
+  EXPECT_FALSE(from_dds(c[0]).wheelbase_m.has_value());
+  // Known: every chunk carries it, the reassembled pass has it.
+  p.wheelbase_m = 5.9;
+  auto chunks = to_dds_chunks(p, "agent-1", 1000);
+  ASSERT_EQ(chunks.size(), 3u);
+  for (const auto& k : chunks) EXPECT_EQ(k.wheelbase_m(), 5.9);
+  PassReassembler r;
+  EXPECT_FALSE(r.add(chunks[0]));
+  EXPECT_FALSE(r.add(chunks[1]));
+  const auto done = r.add(chunks[2]);
+  ASSERT_TRUE(done);
+  const Pass back = from_dds(done->pass);
+  ASSERT_TRUE(back.wheelbase_m.has_value());
+  EXPECT_EQ(*back.wheelbase_m, 5.9);
+  expect_same(p, back);
+  // A chunk whose wheelbase contradicts the others drops the partial pass.
+  PassReassembler r2;
+  EXPECT_FALSE(r2.add(chunks[0]));
+  fleet::Pass other = chunks[1];
+  other.wheelbase_m(4.75);
+  EXPECT_THROW(r2.add(other), PassConvertError);
+  // Out of range (millimetres) or on a sprung mass: rejected with the reason.
+  fleet::Pass bad = to_dds_chunks(p, "a", 5000)[0];
+  bad.wheelbase_m(5900.0);
+  try {
+    from_dds(bad);
+    ADD_FAILURE() << "no PassConvertError";
+  } catch (const PassConvertError& e) {
+    EXPECT_NE(std::string(e.what()).find("wheelbase_m"), std::string::npos) << e.what();
+  }
+  fleet::Pass sm = to_dds_chunks(make_pass(300, VehicleModel::sprung_mass), "a", 1000)[0];
+  sm.wheelbase_m(4.6);
+  EXPECT_THROW(from_dds(sm), PassConvertError);
 }
 
 TEST(PassConvert, SprungMassHasNoPitch) {

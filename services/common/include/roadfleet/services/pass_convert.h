@@ -6,6 +6,10 @@
 // Converting back, t_s[i] = (start_unix_ns(chunk 0) - unix_ns(start_utc)) / 1e9 + i * dt,
 // i.e. the file's t_s up to its 1 us rounding (dt is the pass's nominal interval).
 //
+// Wheelbase: Pass::wheelbase_m (optional) travels as fleet::Pass::wheelbase_m, 0 when
+// unknown; 0 and NaN read back as unknown, any other value must be a wheelbase the
+// pass file accepts (kMinPassWheelbase_m..kMaxPassWheelbase_m) or the pass is rejected.
+//
 // Chunking (idl/roadfleet.idl): chunk c of count holds samples [c*N, min((c+1)*N, n)),
 // repeats every header field, and its fixes' sample_index are relative to the chunk.
 #include <chrono>
@@ -43,7 +47,7 @@ std::vector<fleet::Pass> to_dds_chunks(const Pass& pass, const std::string& agen
 
 /// A complete (chunk_count == 1) fleet::Pass back to a Pass. Throws PassConvertError on
 /// an unknown model, inconsistent sizes, fix indices out of range, a non-positive
-/// interval or a malformed start_utc.
+/// interval, a malformed start_utc or a wheelbase out of range (or on a sprung mass).
 Pass from_dds(const fleet::Pass& pass);
 
 /// Largest chunk_count accepted (bounds the memory a malformed chunk can reserve).
