@@ -5,6 +5,7 @@ health_period_s: 2
 vehicle_agent:
   service_id: vehicle-agent-{vehicle_id}   # fleet/health key and Pass.agent_id
   vehicle_id: veh-01             # --vehicle-id overrides; empty: every pass of the source
+  wheelbase_m: 0                 # this vehicle's half-car D1 + D2 (m), sent with every pass; 0: unknown (--wheelbase-m)
   source: simulate               # fleet-pass/1 file or directory, or `simulate`; --source overrides
   scenario: ../scenario/demo.yaml  # for source `simulate` (libs/scenario); --scenario overrides
   spool: ../../var/vehicle-agent-{vehicle_id}.sqlite   # unacked passes (WAL); --spool overrides

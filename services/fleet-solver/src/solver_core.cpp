@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "roadfleet/passfile/pass_csv.h"
+#include "roadfleet/pipeline/known_vehicles.h"
 #include "roadfleet/services/section_result_convert.h"
 
 namespace roadfleet::services {
@@ -59,10 +60,8 @@ SolverCore::SolverCore(RoadNetwork network, PipelineConfig config, std::vector<V
       book_(make_calibration_book(config_)) {
   settings_.limits.min_fixes = std::max(settings_.limits.min_fixes, config_.map_matching.min_fixes);
   db_.exec(kSchema);
-  for (const Vehicle& v : known_vehicles) {
-    book_.add_known(v);
-    models_[v.vehicle_id] = v.model();
-  }
+  add_known_vehicles(known_vehicles, book_, config_);  // calibrations and wheelbases, as fleetctl solve
+  for (const Vehicle& v : known_vehicles) models_[v.vehicle_id] = v.model();
   restore();
   ingest_thread_ = std::thread([this] { ingest_loop(); });
   solve_thread_ = std::thread([this] { solve_loop(); });

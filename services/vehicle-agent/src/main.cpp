@@ -2,7 +2,7 @@
 // SQLite spool until the fleet-solver acks it on fleet/pass_acks.
 //   vehicle-agent --config config/services/vehicle-agent.yaml [--vehicle-id ID]
 //                 [--source DIR|FILE|simulate] [--scenario YAML] [--realtime] [--spool PATH]
-//                 [--exit-when-done] [--all-vehicles]
+//                 [--exit-when-done] [--all-vehicles] [--wheelbase-m L]
 // Resends every unacked pass when a (new) solver reader matches, and any pass unacked
 // for resend_interval_s. Exit codes: 0 done / clean shutdown, 1 runtime failure, 2 bad
 // command line, 3 bad configuration or source.
@@ -21,6 +21,7 @@
 #include "roadfleet/transport/endpoint.h"
 #include "roadfleet/transport/shutdown.h"
 #include "roadfleet/vehicle_agent/pass_spool.h"
+#include "roadfleet/vehicle_agent/vehicle_settings.h"
 
 using namespace roadfleet;
 using namespace roadfleet::services;
@@ -47,6 +48,8 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", realtime, "publish each pass only after its duration elapsed");
   app.add_option("--spool", spool_path, "spool SQLite file");
   app.add_flag("--exit-when-done", exit_when_done, "exit once the source is exhausted and every pass acked");
+  double wheelbase_m = -1;
+  app.add_option("--wheelbase-m", wheelbase_m, "this vehicle's half-car wheelbase D1 + D2, m (0: unknown)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -62,7 +65,7 @@ int main(int argc, char** argv) {
   try {
     ctx = load_service_context(config_file, "vehicle_agent");
     ctx.check_keys({"vehicle_id", "source", "scenario", "spool", "realtime", "exit_when_done", "max_chunk_samples",
-                    "resend_interval_s", "service_id"});
+                    "resend_interval_s", "service_id", "wheelbase_m"});
     if (vehicle_id.empty() && !all_vehicles) vehicle_id = ctx.get_string("vehicle_id", "");
     if (all_vehicles) vehicle_id.clear();
     if (source.empty()) source = ctx.get_string("source", "simulate");
@@ -80,6 +83,16 @@ int main(int argc, char** argv) {
       spool_path = replace_all(ctx.get_path("spool", "vehicle-agent-{vehicle_id}.sqlite").string(), "{vehicle_id}", vid);
     spool = std::make_unique<PassSpool>(spool_path);
     source_passes = load_source_passes(source, vehicle_id, scenario);
+    // The vehicle's own settings go with every pass (vehicle_settings.h); with
+    // --all-vehicles there is no one vehicle to describe.
+    if (wheelbase_m < 0) wheelbase_m = ctx.get_double("wheelbase_m", 0.0);
+    VehicleSettings vehicle;
+    if (wheelbase_m != 0.0) vehicle.wheelbase_m = wheelbase_m;
+    validate(vehicle, config_file.string());
+    if (vehicle.wheelbase_m && vehicle_id.empty())
+      throw ServiceConfigError("vehicle_agent.wheelbase_m describes one vehicle: not with --all-vehicles");
+    for (Pass& p : source_passes)
+      if (const std::string note = apply_vehicle_settings(vehicle, p); !note.empty()) spdlog::warn("{}", note);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 3;

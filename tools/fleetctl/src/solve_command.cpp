@@ -9,10 +9,10 @@
 #include "commands.h"
 #include "roadfleet/geo/road_network.h"
 #include "roadfleet/passfile/pass_csv.h"
+#include "roadfleet/pipeline/known_vehicles.h"
 #include "roadfleet/pipeline/pipeline_config.h"
 #include "roadfleet/pipeline/section_solver.h"
 #include "roadfleet/pipeline/solve_outputs.h"
-#include "roadfleet/vehicle/vehicle_yaml.h"
 
 namespace fleetctl {
 namespace {
@@ -48,12 +48,7 @@ void run_solve(const SolveArgs& a) {
     if (!a.config.empty()) config = load_pipeline_config(a.config);
     net = load_road_network(a.roads);
     book = make_calibration_book(config);
-    if (!a.vehicles.empty())
-      for (const auto& v : load_vehicles(a.vehicles)) {
-        book.add_known(v);
-        if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters))
-          config.wheelbase_m.emplace(v.vehicle_id, hc->wheelbase_m());
-      }
+    if (!a.vehicles.empty()) load_known_vehicles(a.vehicles, book, config);
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
   }
