@@ -54,8 +54,8 @@ class SolverCoreTest : public ::testing::Test {
     SolverSettings s;
     s.state_db = dir_ / "state.sqlite";
     // Long enough for every pass of a burst to be ingested (map matching and the
-    // wheelbase estimate, ~0.1-0.5 s per pass on a loaded machine) before a section is due.
-    s.debounce_s = 1.0;
+    // wheelbase estimate, up to ~1 s per pass on a loaded machine) before a section is due.
+    s.debounce_s = 3.0;
     PipelineConfig cfg = load_pipeline_config(fs::path(ROADFLEET_SOURCE_DIR) / "config/pipeline.yaml");
     return std::make_unique<SolverCore>(scenario().network.network, cfg, std::vector<Vehicle>{}, s, r.outputs());
   }
