@@ -1,6 +1,6 @@
 # vehicle-agent: spool, delivery state machine and source loading (library, tested) and
 # the service main. The spool's schema is schema/NNNN_*.sql (libs/sqlite migrations).
-add_library(roadfleet_vehicle_agent_core STATIC src/pass_spool.cpp src/agent_core.cpp)
+add_library(roadfleet_vehicle_agent_core STATIC src/pass_spool.cpp src/agent_core.cpp src/vehicle_settings.cpp)
 target_include_directories(roadfleet_vehicle_agent_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(roadfleet_vehicle_agent_core PUBLIC roadfleet::service_common roadfleet::passfile
                       roadfleet::scenario roadfleet::sqlite spdlog::spdlog)

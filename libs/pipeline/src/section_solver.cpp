@@ -16,6 +16,7 @@
 #include "roadfleet/pipeline/section_alignment.h"
 #include "roadfleet/pipeline/section_eligibility.h"
 #include "roadfleet/pipeline/section_report.h"
+#include "roadfleet/pipeline/wheelbase.h"
 
 namespace roadfleet {
 
@@ -43,7 +44,9 @@ std::vector<PassSegment> segment_pass(const NetworkProjector& projector, const P
   const std::vector<double> speed = speed_at_samples(pass);
   const double dt = nominal_sample_interval_s(pass);
   const bool hc = pass.model == VehicleModel::half_car;
-  const double wb = hc ? wheelbase_for(config, pass.vehicle_id) : 0.0;
+  const WheelbaseChoice wheelbase = hc ? choose_pass_wheelbase(config, pass) : WheelbaseChoice{};
+  if (!wheelbase.warning.empty()) warn(wheelbase.warning);
+  const double wb = hc ? wheelbase.wheelbase_m : 0.0;
   InverseOptions inv;
   inv.settle_time_s = config.settle_time_s;
   const std::size_t settle = settling_samples(inv, dt);
@@ -341,10 +344,12 @@ std::vector<std::string> calibration_order(const RoadNetwork& net,
   return out;
 }
 
-SolveReport solve_offline(const RoadNetwork& net, const std::vector<Pass>& passes, const PipelineConfig& config,
+SolveReport solve_offline(const RoadNetwork& net, const std::vector<Pass>& passes, const PipelineConfig& given_config,
                           CalibrationBook& book, const SolveProgress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   SolveReport rep;
+  // Half-car wheelbases estimated per vehicle from all its passes (wheelbase.h).
+  const PipelineConfig config = with_vehicle_wheelbase_estimates(given_config, passes, &rep.warnings);
   rep.passes = passes.size();
   const NetworkProjector projector(net);
   std::vector<PassSegment> all;

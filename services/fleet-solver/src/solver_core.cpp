@@ -7,6 +7,7 @@
 
 #include "roadfleet/passfile/pass_csv.h"
 #include "roadfleet/pipeline/section_eligibility.h"
+#include "roadfleet/pipeline/known_vehicles.h"
 #include "roadfleet/services/section_result_convert.h"
 
 namespace roadfleet::services {
@@ -25,10 +26,8 @@ SolverCore::SolverCore(RoadNetwork network, PipelineConfig config, std::vector<V
       state_(settings_.state_db),
       book_(make_calibration_book(config_)) {
   settings_.limits.min_fixes = std::max(settings_.limits.min_fixes, config_.map_matching.min_fixes);
-  for (const Vehicle& v : known_vehicles) {
-    book_.add_known(v);
-    models_[v.vehicle_id] = v.model();
-  }
+  add_known_vehicles(known_vehicles, book_, config_);  // calibrations and wheelbases, as fleetctl solve
+  for (const Vehicle& v : known_vehicles) models_[v.vehicle_id] = v.model();
   restore();
   ingest_thread_ = std::thread([this] { ingest_loop(); });
   solve_thread_ = std::thread([this] { solve_loop(); });

@@ -1,6 +1,6 @@
 #pragma once
 // A randomised drive-by campaign for judging accuracy on data the method was not tuned
-// on (DESIGN.md "Measures"): a road (optionally a small network), its true profiles per
+// on (docs/accuracy.md): a road (optionally a small network), its true profiles per
 // lane, a fleet whose parameters the solver is not told, and their passes as a recorder
 // writes them (`fleet-pass/1`: already moving when recording starts, recording starting
 // and ending anywhere, speed varying, Gauss-Markov GNSS error, noisy IMU, no wheelbase).

@@ -1,6 +1,6 @@
 #pragma once
 // The campaign matrix: the ranges every axis of a campaign is drawn from, and the seeds
-// to tune on and to report on (disjoint sets: DESIGN.md "judge on campaigns the code was
+// to tune on and to report on (disjoint sets: docs/accuracy.md "judge on campaigns the code was
 // not tuned on"). config/studies/campaign_matrix.yaml is the project's matrix.
 //
 // draw_campaign(matrix, seed) draws, from std::mt19937_64 seeded by the seed, in this

@@ -1,5 +1,5 @@
 #pragma once
-// GNSS position error of one coordinate at the fix times (DESIGN.md "Measures": a real
+// GNSS position error of one coordinate at the fix times (docs/accuracy.md: a real
 // receiver's error is not white but a first-order Gauss-Markov process, sigma 1-5 m,
 // correlation time 10-60 s, at 1-10 Hz).
 //

@@ -20,7 +20,7 @@ struct PassSegment {
   std::vector<double> pitch_rate_radps;  ///< half-car only
   std::vector<double> front_chainage_m;  ///< road chainage of the front axle per sample, monotonic
   bool forward = true;                   ///< chainage grows with time
-  double wheelbase_m = 0.0;              ///< half-car: rear axle placement (config / known vehicle)
+  double wheelbase_m = 0.0;              ///< half-car: rear axle placement (resolve_wheelbase, wheelbase.h)
   double max_speed_mps = 0.0;            ///< highest speed over the segment: band-limit cut-off
   double match_residual_rms_m = 0.0;     ///< map matching's along-road residual
 };
