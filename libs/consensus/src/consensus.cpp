@@ -378,6 +378,27 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const ConsensusOpti
   // the initial D1 / L from the initial lever arms; the wheelbase is the measured one
   int generations = 0;
   long long evaluations = 0;
+  if (!o.half_car_start_templates.empty()) {
+    // Per-vehicle start (ConsensusOptions::half_car_start_templates): a car's ratios are
+    // far from a truck's, and a local refine from the wrong kind ends in a local minimum.
+    std::vector<HalfCarParameters> params(V);
+    const auto cost_at = [&](const Eigen::VectorXd& t) {
+      map.to_params(t.data(), params.data());
+      ++evaluations;
+      return obj(params);
+    };
+    double best_cost = cost_at(x);
+    for (int s = 0; s < map.free; ++s) {
+      Eigen::VectorXd best_x = x;
+      for (const HalfCarParameters& t : o.half_car_start_templates) {
+        Eigen::VectorXd trial = x;
+        trial.segment<NG>(NG * s) = half_car_groups(t);
+        const double c = cost_at(trial);
+        if (std::isfinite(c) && c < best_cost) best_cost = c, best_x = trial;
+      }
+      x = best_x;
+    }
+  }
   std::string stop;
   if (o.improved_ce_generations > 0) {
     CrossEntropyOptions ce = o.cross_entropy;

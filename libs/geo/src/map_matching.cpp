@@ -226,7 +226,10 @@ double speed_walk_variance(const Pass& pass, std::size_t j1, std::size_t j2, dou
 ///   E[y^2] about the fit = s2 + (random walk's share, about sum(step) / 6)  ->  r_t = s2
 /// and the smoother gets its spectral density at zero frequency, the variance of white
 /// noise that averages out as slowly: s2 (1 + phi) / (1 - phi) = r_t (2 r_t - r_w) / r_w.
-/// For white errors r_t = r_w and this is r_w. Floored at kMinGpsSigma_m^2.
+/// For white errors r_t = r_w and this is r_w. The realised random walk makes r_t noisy
+/// (one realisation's variance about its mean), so the correction is applied only where
+/// the errors are clearly correlated, r_t > kCorrelatedRatio r_w (phi > 0.75); below, r_w
+/// as for white errors. Floored at kMinGpsSigma_m^2.
 double gps_error_variance(const std::vector<double>& y, const std::vector<double>& step) {
   constexpr double kMinGpsSigma_m = 0.01;
   constexpr double kFloor = kMinGpsSigma_m * kMinGpsSigma_m;
@@ -241,6 +244,8 @@ double gps_error_variance(const std::vector<double>& y, const std::vector<double
   }
   const double r_w = std::max(0.5 * sum_diff / double(y.size() - 1), kFloor);
   const double r_t = std::max(sum_sq / double(y.size() - 1) - sum_step / 6.0, r_w);
+  constexpr double kCorrelatedRatio = 4.0;
+  if (r_t <= kCorrelatedRatio * r_w) return r_w;
   return std::max(r_t * (2.0 * r_t - r_w) / r_w, kFloor);
 }
 

@@ -181,21 +181,29 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
     r.check_keys(k, "consensus",
                  {"mode", "refine", "refine_max_iterations", "improved_ce_generations", "improved_ce_population",
                   "detrend", "cross_entropy_population", "cross_entropy_generations", "seed", "half_car_initial",
-                  "sprung_initial"});
+                  "half_car_start_templates", "sprung_initial"});
     auto& o = c.consensus;
     // Starting point of the search: the nominal vehicle of the fleet's class, with the
     // parameter names of the vehicle YAML (docs/formats.md).
-    if (const auto n = k["half_car_initial"]) {
-      r.check_keys(n, "consensus.half_car_initial",
-                   std::set<std::string>(kHalfCarParameterNames.begin(), kHalfCarParameterNames.end()));
-      auto a = to_array(o.half_car_initial);
-      for (std::size_t i = 0; i < a.size(); ++i)
-        r.get(n, "consensus.half_car_initial", std::string(kHalfCarParameterNames[i]).c_str(), a[i]);
-      o.half_car_initial = half_car_from_array(a);
+    const auto read_half_car = [&](const YAML::Node& n, const std::string& path, HalfCarParameters& p) {
+      r.check_keys(n, path, std::set<std::string>(kHalfCarParameterNames.begin(), kHalfCarParameterNames.end()));
+      auto a = to_array(p);
+      for (std::size_t i = 0; i < a.size(); ++i) r.get(n, path, std::string(kHalfCarParameterNames[i]).c_str(), a[i]);
+      p = half_car_from_array(a);
       try {
-        validate(o.half_car_initial);
+        validate(p);
       } catch (const std::invalid_argument& e) {
-        r.fail("consensus.half_car_initial", e.what());
+        r.fail(path, e.what());
+      }
+    };
+    if (const auto n = k["half_car_initial"]) read_half_car(n, "consensus.half_car_initial", o.half_car_initial);
+    if (const auto n = k["half_car_start_templates"]) {
+      if (!n.IsSequence()) r.fail("consensus.half_car_start_templates", "expected a list of half-car parameter maps");
+      o.half_car_start_templates.clear();
+      for (std::size_t i = 0; i < n.size(); ++i) {
+        HalfCarParameters p = o.half_car_initial;
+        read_half_car(n[i], "consensus.half_car_start_templates[" + std::to_string(i) + "]", p);
+        o.half_car_start_templates.push_back(p);
       }
     }
     if (const auto n = k["sprung_initial"]) {

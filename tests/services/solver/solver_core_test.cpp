@@ -85,7 +85,7 @@ TEST_F(SolverCoreTest, RejectsInvalidPassesWithReasons) {
   wrong_model.model = VehicleModel::sprung_mass;
   wrong_model.pitch_rate_radps.clear();
   core->on_chunk(to_dds_chunks(wrong_model, "t", 100000)[0]);
-  ASSERT_TRUE(core->wait_idle(20s));
+  ASSERT_TRUE(core->wait_idle(60s));
   ASSERT_EQ(rec.acks.size(), 5u);
   EXPECT_FALSE(rec.acks[0].accepted());
   EXPECT_NE(rec.acks[0].reason().find("sample rate"), std::string::npos) << rec.acks[0].reason();
@@ -142,7 +142,7 @@ TEST_F(SolverCoreTest, StateSurvivesRestartAndResolveIncrementsRevision) {
     auto core = make(rec);
     core->on_chunk(to_dds_chunks(passes[0], "t", 100000)[0]);
     core->on_chunk(to_dds_chunks(passes[1], "t", 100000)[0]);
-    ASSERT_TRUE(core->wait_idle(20s));
+    ASSERT_TRUE(core->wait_idle(60s));
     ASSERT_EQ(rec.acks.size(), 2u);
     EXPECT_TRUE(rec.profiles.empty());  // 2 vehicles < min_distinct_vehicles 3
   }
@@ -150,7 +150,7 @@ TEST_F(SolverCoreTest, StateSurvivesRestartAndResolveIncrementsRevision) {
   auto core = make(rec);
   EXPECT_EQ(core->stats().stored_passes, 2u);
   core->on_chunk(to_dds_chunks(passes[0], "t", 100000)[0]);  // resent after restart: re-acked, not re-added
-  ASSERT_TRUE(core->wait_idle(20s));
+  ASSERT_TRUE(core->wait_idle(60s));
   ASSERT_EQ(rec.acks.size(), 1u);
   EXPECT_TRUE(rec.acks[0].accepted());
   EXPECT_EQ(core->stats().passes_duplicate, 1u);

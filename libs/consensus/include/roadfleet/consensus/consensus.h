@@ -79,6 +79,11 @@ struct ConsensusOptions {
   int improved_ce_population = 100;
   double improved_log_std = 0.5;      ///< CE std of the log groups
   double improved_log_halfwidth = 2.3; ///< bounds: initial ln(group) +- this (factor 10)
+  /// Starts for the search that do not assume the fleet is of one kind: before the CE /
+  /// refine, each free vehicle in turn takes the template (scale-free groups and D1 / L
+  /// of each, the measured wheelbase kept) that gives the lowest J with the others at
+  /// their current start; one sweep. Empty: every vehicle starts at half_car_initial.
+  std::vector<HalfCarParameters> half_car_start_templates;
   HalfCarRefine refine = HalfCarRefine::LevenbergMarquardt;
   int refine_max_iterations = 100;     ///< LM iterations
   NelderMeadOptions nelder_mead{};
