@@ -92,9 +92,11 @@ TEST(PipelineAcceptance, Slow_HalfCar1kmSixVehiclesGoodGnss) {
   PipelineConfig pc;
   const auto sum = run(sc, pc);
   EXPECT_EQ(sum.sections_without_profile, 0u);
-  EXPECT_GE(sum.worst_band_correlation, 0.97);  // measured 0.982 (median 0.987)
-  EXPECT_LE(sum.median_iri_error, 0.05);        // measured 2.0 %
-  EXPECT_LE(sum.worst_iri_error, 0.10);         // measured 2.8 %
+  // The wheelbase is estimated from the axle lag (~1-2 % error, wheelbase_estimate.h):
+  // worst 0.967 (median 0.987); with the default, which equals this fleet's 4.75 m, 0.982.
+  EXPECT_GE(sum.worst_band_correlation, 0.96);
+  EXPECT_LE(sum.median_iri_error, 0.05);        // measured 1.3 % (2.0 % with the default wheelbase)
+  EXPECT_LE(sum.worst_iri_error, 0.10);         // measured 2.5 % (2.8 %)
 }
 
 TEST(PipelineAcceptance, Slow_HalfCarBothDirections) {
