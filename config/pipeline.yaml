@@ -17,6 +17,7 @@ default_wheelbase_m: 4.75     # Table 1
 wheelbase_m: {}               # per vehicle_id, e.g. {veh-01: 4.6}
 fast_path: true               # sections whose vehicles are all calibrated: direct inverse + mean, no search
 min_fast_path_passes: 3       # ... from at least this many passes
+max_disagreement: 0.3         # half-car consensus J above this: passes disagree, section flagged (inconsistent_passes), not published
 calibration_merge: running_mean   # running_mean | latest
 calibrate_sections: 2         # consensus sections after which a vehicle counts as calibrated
 threads: 1                    # consensus objective threads (0 = all cores)
@@ -65,6 +66,15 @@ consensus:
                      Ks1_N_per_m: 4.0e5, Ks2_N_per_m: 1.0e6, Cs1_Ns_per_m: 1.0e4, Cs2_Ns_per_m: 2.0e4,
                      Kt1_N_per_m: 1.75e6, Kt2_N_per_m: 3.5e6, D1_m: 2.375, D2_m: 2.375}
   sprung_initial: {m_kg: 15000, k_N_per_m: 3.5e6}
+  # Each uncalibrated half-car starts at whichever of these (or half_car_initial) the data
+  # agree with best: a car is far from a truck (vehicle/reference_vehicles.h: car, van, bus).
+  half_car_start_templates:
+    - {ms_kg: 1400, Is_kgm2: 2464, mu1_kg: 80, mu2_kg: 70, Ks1_N_per_m: 4.72e4, Ks2_N_per_m: 3.80e4,
+       Cs1_Ns_per_m: 3760, Cs2_Ns_per_m: 2790, Kt1_N_per_m: 4.0e5, Kt2_N_per_m: 4.0e5, D1_m: 1.1, D2_m: 1.6}
+    - {ms_kg: 2500, Is_kgm2: 7600, mu1_kg: 110, mu2_kg: 150, Ks1_N_per_m: 1.205e5, Ks2_N_per_m: 1.155e5,
+       Cs1_Ns_per_m: 7670, Cs2_Ns_per_m: 6900, Kt1_N_per_m: 5.0e5, Kt2_N_per_m: 5.0e5, D1_m: 1.6, D2_m: 1.9}
+    - {ms_kg: 12000, Is_kgm2: 103680, mu1_kg: 600, mu2_kg: 1000, Ks1_N_per_m: 2.729e5, Ks2_N_per_m: 4.804e5,
+       Cs1_Ns_per_m: 18100, Cs2_Ns_per_m: 29400, Kt1_N_per_m: 1.6e6, Kt2_N_per_m: 3.2e6, D1_m: 3.6, D2_m: 2.4}
   mode: improved              # improved | paper
   refine: levenberg_marquardt # levenberg_marquardt | nelder_mead | none
   refine_max_iterations: 100

@@ -60,6 +60,7 @@ struct Row {
   std::size_t section_passes = 0, section_vehicles = 0;
   double iri_estimate = kNaN, iri_true = kNaN, iri_signed_error = kNaN, band_correlation = kNaN;
   double rho = kNaN, offset_m = kNaN, datum_bound_m = kNaN, datum_ratio = kNaN;
+  double objective = kNaN;  ///< the section's consensus J
   bool solved() const { return std::isfinite(iri_estimate); }
 };
 
@@ -125,6 +126,7 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
       row.expected = is_expected;
       row.section_passes = r.n_passes;
       row.section_vehicles = r.n_vehicles;
+      row.objective = r.objective;
       row.reported_length_m = r.reported_end_m() - r.reported_start_m();
       seen.insert(row.section_id);
       if (r.has_profile()) {
@@ -241,7 +243,7 @@ void write_sections_csv(const fs::path& path, const std::vector<CampaignRun>& ru
   o << "campaign_id,seed,family,road_class,speed_mode,snr_power_ratio,gnss_kind,gnss_sigma_m,gnss_tau_s,gnss_rate_hz,"
        "n_vehicles,n_passes,section_id,direction,reported_length_m,status,expected,section_passes,section_vehicles,iri_estimate_m_per_km,"
        "iri_true_m_per_km,iri_signed_error,band_correlation,iri_filtered_correlation,iri_filtered_offset_m,"
-       "datum_bound_m,datum_error_over_bound\n";
+       "datum_bound_m,datum_error_over_bound,objective\n";
   o.precision(6);
   for (const auto& r : runs)
     for (const Row& x : r.rows)
@@ -250,7 +252,7 @@ void write_sections_csv(const fs::path& path, const std::vector<CampaignRun>& ru
         << x.vehicles << ',' << x.passes << ',' << x.section_id << ',' << x.direction << ',' << x.reported_length_m << ',' << x.status << ','
         << (x.expected ? 1 : 0) << ',' << x.section_passes << ',' << x.section_vehicles << ',' << x.iri_estimate << ','
         << x.iri_true << ',' << x.iri_signed_error << ',' << x.band_correlation << ',' << x.rho << ',' << x.offset_m
-        << ',' << x.datum_bound_m << ',' << x.datum_ratio << '\n';
+        << ',' << x.datum_bound_m << ',' << x.datum_ratio << ',' << x.objective << '\n';
 }
 
 std::string summary_markdown(const std::vector<GroupSummary>& groups) {

@@ -43,6 +43,7 @@ struct Reader {
 ConsensusOptions nominal_consensus_options() {
   ConsensusOptions o;
   o.half_car_initial = kTable1HalfCar;
+  o.half_car_start_templates = {kNominalCar, kNominalVan, kNominalBus};
   o.sprung_initial = kFigure3SprungMass;
   return o;
 }
@@ -54,7 +55,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   r.check_keys(node, "",
                {"grid_spacing_m", "section_margin_m", "min_coverage_margin_m", "road_end_allowance_m", "min_distinct_vehicles",
                 "map_matching", "shortest_wavelength_m", "calibration_shortest_wavelength_m", "settle_time_s", "drift_cutoff_wavelength_m", "consensus",
-                "alignment", "iri", "default_wheelbase_m", "wheelbase_m", "wheelbase_estimate", "fast_path", "min_fast_path_passes", "calibration_merge",
+                "alignment", "iri", "default_wheelbase_m", "wheelbase_m", "wheelbase_estimate", "fast_path", "min_fast_path_passes", "max_disagreement", "calibration_merge",
                 "calibrate_sections", "threads"});
   r.get(node, "", "grid_spacing_m", c.grid_spacing_m);
   r.positive("grid_spacing_m", c.grid_spacing_m);
@@ -78,6 +79,8 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   r.get(node, "", "fast_path", c.fast_path);
   r.get(node, "", "min_fast_path_passes", c.min_fast_path_passes);
   if (c.min_fast_path_passes < 1) r.fail("min_fast_path_passes", "must be >= 1");
+  r.get(node, "", "max_disagreement", c.max_disagreement);
+  if (!(c.max_disagreement >= 0)) r.fail("max_disagreement", "must be >= 0");
   r.get(node, "", "calibrate_sections", c.calibrate_sections);
   r.get(node, "", "threads", c.threads);
   if (const auto m = node["calibration_merge"]) {

@@ -298,6 +298,13 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       }
     }
     r.objective = cr.objective;
+    if (hc && config.max_disagreement > 0 && !(cr.objective <= config.max_disagreement)) {
+      r.status = kStatusInconsistentPasses;
+      r.message += "passes disagree: J = " + std::to_string(cr.objective) + " > max_disagreement " +
+                   std::to_string(config.max_disagreement);
+      r.calibrations.clear();
+      return finish();
+    }
     report_section(section, cr, config, r);
   } catch (const std::exception& e) {
     r.status = kStatusError;

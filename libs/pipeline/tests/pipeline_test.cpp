@@ -27,6 +27,7 @@ TEST(PipelineConfig, DefaultFileMatchesDefaults) {
   EXPECT_EQ(c.min_coverage_margin_m, d.min_coverage_margin_m);
   EXPECT_EQ(c.road_end_allowance_m, d.road_end_allowance_m);
   EXPECT_EQ(c.min_fast_path_passes, d.min_fast_path_passes);
+  EXPECT_EQ(c.max_disagreement, d.max_disagreement);
   EXPECT_EQ(c.map_matching.speed_error_mps, d.map_matching.speed_error_mps);
   EXPECT_EQ(c.min_distinct_vehicles, d.min_distinct_vehicles);
   EXPECT_EQ(c.shortest_wavelength_m, d.shortest_wavelength_m);
@@ -38,6 +39,7 @@ TEST(PipelineConfig, DefaultFileMatchesDefaults) {
   EXPECT_EQ(c.calibration_shortest_wavelength_m, d.calibration_shortest_wavelength_m);
   EXPECT_EQ(c.consensus.half_car_initial, d.consensus.half_car_initial);
   EXPECT_EQ(c.consensus.sprung_initial, d.consensus.sprung_initial);
+  EXPECT_EQ(c.consensus.half_car_start_templates, d.consensus.half_car_start_templates);
 }
 
 TEST(PipelineConfig, ErrorsNameFileAndKey) {
@@ -168,6 +170,29 @@ TEST(SectionSolver, PassShifted8mIsRealigned) {
   const auto e0 = evaluate_profile(id, r0.chainage_m, r0.elevation_m, s.true_profile);
   const auto e = evaluate_profile(id, r.chainage_m, r.elevation_m, s.true_profile);
   EXPECT_NEAR(e.band_error, e0.band_error, 0.05);
+}
+
+TEST(SectionSolver, PassesThatDisagreeAreFlaggedNotAveraged) {
+  const Scenario s = simulate_scenario(small_scenario(VehicleModel::half_car, 3));
+  PipelineConfig pc;
+  std::vector<PassSegment> segs;
+  for (const auto& p : s.passes)
+    for (auto& g : segment_pass(s.network.network, p, pc))
+      if (g.section_id == "R1/fwd/2") segs.push_back(std::move(g));
+  const Section sec = *s.network.network.find_section("R1/fwd/2");
+  const CalibrationBook book = make_calibration_book(pc);
+  const SectionResult r = solve_section(sec, segs, book, pc);
+  ASSERT_TRUE(r.has_profile()) << r.message;
+  std::printf("consistent half-car section: J = %.4f\n", r.objective);
+  EXPECT_LT(r.objective, 0.1);  // far below max_disagreement
+  // The same passes held to a disagreement they cannot meet: flagged, no profile, no calibration.
+  PipelineConfig strict = pc;
+  strict.max_disagreement = 0.5 * r.objective;
+  const SectionResult flagged = solve_section(sec, segs, book, strict);
+  EXPECT_EQ(flagged.status, kStatusInconsistentPasses);
+  EXPECT_FALSE(flagged.has_profile());
+  EXPECT_TRUE(flagged.calibrations.empty());
+  EXPECT_NE(flagged.message.find("passes disagree"), std::string::npos) << flagged.message;
 }
 
 TEST(SectionSolver, InsufficientVehiclesAndFastPathCarry) {

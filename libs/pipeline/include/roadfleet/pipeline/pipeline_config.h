@@ -98,6 +98,15 @@ struct PipelineConfig {
   /// ...but from at least this many passes: one pass's chainage errs by ~0.5 m with 3 m
   /// GPS and its sensor noise is not averaged (IRI errors of 5-13 % measured).
   std::size_t min_fast_path_passes = 3;
+  /// A half-car section whose consensus J (fleet_objective.h: the passes' disagreement
+  /// as a fraction of the consensus profile's power) exceeds this is flagged
+  /// (kStatusInconsistentPasses), not published. For P passes whose independent errors
+  /// have q times the road's power, J ~ q (1 - 1/P) / (1 + q / P): 0.3 is passes whose own
+  /// error is a third of the road they share; consistent half-car sections measure
+  /// J = 0.01-0.1, runaway consensus solves (few noisy vehicles of a mixed fleet)
+  /// 0.4-3. Not applied to sprung masses, whose profiles (x + (m/k) a) disagree at long
+  /// wavelengths even when right (J ~ 0.5 measured on a correct section). 0: off.
+  double max_disagreement = 0.3;
   CalibrationMerge calibration_merge = CalibrationMerge::running_mean;
   /// A vehicle counts as calibrated (anchor / fast path) after this many consensus sections.
   std::size_t calibrate_sections = 2;

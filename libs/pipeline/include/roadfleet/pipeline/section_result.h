@@ -18,6 +18,9 @@ namespace roadfleet {
 inline constexpr const char* kStatusSolved = "solved";
 inline constexpr const char* kStatusFastPath = "calibrated_fast_path";
 inline constexpr const char* kStatusInsufficientVehicles = "insufficient_vehicles";
+/// The passes disagree by more than PipelineConfig::max_disagreement: no profile (flagged,
+/// not averaged), no calibration taken from it.
+inline constexpr const char* kStatusInconsistentPasses = "inconsistent_passes";
 inline constexpr const char* kStatusNoData = "no_data";
 inline constexpr const char* kStatusError = "error";
 
