@@ -214,12 +214,12 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
   r.vehicle_ids = el.vehicle_ids;
   r.n_passes = segs.size();
   r.n_vehicles = r.vehicle_ids.size();
-  r.message = el.reason;
   if (el.path == SolvePath::not_enough) {
     r.status = kStatusInsufficientVehicles;
+    r.message = el.reason;
     return finish();
   }
-  r.message = el.mixed_models ? el.reason : "";
+  if (el.mixed_models) r.message = el.reason;  // the dropped-model note
   const bool hc = el.model == VehicleModel::half_car;
 
   try {
