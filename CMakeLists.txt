@@ -51,7 +51,8 @@ foreach(lib IN LISTS ROADFLEET_LIBS)
 endforeach()
 
 if(ROADFLEET_BUILD_DDS)
-  foreach(dir idl libs/transport services/common services/vehicle-agent services/fleet-solver services/profile-store)
+  foreach(dir idl libs/transport services/common services/vehicle-agent services/fleet-solver services/profile-store
+              services/fleet-web)
     add_subdirectory(${dir})
   endforeach()
 endif()

@@ -2,5 +2,6 @@
 if(ROADFLEET_BUILD_DDS)
   add_subdirectory(interop)
   add_subdirectory(services)
+  add_subdirectory(web)
 endif()
 add_subdirectory(cli)

@@ -9,6 +9,7 @@ packages=(
   libgeographiclib-dev libcli11-dev nlohmann-json3-dev
   cyclonedds-dev cyclonedds-tools
   libboost-dev gnuplot-nox python3
+  libcpp-httplib-dev libjs-leaflet chromium   # fleet-web: HTTP server, local map library, browser test
 )
 missing=()
 for p in "${packages[@]}"; do

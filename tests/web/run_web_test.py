@@ -1,0 +1,252 @@
+#!/usr/bin/env python3
+"""Browser test of fleet-web (label web): headless Chromium against services running a campaign.
+
+Starts profile-store, fleet-solver, fleet-web and one vehicle-agent per vehicle of
+tests/services/e2e/small_scenario.yaml (500 m road, 4 half-cars) on a private loopback
+DDS domain, waits for the stored sections, asks the solver to re-solve one section (so
+its history has two revisions), then loads the pages in headless Chromium and checks what
+the browser rendered (the DOM after the scripts ran):
+  1. map: one section shape (path.rf-section) per section of /api/sections.geojson, as
+     many as the sections stored, the legend, the section list;
+  2. section page: the profile plot (libs/export SVG: consensus path) and the IRI
+     history plot with one point per revision (2), the IRI shown as the API gives it;
+  3. fleet page: one row per calibrated vehicle, a row per service on fleet/health;
+  4. clean shutdown (every service exits 0 on SIGTERM).
+Screenshots of the three pages are kept in --artefacts (the build tree).
+Exit 77 (CTest SKIP_RETURN_CODE) when Chromium cannot start, with the reason.
+Python standard library only.
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.parse
+import urllib.request
+
+SKIP = 77
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    for name in ("fleetctl", "store", "solver", "agent", "web", "source-dir", "artefacts"):
+        ap.add_argument("--" + name, required=True)
+    ap.add_argument("--chromium", default=shutil.which("chromium") or "chromium")
+    a = ap.parse_args()
+    os.makedirs(a.artefacts, exist_ok=True)
+    work = tempfile.mkdtemp(prefix="rf_web.")
+    procs = []  # (name, Popen)
+    ok = False
+    try:
+        ok = run(a, work, procs)
+    finally:
+        for _, p in procs:
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+        for _, p in procs:
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
+        if ok:
+            shutil.rmtree(work, ignore_errors=True)
+        else:
+            print("logs kept in", work)
+    return 0 if ok else 1
+
+
+class Fail(Exception):
+    pass
+
+
+def chromium(a, profile_dir, url, dump=True, screenshot=None, budget_ms=8000):
+    cmd = [a.chromium, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-extensions",
+           "--disable-background-networking", "--disable-sync", "--hide-scrollbars", "--window-size=1280,860",
+           "--user-data-dir=" + profile_dir, "--virtual-time-budget=%d" % budget_ms]
+    if screenshot:
+        cmd.append("--screenshot=" + screenshot)
+    if dump:
+        cmd.append("--dump-dom")
+    cmd.append(url)
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    return r
+
+
+def get(url, timeout=5):
+    with urllib.request.urlopen(url, timeout=timeout) as r:
+        return json.loads(r.read().decode())
+
+
+def run(a, work, procs):
+    # 0. Can Chromium start at all?
+    profile_dir = os.path.join(work, "chromium")
+    try:
+        r = chromium(a, profile_dir, "data:text/html,<p id=x>ok</p>")
+        if r.returncode != 0 or 'id="x"' not in r.stdout:
+            print("SKIP: headless chromium did not start (exit %d): %s" % (r.returncode, r.stderr.strip()[-400:]))
+            sys.exit(SKIP)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        print("SKIP: headless chromium cannot be run (%s): %s" % (a.chromium, e))
+        sys.exit(SKIP)
+
+    env = dict(os.environ)
+    env["ROADFLEET_DDS_DOMAIN"] = str((os.getpid() + 57) % 230)
+    env["ROADFLEET_DDS_PROFILE"] = "rf_participant_udp_loopback"
+    src = a.source_dir
+    scenario = os.path.join(src, "tests/services/e2e/small_scenario.yaml")
+    print("domain", env["ROADFLEET_DDS_DOMAIN"], "work dir", work)
+
+    def start(name, *cmd):
+        log = open(os.path.join(work, name + ".log"), "w")
+        p = subprocess.Popen(list(cmd), stdout=log, stderr=subprocess.STDOUT, env=env)
+        procs.append((name, p))
+        return p
+
+    def fail(msg):
+        for name, _ in procs:
+            path = os.path.join(work, name + ".log")
+            if os.path.exists(path):
+                lines = [l for l in open(path) if "partly covered" not in l]
+                print("==", path)
+                print("".join(lines[-12:]), end="")
+        raise Fail(msg)
+
+    subprocess.run([a.fleetctl, "simulate", "--out", work + "/sc", "--config", scenario], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    roads = work + "/sc/roads.geojson"
+    cfg = os.path.join(src, "config/services")
+    start("profile-store", a.store, "--config", cfg + "/profile-store.yaml", "--db", work + "/store.sqlite",
+          "--roads", roads)
+    start("fleet-solver", a.solver, "--config", cfg + "/fleet-solver.yaml", "--roads", roads, "--state",
+          work + "/solver.sqlite")
+    web = start("fleet-web", a.web, "--config", cfg + "/fleet-web.yaml", "--roads", roads, "--port", "0")
+    port = None
+    for _ in range(300):
+        m = re.search(r"serving http://127\.0\.0\.1:(\d+)/", open(work + "/fleet-web.log").read())
+        if m:
+            port = int(m.group(1))
+            break
+        if web.poll() is not None:
+            fail("fleet-web exited with %d before serving" % web.returncode)
+        time.sleep(0.1)
+    if not port:
+        fail("fleet-web did not log its URL within 30 s")
+    base = "http://127.0.0.1:%d/" % port
+    agents = [start("agent-" + v, a.agent, "--config", cfg + "/vehicle-agent.yaml", "--vehicle-id", v, "--source",
+                    "simulate", "--scenario", scenario, "--spool", "%s/agent-%s.sqlite" % (work, v),
+                    "--exit-when-done") for v in ("veh-01", "veh-02", "veh-03", "veh-04")]
+    for p in agents:
+        if p.wait(timeout=120) != 0:
+            fail("a vehicle agent exited with %d" % p.returncode)
+
+    # Stored sections as fleet-web received them (a late-joining subscriber of the state
+    # topics): at least the 3 inner sections with 4 vehicles, and no change for 3 s.
+    last, stable, sections = None, 0, []
+    deadline = time.time() + 90
+    while time.time() < deadline:
+        sections = get(base + "api/sections")
+        full = sum(s["n_vehicles"] == 4 for s in sections)
+        key = tuple((s["section_id"], s["revision"]) for s in sections)
+        stable = stable + 1 if key == last else 0
+        last = key
+        if full >= 3 and stable >= 3:
+            break
+        time.sleep(1)
+    else:
+        fail("3 sections with 4 vehicles not seen by fleet-web within 90 s: %s" % [s["section_id"] for s in sections])
+    sid = sorted(s["section_id"] for s in sections if s["n_vehicles"] == 4)[0]
+    rev1 = next(s["revision"] for s in sections if s["section_id"] == sid)
+    print("fleet-web holds %d section(s); re-solving %s (revision %d)" % (len(sections), sid, rev1))
+
+    # A second revision of one section: the history plot then has two points.
+    r = subprocess.run([a.fleetctl, "resolve", sid, "--timeout", "60"], capture_output=True, text=True, env=env)
+    if r.returncode != 0:
+        fail("fleetctl resolve %s: %s %s" % (sid, r.stdout, r.stderr))
+    q = "id=" + urllib.parse.quote(sid, safe="")
+    for _ in range(100):
+        s = get(base + "api/section?" + q)
+        if s["revision"] > rev1:
+            break
+        time.sleep(0.2)
+    else:
+        fail("the re-solved revision of %s did not reach fleet-web" % sid)
+    history = get(base + "api/section/history?" + q)
+    if len(history["revisions"]) != 2 or history["source"] != "profile-store":
+        fail("history of %s: expected 2 revisions from the profile store, got %s" % (sid, history))
+    sections = get(base + "api/sections")
+    geo = get(base + "api/sections.geojson")
+    vehicles = get(base + "api/vehicles")
+    services = get(base + "api/services")
+
+    # 1. The map.
+    r = chromium(a, profile_dir, base, screenshot=os.path.join(a.artefacts, "map.png"))
+    dom = r.stdout
+    open(os.path.join(a.artefacts, "map.html"), "w").write(dom)
+    shapes = len(re.findall(r'<path[^>]*class="[^"]*\brf-section\b', dom))
+    legend = len(re.findall(r"<li><span class=\"swatch\"", dom))
+    rows = len(re.findall(r'<a href="section\.html\?id=', dom))
+    drawn = re.search(r'data-sections-drawn="(\d+)"', dom)
+    print("map: %d section shapes drawn (%d in sections.geojson, %d stored), %d legend entries, %d list rows"
+          % (shapes, len(geo["features"]), len(sections), legend, rows))
+    if not (shapes == len(geo["features"]) == len(sections) and shapes >= 3):
+        fail("map: %d shapes, %d GeoJSON features, %d sections" % (shapes, len(geo["features"]), len(sections)))
+    if not drawn or int(drawn.group(1)) != shapes:
+        fail("map: page reports %s sections drawn" % (drawn.group(1) if drawn else "no"))
+    if legend != 6 or rows != len(sections):
+        fail("map: %d legend entries (expected 5 bands + no IRI), %d list rows" % (legend, rows))
+    if len(re.findall(r'class="[^"]*\brf-road\b', dom)) != 1:
+        fail("map: road network not drawn")
+
+    # 2. A section page.
+    r = chromium(a, profile_dir, base + "section.html?" + q, screenshot=os.path.join(a.artefacts, "section.png"))
+    dom = r.stdout
+    open(os.path.join(a.artefacts, "section.html"), "w").write(dom)
+    prof = re.search(r'<div id="profile-plot"[^>]*>(.*?)</div>', dom, re.S)
+    hist = re.search(r'<div id="history-plot"[^>]*>(.*?)</div>', dom, re.S)
+    if not prof or "<svg" not in prof.group(1):
+        fail("section page: no profile plot SVG")
+    consensus = len(re.findall(r'<path d="M[^"]+" fill="none"', prof.group(1)))
+    points = len(re.findall(r'class="rf-point"', hist.group(1))) if hist else 0
+    iri = re.search(r'<span id="iri">([^<]*)</span>', dom)
+    want = "%.2f" % s["iri_m_per_km"]
+    print("section %s: profile plot with %d line path(s), history plot with %d point(s), IRI shown %s (API %s)"
+          % (sid, consensus, points, iri.group(1) if iri else None, want))
+    if consensus < 1 or points != 2 or not iri or iri.group(1) != want:
+        fail("section page: %d profile paths, %d history points, IRI %s" % (consensus, points, iri and iri.group(1)))
+
+    # 3. The fleet page.
+    r = chromium(a, profile_dir, base + "fleet.html", screenshot=os.path.join(a.artefacts, "fleet.png"))
+    dom = r.stdout
+    open(os.path.join(a.artefacts, "fleet.html"), "w").write(dom)
+    vrows = len(re.findall(r'<tr id="vehicle-', dom))
+    kinds = set(re.findall(r'<td>(profile-store|fleet-solver|fleet-web|vehicle-agent)</td>', dom))
+    print("fleet page: %d vehicle row(s) (%d calibrations), service kinds %s" % (vrows, len(vehicles), sorted(kinds)))
+    if vrows != len(vehicles) or vrows < 1 or not {"profile-store", "fleet-solver", "fleet-web"} <= kinds:
+        fail("fleet page: %d vehicle rows for %d calibrations, kinds %s" % (vrows, len(vehicles), kinds))
+
+    # 4. Clean shutdown.
+    for name, p in procs:
+        if p.poll() is None:
+            p.send_signal(signal.SIGTERM)
+            try:
+                rc = p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                fail("%s did not stop within 20 s of SIGTERM" % name)
+            if rc != 0:
+                fail("%s exited with %d after SIGTERM" % (name, rc))
+    print("screenshots in", a.artefacts)
+    print("PASS")
+    return True
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main())
+    except Fail as e:
+        print("FAIL:", e)
+        sys.exit(1)
