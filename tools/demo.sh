@@ -7,9 +7,19 @@
 # 100) and publishes its passes; waits until the profiles are stored, prints the section
 # table, writes the map (GeoJSON) and plots (fleetctl export), compares with the truth,
 # and shuts everything down (SIGTERM, exit codes checked; also on Ctrl-C).
+# fleet-web serves the web page of the same services (URL printed; port
+# ${ROADFLEET_WEB_PORT:-8642}, any free port if that one is taken); with --keep the store,
+# solver and fleet-web keep running after the demo until Ctrl-C.
 # If profile-store or fleetctl's DDS commands are not built, falls back to `fleetctl solve`.
 # Outputs land in ${ROADFLEET_DEMO_DIR:-out/demo}.
 set -euo pipefail
+keep=0
+for a in "$@"; do
+  case $a in
+    --keep) keep=1 ;;
+    *) echo "usage: tools/demo.sh [--keep]   (--keep: services and the web page stay up until Ctrl-C)"; exit 2 ;;
+  esac
+done
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
 "$root/tools/build.sh"
@@ -18,6 +28,7 @@ fleetctl=$build/tools/fleetctl/fleetctl
 store=$build/services/profile-store/profile-store
 solver=$build/services/fleet-solver/fleet-solver
 agent=$build/services/vehicle-agent/vehicle-agent
+web=$build/services/fleet-web/fleet-web
 scenario=$root/config/scenario/demo.yaml
 out=${ROADFLEET_DEMO_DIR:-$root/out/demo}
 timeout_s=${ROADFLEET_DEMO_TIMEOUT_S:-300}
@@ -52,7 +63,7 @@ shutdown() {  # SIGTERM every service still running, wait, report exit codes
   pids=() names=()
   return $failed
 }
-trap 'echo; echo "interrupted: stopping the services"; shutdown || true; exit 130' INT TERM
+trap 'echo; if [[ ${kept:-0} == 1 ]]; then echo "stopping the services"; shutdown && exit 0; exit 1; fi; echo "interrupted: stopping the services"; shutdown || true; exit 130' INT TERM
 trap 'shutdown > /dev/null 2>&1 || true' EXIT
 start() {  # start NAME CMD...
   local name=$1; shift
@@ -65,6 +76,27 @@ start profile-store "$store" --config "$root/config/services/profile-store.yaml"
   --roads "$out/scenario/roads.geojson"
 start fleet-solver "$solver" --config "$root/config/services/fleet-solver.yaml" --roads "$out/scenario/roads.geojson" \
   --state "$out/var/fleet-solver.sqlite"
+web_url=""
+start_web() {  # start_web PORT: fleet-web on PORT; sets web_url once it serves
+  start fleet-web "$web" --config "$root/config/services/fleet-web.yaml" --roads "$out/scenario/roads.geojson" --port "$1"
+  local i
+  for i in $(seq 1 100); do
+    web_url=$(grep -o 'serving http://[^ ]*' "$out/logs/fleet-web.log" 2>/dev/null | sed 's/serving //') || true
+    [[ -n $web_url ]] && return 0
+    kill -0 "${pids[-1]}" 2>/dev/null || break
+    sleep 0.1
+  done
+  return 1
+}
+if [[ -x $web ]]; then
+  if ! start_web "${ROADFLEET_WEB_PORT:-8642}"; then
+    rc=0; wait "${pids[-1]}" 2>/dev/null || rc=$?
+    unset 'pids[-1]' 'names[-1]'
+    mv "$out/logs/fleet-web.log" "$out/logs/fleet-web-first.log"
+    start_web 0 || echo "fleet-web did not start (log: $out/logs/fleet-web.log)"
+  fi
+  [[ -n $web_url ]] && echo "web page: $web_url (map, sections, fleet; updates live)"
+fi
 vehicles=$(ls "$out/scenario/passes" | sed 's/_.*//' | sort -u)
 agent_pids=()
 for v in $vehicles; do
@@ -107,6 +139,11 @@ echo "accuracy against the simulated truth:"
 "$fleetctl" evaluate --solve "$out/export" --truth "$out/scenario/truth" --out "$out/evaluation.csv" | tail -n 2
 echo
 "$fleetctl" status --timeout 3 || true
+if [[ $keep == 1 ]]; then
+  kept=1
+  echo "--keep: profile-store, fleet-solver${web_url:+ and fleet-web} keep running${web_url:+; web page: $web_url}. Ctrl-C stops them."
+  while :; do sleep 3600 & wait $! || true; done
+fi
 echo "stopping the services"
 if shutdown; then echo "all services stopped cleanly"; else echo "a service did not stop cleanly"; exit 1; fi
 echo "demo outputs in $out"

@@ -4,12 +4,12 @@
 Starts profile-store, fleet-solver, fleet-web and one vehicle-agent per vehicle of
 tests/services/e2e/small_scenario.yaml (500 m road, 4 half-cars) on a private loopback
 DDS domain, waits for the stored sections, asks the solver to re-solve one section (so
-its history has two revisions), then loads the pages in headless Chromium and checks what
+its history has at least two revisions), then loads the pages in headless Chromium and checks what
 the browser rendered (the DOM after the scripts ran):
   1. map: one section shape (path.rf-section) per section of /api/sections.geojson, as
      many as the sections stored, the legend, the section list;
   2. section page: the profile plot (libs/export SVG: consensus path) and the IRI
-     history plot with one point per revision (2), the IRI shown as the API gives it;
+     history plot with one point per revision (>= 2), the IRI shown as the API gives it;
   3. fleet page: one row per calibrated vehicle, a row per service on fleet/health;
   4. clean shutdown (every service exits 0 on SIGTERM).
 Screenshots of the three pages are kept in --artefacts (the build tree).
@@ -64,9 +64,9 @@ class Fail(Exception):
     pass
 
 
-def chromium(a, profile_dir, url, dump=True, screenshot=None, budget_ms=8000):
+def chromium(a, profile_dir, url, dump=True, screenshot=None, budget_ms=8000, height=860):
     cmd = [a.chromium, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-extensions",
-           "--disable-background-networking", "--disable-sync", "--hide-scrollbars", "--window-size=1280,860",
+           "--disable-background-networking", "--disable-sync", "--hide-scrollbars", "--window-size=1280,%d" % height,
            "--user-data-dir=" + profile_dir, "--virtual-time-budget=%d" % budget_ms]
     if screenshot:
         cmd.append("--screenshot=" + screenshot)
@@ -176,8 +176,9 @@ def run(a, work, procs):
     else:
         fail("the re-solved revision of %s did not reach fleet-web" % sid)
     history = get(base + "api/section/history?" + q)
-    if len(history["revisions"]) != 2 or history["source"] != "profile-store":
-        fail("history of %s: expected 2 revisions from the profile store, got %s" % (sid, history))
+    revs = [r["revision"] for r in history["revisions"]]
+    if revs != list(range(1, s["revision"] + 1)) or history["source"] != "profile-store" or len(revs) < 2:
+        fail("history of %s: expected revisions 1..%d from the profile store, got %s" % (sid, s["revision"], history))
     sections = get(base + "api/sections")
     geo = get(base + "api/sections.geojson")
     vehicles = get(base + "api/vehicles")
@@ -203,20 +204,21 @@ def run(a, work, procs):
         fail("map: road network not drawn")
 
     # 2. A section page.
-    r = chromium(a, profile_dir, base + "section.html?" + q, screenshot=os.path.join(a.artefacts, "section.png"))
+    r = chromium(a, profile_dir, base + "section.html?" + q, screenshot=os.path.join(a.artefacts, "section.png"),
+                 height=1500)
     dom = r.stdout
     open(os.path.join(a.artefacts, "section.html"), "w").write(dom)
     prof = re.search(r'<div id="profile-plot"[^>]*>(.*?)</div>', dom, re.S)
     hist = re.search(r'<div id="history-plot"[^>]*>(.*?)</div>', dom, re.S)
     if not prof or "<svg" not in prof.group(1):
         fail("section page: no profile plot SVG")
-    consensus = len(re.findall(r'<path d="M[^"]+" fill="none"', prof.group(1)))
+    consensus = len(re.findall(r'<path d="\s*M[^"]+" fill="none"', prof.group(1)))
     points = len(re.findall(r'class="rf-point"', hist.group(1))) if hist else 0
     iri = re.search(r'<span id="iri">([^<]*)</span>', dom)
     want = "%.2f" % s["iri_m_per_km"]
     print("section %s: profile plot with %d line path(s), history plot with %d point(s), IRI shown %s (API %s)"
           % (sid, consensus, points, iri.group(1) if iri else None, want))
-    if consensus < 1 or points != 2 or not iri or iri.group(1) != want:
+    if consensus < 1 or points != len(revs) or not iri or iri.group(1) != want:
         fail("section page: %d profile paths, %d history points, IRI %s" % (consensus, points, iri and iri.group(1)))
 
     # 3. The fleet page.

@@ -61,12 +61,17 @@ void FleetView::put(const fleet::Health& h, std::int64_t received_unix_ns) {
   auto it = services_.find(s.service_id);
   if (it != services_.end() && h.unix_ns() < it->second.unix_ns) return;  // reordered: keep the newer
   services_[s.service_id] = std::move(s);
-  ++version_;
+  ++health_version_;
 }
 
 std::uint64_t FleetView::version() const {
   std::lock_guard lk(mu_);
   return version_;
+}
+
+std::uint64_t FleetView::health_version() const {
+  std::lock_guard lk(mu_);
+  return health_version_;
 }
 
 FleetViewCounters FleetView::counters() const {

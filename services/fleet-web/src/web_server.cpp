@@ -166,7 +166,7 @@ struct WebServer::Impl {
                       kJson);
     });
     get("/api/version", [this](const httplib::Request&, httplib::Response& res) {
-      res.set_content(json{{"version", view.version()}}.dump(), kJson);
+      res.set_content(json{{"version", view.version()}, {"health_version", view.health_version()}}.dump(), kJson);
     });
     get("/api/roads.geojson", [this](const httplib::Request&, httplib::Response& res) {
       const json fc = view.network() ? road_network_to_geojson(*view.network())

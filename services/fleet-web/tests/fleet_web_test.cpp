@@ -101,6 +101,8 @@ TEST(FleetView, HealthKeepsTheLatestPerService) {
   h.state("running");
   h.unix_ns(200);
   view.put(h, 1000);
+  EXPECT_EQ(view.health_version(), 1u);
+  EXPECT_EQ(view.version(), 0u);  // sections and calibrations only
   h.state("starting");
   h.unix_ns(100);  // older sample arriving late
   view.put(h, 1001);

@@ -51,12 +51,13 @@ rf.setStatus = function (text, isError) {
 };
 
 // Calls refresh() now and again whenever /api/version changes (polled every period_ms):
-// updates appear without a reload.
-rf.live = async function (periodMs, refresh) {
+// updates appear without a reload. withHealth: also when a fleet/health sample arrived.
+rf.live = async function (periodMs, refresh, withHealth) {
   let seen = null;
   const tick = async () => {
     try {
-      const v = (await rf.fetchJson("api/version")).version;
+      const j = await rf.fetchJson("api/version");
+      const v = withHealth ? j.version + "." + j.health_version : String(j.version);
       if (v !== seen) {
         seen = v;
         await refresh();

@@ -17,5 +17,5 @@
         `<td>${rf.esc(s.state)}${stale ? " (silent)" : ""}</td><td>${s.pid}</td><td>${rf.fmt(s.age_s, 1)} s ago</td><td>${counters}</td></tr>`;
     }).join("") || `<tr><td colspan="6">no services seen on fleet/health</td></tr>`;
   };
-  rf.live(config.poll_period_ms, refresh);
+  rf.live(config.poll_period_ms, refresh, true);
 })().catch((e) => rf.setStatus("error: " + e.message, true));

@@ -7,8 +7,8 @@
 // service. No DDS calls here: main wires the subscribers to put().
 //
 // Thread safety: every member may be called from any thread (one mutex); readers get
-// copies. version() grows by one with every accepted change, so pages poll it to know
-// when to fetch again.
+// copies. version() grows by one with every accepted section or calibration,
+// health_version() with every health sample, so pages poll them to know when to fetch again.
 #include <cstdint>
 #include <map>
 #include <mutex>
@@ -64,6 +64,7 @@ class FleetView {
   void put(const fleet::Health& sample, std::int64_t received_unix_ns);
 
   std::uint64_t version() const;
+  std::uint64_t health_version() const;
   FleetViewCounters counters() const;
   const std::optional<RoadNetwork>& network() const { return network_; }
 
@@ -80,7 +81,7 @@ class FleetView {
  private:
   std::optional<RoadNetwork> network_;
   mutable std::mutex mu_;
-  std::uint64_t version_ = 0;
+  std::uint64_t version_ = 0, health_version_ = 0;
   FleetViewCounters counters_;
   std::map<std::string, SectionProfileRecord> sections_;
   std::map<std::string, std::vector<SectionRevision>> revisions_;

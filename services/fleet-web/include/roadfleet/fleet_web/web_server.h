@@ -4,7 +4,8 @@
 //   /                          map (static_dir/index.html); /section.html?id=..., /fleet.html
 //   /leaflet/...               Leaflet from leaflet_dir (Debian libjs-leaflet)
 //   /api/config                IRI bands, base tiles (off when tiles_url is empty), poll period
-//   /api/version               {"version": n}: grows with every change (pages poll it)
+//   /api/version               {"version": n, "health_version": m}: grow with every section or
+//                              calibration / health sample (pages poll them)
 //   /api/roads.geojson         the road network
 //   /api/sections              JSON; ?road=&direction=&iri_min=&iri_max= filter every list
 //   /api/sections.geojson      libs/export GeoJSON + iri_band
