@@ -144,6 +144,7 @@ if [[ $keep == 1 ]]; then
   echo "--keep: profile-store, fleet-solver${web_url:+ and fleet-web} keep running${web_url:+; web page: $web_url}. Ctrl-C stops them."
   while :; do sleep 3600 & wait $! || true; done
 fi
+[[ -n $web_url ]] && echo "web page $web_url stops with the services (tools/demo.sh --keep keeps them up)"
 echo "stopping the services"
 if shutdown; then echo "all services stopped cleanly"; else echo "a service did not stop cleanly"; exit 1; fi
 echo "demo outputs in $out"
