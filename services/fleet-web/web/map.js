@@ -3,7 +3,7 @@
 
 (async function () {
   const config = await rf.fetchJson("api/config");
-  const map = L.map("map", { zoomControl: true, preferCanvas: false });
+  const map = L.map("map", { zoomControl: true, zoomSnap: 0.25 });  // fractional zoom: the network fills the view
   if (config.tiles_url) L.tileLayer(config.tiles_url, { maxZoom: 19, attribution: config.tiles_attribution }).addTo(map);
   L.control.scale({ metric: true, imperial: false }).addTo(map);
 
