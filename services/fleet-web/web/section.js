@@ -13,6 +13,8 @@
     ["api/section/plot.svg?" + q, "plot SVG"], ["api/section/history?" + q, "history JSON"],
   ].map(([u, t]) => `<a href="${u}">${t}</a>`).join(" ");
 
+  // RMS spread of the passes about the consensus (named band_uncertainty_m before pass_spread_rms_m).
+  const spreadOf = (x) => x.pass_spread_rms_m !== undefined ? x.pass_spread_rms_m : x.band_uncertainty_m;
   const refresh = async () => {
     const s = await rf.fetchJson("api/section?" + q);
     const band = s.iri_band >= 0 ? config.iri_bands[s.iri_band] : null;
@@ -26,7 +28,7 @@
       ["IRI", `<span id="iri">${rf.fmt(s.iri_m_per_km, 2)}</span> m/km` +
         (band ? ` <span class="swatch" style="background:${band.colour}"></span>${rf.esc(band.label)}` : "")],
       ["IRI interval", `<span id="iri-interval">${interval}</span>`],
-      ["profile uncertainty", `${rf.fmt(s.band_uncertainty_m * 1000, 2)} mm RMS spread of the passes about the consensus`],
+      ["pass spread", `${rf.fmt(spreadOf(s) * 1000, 2)} mm RMS of the passes about the consensus profile`],
       ["ISO 8608 class", rf.esc(s.iso8608_class || "–")],
       ["vehicles", `${s.n_vehicles}: ${vehicles}`],
       ["passes", String(s.n_passes)],
@@ -38,8 +40,9 @@
 
     const h = await rf.fetchJson("api/section/history?" + q);
     const revs = h.revisions;
-    const lo = revs.map((r) => s.iri_interval_m_per_km && r.iri_low_m_per_km !== undefined ? r.iri_low_m_per_km : NaN);
-    const hi = revs.map((r) => s.iri_interval_m_per_km && r.iri_high_m_per_km !== undefined ? r.iri_high_m_per_km : NaN);
+    // Interval bars where a revision carries one (iri_low/high_m_per_km; null: unknown).
+    const num = (v) => (v === null || v === undefined ? NaN : v);
+    const lo = revs.map((r) => num(r.iri_low_m_per_km)), hi = revs.map((r) => num(r.iri_high_m_per_km));
     document.getElementById("history-plot").innerHTML = rf.svgPlot({
       cls: "rf-history", xLabel: "revision", yLabel: "IRI (m/km)", integerX: true, yFromZero: true,
       series: [{ x: revs.map((r) => r.revision), y: revs.map((r) => r.iri_m_per_km), lo, hi, points: true, colour: "#d62728" }],
@@ -49,7 +52,7 @@
       (h.note ? " (" + h.note + ")" : "");
     document.querySelector("#history tbody").innerHTML = revs.slice().reverse().map((r) =>
       `<tr><td>${r.revision}</td><td>${rf.time(r.updated_unix_ns)}</td><td>${rf.fmt(r.iri_m_per_km, 3)}</td><td>${rf.esc(r.iso8608_class)}</td>` +
-      `<td>${r.n_vehicles}</td><td>${r.n_passes}</td><td>${rf.fmt(r.band_uncertainty_m * 1000, 2)}</td></tr>`).join("");
+      `<td>${r.n_vehicles}</td><td>${r.n_passes}</td><td>${rf.fmt(spreadOf(r) * 1000, 2)}</td></tr>`).join("");
   };
   rf.live(config.poll_period_ms, refresh);
 })().catch((e) => rf.setStatus("error: " + e.message, true));
