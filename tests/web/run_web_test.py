@@ -7,7 +7,8 @@ DDS domain, waits for the stored sections, asks the solver to re-solve one secti
 its history has at least two revisions), then loads the pages in headless Chromium and checks what
 the browser rendered (the DOM after the scripts ran):
   1. map: one section shape (path.rf-section) per section of /api/sections.geojson, as
-     many as the sections stored, the legend, the section list;
+     many as the sections stored, the legend, the section list; filtered by IRI through
+     its address (?iri_min=median), as many shapes as /api/sections?iri_min= returns;
   2. section page: the profile plot (libs/export SVG: consensus path) and the IRI
      history plot with one point per revision (>= 2), the IRI shown as the API gives it;
   3. fleet page: one row per calibrated vehicle, a row per service on fleet/health;
@@ -202,6 +203,16 @@ def run(a, work, procs):
         fail("map: %d legend entries (expected 5 bands + no IRI), %d list rows" % (legend, rows))
     if len(re.findall(r'class="[^"]*\brf-road\b', dom)) != 1:
         fail("map: road network not drawn")
+
+    # 1b. The map filtered through its address: the shapes the API's filter keeps.
+    iris = sorted(x["iri_m_per_km"] for x in sections)
+    cut = "%.4f" % ((iris[len(iris) // 2 - 1] + iris[len(iris) // 2]) / 2 if len(iris) % 2 == 0 else iris[len(iris) // 2])
+    want_n = len(get(base + "api/sections?iri_min=" + cut))
+    r = chromium(a, profile_dir, base + "?iri_min=" + cut)
+    got_n = len(re.findall(r'<path[^>]*class="[^"]*\brf-section\b', r.stdout))
+    print("map filtered to IRI >= %s m/km: %d shapes (API: %d sections)" % (cut, got_n, want_n))
+    if got_n != want_n or not 0 < want_n < len(sections):
+        fail("filtered map: %d shapes, API %d of %d sections" % (got_n, want_n, len(sections)))
 
     # 2. A section page.
     r = chromium(a, profile_dir, base + "section.html?" + q, screenshot=os.path.join(a.artefacts, "section.png"),

@@ -67,7 +67,18 @@
     document.getElementById("count").textContent = `${shapes.length} of ${features.length} sections shown`;
     document.body.dataset.sectionsDrawn = shapes.length;
   };
-  for (const id of ["f-road", "f-dir", "f-iri-min", "f-iri-max"]) document.getElementById(id).addEventListener("input", draw);
+  // Filters may come in the address (?road=R1&direction=fwd&iri_min=2&iri_max=4, as the
+  // /api/sections parameters), so a filtered map can be linked; changes are written back.
+  const inputs = { road: "f-road", direction: "f-dir", iri_min: "f-iri-min", iri_max: "f-iri-max" };
+  const params = new URLSearchParams(window.location.search);
+  for (const [k, id] of Object.entries(inputs)) if (params.has(k)) document.getElementById(id).value = params.get(k);
+  const onFilter = () => {
+    const p = new URLSearchParams();
+    for (const [k, id] of Object.entries(inputs)) if (document.getElementById(id).value) p.set(k, document.getElementById(id).value);
+    history.replaceState(null, "", p.toString() ? "?" + p : window.location.pathname);
+    draw();
+  };
+  for (const id of Object.values(inputs)) document.getElementById(id).addEventListener("input", onFilter);
 
   rf.live(config.poll_period_ms, async () => {
     const fc = await rf.fetchJson("api/sections.geojson");
