@@ -12,6 +12,10 @@
 # solver and fleet-web keep running after the demo until Ctrl-C.
 # If profile-store or fleetctl's DDS commands are not built, falls back to `fleetctl solve`.
 # Outputs land in ${ROADFLEET_DEMO_DIR:-out/demo}.
+# --secure (or ROADFLEET_DDS_SECURITY=1): the same demo with DDS Security on: certificates,
+# signed governance and permissions per role made by tools/security/make_certs.sh into
+# OUT/security (unless ROADFLEET_DDS_SECURITY_DIR names one), every participant
+# authenticated (PKI-DH), encrypted (AES-GCM) and limited to its role's topics.
 set -euo pipefail
 keep=0
 for a in "$@"; do
@@ -21,6 +25,15 @@ for a in "$@"; do
   esac
 done
 root=$(cd "$(dirname "$0")/.." && pwd)
+secure=0
+case ${ROADFLEET_DDS_SECURITY:-0} in 1|true|on|yes) secure=1 ;; esac
+for a in "$@"; do
+  case $a in
+    --secure) secure=1 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    *) echo "demo.sh: unknown argument $a (expected --secure)" >&2; exit 2 ;;
+  esac
+done
 "$root/tools/setup.sh"
 "$root/tools/build.sh"
 build=${ROADFLEET_BUILD_DIR:-$root/build}
@@ -52,6 +65,16 @@ offline() {
 
 export ROADFLEET_DDS_DOMAIN=$(( $$ % 230 ))
 export ROADFLEET_DDS_PROFILE=rf_participant_udp_loopback
+if [[ $secure == 1 ]]; then
+  if [[ -z ${ROADFLEET_DDS_SECURITY_DIR:-} ]]; then
+    "$root/tools/security/make_certs.sh" "$out/security" --days 30 | sed 's/^/security: /'
+    export ROADFLEET_DDS_SECURITY_DIR=$out/security
+  fi
+  export ROADFLEET_DDS_SECURITY=1
+  unset ROADFLEET_DDS_SECURITY_ROLE  # each program authenticates as its own role
+else
+  export ROADFLEET_DDS_SECURITY=0
+fi
 names=() pids=()
 shutdown() {  # SIGTERM every service still running, wait, report exit codes
   local failed=0 i rc
@@ -71,7 +94,7 @@ start() {  # start NAME CMD...
   pids+=($!) names+=("$name")
 }
 
-echo "DDS domain $ROADFLEET_DDS_DOMAIN (UDP loopback); logs in $out/logs"
+echo "DDS domain $ROADFLEET_DDS_DOMAIN (UDP loopback$([[ $secure == 1 ]] && echo ", DDS Security on: $ROADFLEET_DDS_SECURITY_DIR")); logs in $out/logs"
 start profile-store "$store" --config "$root/config/services/profile-store.yaml" --db "$out/var/profile-store.sqlite" \
   --roads "$out/scenario/roads.geojson"
 start fleet-solver "$solver" --config "$root/config/services/fleet-solver.yaml" --roads "$out/scenario/roads.geojson" \

@@ -10,6 +10,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libboost-dev gnuplot-nox python3
   libcpp-httplib-dev libjs-leaflet chromium   # fleet-web: HTTP server, local map library, browser test
+  openssl
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -8,6 +8,13 @@ dds:
   # Every participant of a domain must use the same one.
   participant_profile: rf_participant_udp_loopback
   qos_file: qos_profiles.xml                     # relative to this file
+# DDS Security (PKI-DH, Access-Permissions, AES-GCM-GMAC; docs/topics.md "Security"): off by
+# default. `dir` holds what tools/security/make_certs.sh DIR made; each program authenticates
+# with its role's certificate. Environment overrides: ROADFLEET_DDS_SECURITY=1|0,
+# ROADFLEET_DDS_SECURITY_DIR, ROADFLEET_DDS_SECURITY_ROLE (e.g. fleetctl-admin for resolve).
+security:
+  enabled: false
+  dir: ../../var/security                        # relative to this file
 services:
   fleet_solver: fleet-solver-1
   profile_store: profile-store-1

@@ -48,6 +48,12 @@ int parse_domain(const std::string& text, const std::string& origin, const YAML:
   return static_cast<int>(v);
 }
 
+bool parse_bool(const std::string& text, const std::string& origin, const YAML::Node& node, const std::string& field) {
+  if (text == "true" || text == "1" || text == "on" || text == "yes") return true;
+  if (text == "false" || text == "0" || text == "off" || text == "no") return false;
+  fail(origin, node, field, "must be true or false (got '" + text + "')");
+}
+
 }  // namespace
 
 DdsConfig DdsConfig::parse(const std::string& yaml_text, const std::filesystem::path& base_dir,
@@ -89,6 +95,22 @@ DdsConfig DdsConfig::parse(const std::string& yaml_text, const std::filesystem::
       cfg.service_ids[name] = kv.second.as<std::string>();
     }
   }
+  if (const YAML::Node sec = root["security"]) {
+    if (!sec.IsMap()) fail(origin, sec, "security", "must be a map {enabled, dir}");
+    for (const auto& kv : sec) {
+      const auto key = kv.first.as<std::string>();
+      if (key != "enabled" && key != "dir") fail(origin, kv.first, "security." + key, "unknown key (expected enabled, dir)");
+    }
+    if (const YAML::Node en = sec["enabled"]) {
+      if (!en.IsScalar()) fail(origin, en, "security.enabled", "must be true or false");
+      cfg.security.enabled = parse_bool(en.as<std::string>(), origin, en, "security.enabled");
+    }
+    if (sec["dir"]) {
+      std::filesystem::path d(scalar(sec, "dir", "security.dir", origin));
+      if (d.is_relative()) d = base_dir / d;
+      cfg.security.dir = std::filesystem::absolute(d.lexically_normal());
+    }
+  }
   return cfg;
 }
 
@@ -109,6 +131,40 @@ void DdsConfig::apply_env_overrides() {
       throw ConfigError(std::string("environment: field 'ROADFLEET_DDS_QOS_FILE': file not found: ") + q);
     qos_file = std::filesystem::absolute(q);
   }
+  if (const char* e = std::getenv("ROADFLEET_DDS_SECURITY"); e && *e)
+    security.enabled = parse_bool(e, "environment", YAML::Node(), "ROADFLEET_DDS_SECURITY");
+  if (const char* d = std::getenv("ROADFLEET_DDS_SECURITY_DIR"); d && *d)
+    security.dir = std::filesystem::absolute(d).lexically_normal();
+  if (const char* r = std::getenv("ROADFLEET_DDS_SECURITY_ROLE"); r && *r) security.role = r;
+}
+
+std::vector<std::pair<std::string, std::string>> DdsSecurity::participant_properties() const {
+  if (role.empty()) throw ConfigError("DDS security: no role set for this participant (ROADFLEET_DDS_SECURITY_ROLE)");
+  if (role.find('/') != std::string::npos || role == "." || role == "..")
+    throw ConfigError("DDS security: role '" + role + "': expected a role name such as fleet-solver, not a path");
+  if (dir.empty())
+    throw ConfigError("DDS security: field 'security.dir' (or ROADFLEET_DDS_SECURITY_DIR): missing; "
+                      "make the files with tools/security/make_certs.sh DIR");
+  const auto need = [&](const std::filesystem::path& f, const std::string& what) {
+    if (!std::filesystem::is_regular_file(f))
+      throw ConfigError("DDS security: " + what + " of role '" + role + "' not found: " + f.string() +
+                        " (tools/security/make_certs.sh makes it)");
+    return "file://" + f.string();  // Fast DDS 2.9 takes file://PATH (PATH absolute here)
+  };
+  const std::filesystem::path rd = dir / role;
+  // Property names of the Fast DDS 2.9 builtin plugins (Fast DDS docs, "Security").
+  return {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", need(dir / "identity_ca.pem", "identity CA certificate")},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", need(rd / "cert.pem", "identity certificate")},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", need(rd / "key.pem", "private key")},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca",
+       need(dir / "permissions_ca.pem", "permissions CA certificate")},
+      {"dds.sec.access.builtin.Access-Permissions.governance", need(dir / "governance.p7s", "signed governance")},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", need(rd / "permissions.p7s", "signed permissions")},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
 }
 
 std::string DdsConfig::service_id(const std::string& name, const std::string& fallback) const {

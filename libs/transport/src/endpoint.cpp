@@ -79,6 +79,15 @@ struct WriterCore::Impl : fdds::DataWriterListener {
   }
 };
 
+namespace {
+// Why Fast DDS returns no endpoint: the QoS, or, when secured, the role's permissions.
+std::string refusal_reasons(const ParticipantState& state) {
+  if (state.security_role.empty()) return "unknown profile or inconsistent QoS";
+  return "not permitted to DDS Security role '" + state.security_role +
+         "' (config/dds/security/permissions/" + state.security_role + ".xml), or unknown profile or inconsistent QoS";
+}
+}  // namespace
+
 WriterCore::WriterCore(const Participant& participant, std::string_view topic, std::string_view profile,
                        fdds::TopicDataType* type)
     : impl_(std::make_unique<Impl>()) {
@@ -90,7 +99,7 @@ WriterCore::WriterCore(const Participant& participant, std::string_view topic, s
   if (!impl_->writer) {
     impl_->state->release_topic(impl_->topic);
     throw TransportError("DDS: cannot create DataWriter for topic '" + impl_->topic_name + "' from profile '" +
-                         std::string(profile) + "' (unknown profile or inconsistent QoS, see Fast DDS log)");
+                         std::string(profile) + "' (" + refusal_reasons(*impl_->state) + ", see Fast DDS log)");
   }
 }
 
@@ -201,7 +210,7 @@ ReaderCore::ReaderCore(const Participant& participant, std::string_view topic, s
     impl_->type.delete_data(impl_->buffer);
     impl_->state->release_topic(impl_->topic);
     throw TransportError("DDS: cannot create DataReader for topic '" + impl_->topic_name + "' from profile '" +
-                         std::string(profile) + "' (unknown profile or inconsistent QoS, see Fast DDS log)");
+                         std::string(profile) + "' (" + refusal_reasons(*impl_->state) + ", see Fast DDS log)");
   }
 }
 

@@ -78,25 +78,45 @@ void ParticipantState::release_topic(fdds::Topic* topic) {
 
 }  // namespace detail
 
-Participant::Participant(const DdsConfig& config)
-    : Participant(config.qos_file, config.participant_profile, config.domain_id) {}
+Participant::Participant(const DdsConfig& config, fdds::DomainParticipantListener* listener)
+    : Participant(config.qos_file, config.participant_profile, config.domain_id,
+                  config.security.enabled ? &config.security : nullptr, listener) {}
 
-Participant::Participant(const std::filesystem::path& qos_file, std::string_view participant_profile, int domain_id) {
+Participant::Participant(const std::filesystem::path& qos_file, std::string_view participant_profile, int domain_id)
+    : Participant(qos_file, participant_profile, domain_id, nullptr, nullptr) {}
+
+Participant::Participant(const std::filesystem::path& qos_file, std::string_view participant_profile, int domain_id,
+                         const DdsSecurity* security, fdds::DomainParticipantListener* listener) {
   if (domain_id < 0 || domain_id > kMaxDomainId)
     throw TransportError("DDS: domain id " + std::to_string(domain_id) + " outside 0.." + std::to_string(kMaxDomainId));
   load_profiles(qos_file);
   auto state = std::make_shared<detail::ParticipantState>();
   state->profile = std::string(participant_profile);
   state->domain_id = domain_id;
-  state->participant =
-      fdds::DomainParticipantFactory::get_instance()->create_participant_with_profile(domain_id, state->profile);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(state->profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw TransportError("DDS: participant profile '" + state->profile + "' not found in " + qos_file.string());
+  if (security) {
+    // The security files depend on the role and the run directory, not on the QoS: they are
+    // participant properties added here to the XML profile's QoS (docs/decisions.md).
+    for (auto& [name, value] : security->participant_properties())
+      qos.properties().properties().emplace_back(name, value);
+    state->security_role = security->role;
+  }
+  state->participant = factory->create_participant(domain_id, qos, listener, fdds::StatusMask::none());
   if (!state->participant)
     throw TransportError("DDS: cannot create participant from profile '" + state->profile + "' (file " +
-                         qos_file.string() + ", domain " + std::to_string(domain_id) + ")");
+                         qos_file.string() + ", domain " + std::to_string(domain_id) +
+                         (security ? ", DDS Security role '" + security->role + "' from " + security->dir.string() +
+                                         ": certificate, key, governance or permissions rejected (see the Fast DDS log)"
+                                   : std::string()) +
+                         ")");
   state->publisher = state->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   state->subscriber = state->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!state->publisher || !state->subscriber) throw TransportError("DDS: cannot create publisher/subscriber");
-  spdlog::debug("DDS participant '{}' on domain {}", state->profile, domain_id);
+  spdlog::debug("DDS participant '{}' on domain {}{}", state->profile, domain_id,
+                security ? ", secured as " + security->role : std::string());
   state_ = std::move(state);
 }
 
@@ -106,6 +126,7 @@ Participant& Participant::operator=(Participant&&) noexcept = default;
 
 int Participant::domain_id() const { return state_->domain_id; }
 const std::string& Participant::profile() const { return state_->profile; }
+const std::string& Participant::security_role() const { return state_->security_role; }
 fdds::DomainParticipant* Participant::native() const { return state_->participant; }
 
 }  // namespace roadfleet::transport

@@ -18,6 +18,7 @@ struct ParticipantState {
   eprosima::fastdds::dds::Subscriber* subscriber = nullptr;
   std::string profile;
   int domain_id = 0;
+  std::string security_role;  ///< empty when unsecured
 
   ~ParticipantState();
 

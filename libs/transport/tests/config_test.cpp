@@ -64,3 +64,58 @@ TEST(TransportConfig, EnvironmentOverridesDomain) {
   }
   ::unsetenv("ROADFLEET_DDS_DOMAIN");
 }
+
+TEST(TransportConfig, SecurityOffByDefaultAndFromYaml) {
+  const auto repo = DdsConfig::load(kDdsDir / "dds.yaml");
+  EXPECT_FALSE(repo.security.enabled);
+  EXPECT_EQ(repo.security.dir, (kDdsDir.parent_path().parent_path() / "var" / "security").lexically_normal());
+  const auto cfg = DdsConfig::parse(
+      "dds: {domain_id: 1, qos_file: qos_profiles.xml}\nsecurity: {enabled: true, dir: /run/pki}\n", kDdsDir, "t");
+  EXPECT_TRUE(cfg.security.enabled);
+  EXPECT_EQ(cfg.security.dir, "/run/pki");
+  EXPECT_TRUE(cfg.security.role.empty());
+  const auto bad = error_of("dds: {domain_id: 1, qos_file: qos_profiles.xml}\nsecurity:\n  enabled: maybe\n");
+  EXPECT_NE(bad.find("test.yaml:3: field 'security.enabled': must be true or false"), std::string::npos) << bad;
+  EXPECT_NE(error_of("dds: {domain_id: 1, qos_file: qos_profiles.xml}\nsecurity: {enable: true}\n")
+                .find("'security.enable': unknown key"),
+            std::string::npos);
+}
+
+TEST(TransportConfig, SecurityEnvironmentAndRole) {
+  auto cfg = DdsConfig::parse("dds: {domain_id: 1, qos_file: qos_profiles.xml}", kDdsDir, "t");
+  ::setenv("ROADFLEET_DDS_SECURITY", "1", 1);
+  ::setenv("ROADFLEET_DDS_SECURITY_DIR", "/tmp/pki-x", 1);
+  ::setenv("ROADFLEET_DDS_SECURITY_ROLE", "fleetctl-admin", 1);
+  cfg.apply_env_overrides();
+  cfg.security.set_default_role("fleetctl");  // the environment's role wins
+  EXPECT_TRUE(cfg.security.enabled);
+  EXPECT_EQ(cfg.security.dir, "/tmp/pki-x");
+  EXPECT_EQ(cfg.security.role, "fleetctl-admin");
+  ::setenv("ROADFLEET_DDS_SECURITY", "perhaps", 1);
+  EXPECT_THROW(cfg.apply_env_overrides(), ConfigError);
+  ::unsetenv("ROADFLEET_DDS_SECURITY");
+  ::unsetenv("ROADFLEET_DDS_SECURITY_DIR");
+  ::unsetenv("ROADFLEET_DDS_SECURITY_ROLE");
+
+  roadfleet::transport::DdsSecurity sec;
+  sec.enabled = true;
+  sec.set_default_role("fleet-solver");
+  EXPECT_EQ(sec.role, "fleet-solver");
+  try {
+    (void)sec.participant_properties();
+    ADD_FAILURE() << "no dir: expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'security.dir'"), std::string::npos) << e.what();
+  }
+  sec.dir = std::filesystem::temp_directory_path() / "rf-no-such-pki";
+  try {
+    (void)sec.participant_properties();
+    ADD_FAILURE() << "missing files: expected ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("role 'fleet-solver'"), std::string::npos) << m;
+    EXPECT_NE(m.find("make_certs.sh"), std::string::npos) << m;
+  }
+  sec.role = "../etc";
+  EXPECT_THROW((void)sec.participant_properties(), ConfigError);
+}

@@ -217,8 +217,13 @@ int run_service(CLI::App& app, int argc, char** argv, const std::function<Servic
     return kExitBadConfiguration;
   }
   const std::string name = identity.service_id;
+  // DDS Security (when on): a service authenticates as its kind (config/dds/security/permissions/).
+  identity.dds.security.set_default_role(identity.service_kind);
   try {
     ServiceRuntime runtime(std::move(identity));
+    if (const auto& role = runtime.participant().security_role(); !role.empty())
+      spdlog::info("{}: DDS Security on: authenticated as role '{}' ({})", name, role,
+                   runtime.identity().dds.security.dir.string());
     run(runtime);
     if (const int sig = runtime.shutdown().signal_number()) spdlog::info("{}: shutting down (signal {})", name, sig);
     else spdlog::info("{}: shutting down", name);

@@ -83,7 +83,8 @@ int main(int argc, char** argv) {
     core.publish_calibrations();
     transport::Subscriber<fleet::Pass> passes(participant, transport::topics::kPasses,
                                               [&](const fleet::Pass& p) { core.on_chunk(p); });
-    transport::Subscriber<fleet::Query> queries(participant, transport::topics::kQueries,
+    // Admin commands (resolve) have their own topic: access control grants them to fleetctl-admin only.
+    transport::Subscriber<fleet::Query> queries(participant, transport::topics::kAdminQueries,
                                                 [&](const fleet::Query& q) { core.on_query(q); });
     auto& health = rt.health();
     health.set_state("running");

@@ -1,6 +1,7 @@
 // fleetctl DDS commands: status, sections, show, vehicles, export, resolve.
-// Queries go to the profile store (resolve: the fleet-solver) over fleet/queries ->
-// fleet/query_replies (correlation id in the payload; kinds, arguments and statuses of
+// Queries go to the profile store over fleet/queries, resolve to the fleet-solver over
+// fleet/admin_queries (its own topic: with DDS Security only role fleetctl-admin may write
+// it), replies come on fleet/query_replies (correlation id in the payload; kinds, arguments and statuses of
 // services/common query_protocol.h); status listens to fleet/health. Human tables by default, --json for
 // scripts. Timeouts and "not found" exit with kFailed and a message.
 #include <nlohmann/json.hpp>
@@ -46,6 +47,7 @@ namespace arg = roadfleet::services::query_arg;
 
 struct DdsOptions {
   std::string dds_file;
+  std::string role;  ///< DDS Security role; empty: env ROADFLEET_DDS_SECURITY_ROLE, else "fleetctl"
   double timeout_s = 5.0;
   bool json = false;
 };
@@ -69,6 +71,8 @@ roadfleet::transport::DdsConfig load_dds(const DdsOptions& o) {
   try {
     auto cfg = roadfleet::transport::DdsConfig::load(file);
     cfg.apply_env_overrides();
+    if (!o.role.empty()) cfg.security.role = o.role;
+    cfg.security.set_default_role("fleetctl");  // read-only unless told otherwise
     return cfg;
   } catch (const roadfleet::transport::ConfigError& e) {
     throw InputError(e.what());
@@ -85,13 +89,18 @@ void add_dds_options(CLI::App* cmd, DdsOptions& o, double default_timeout_s) {
   cmd->add_option("--timeout", o.timeout_s, "seconds to wait for services")->capture_default_str()->check(
       CLI::PositiveNumber);
   cmd->add_flag("--json", o.json, "JSON output for scripts");
+  cmd->add_option("--role", o.role,
+                  "DDS Security role when security is on (default fleetctl, read-only; fleetctl-admin for resolve; "
+                  "env ROADFLEET_DDS_SECURITY_ROLE)");
 }
 
 // ---------------------------------------------------------------- query client
 
 class QueryClient {
  public:
-  explicit QueryClient(const roadfleet::transport::DdsConfig& cfg)
+  /// `query_topic`: fleet/queries (the profile store) or fleet/admin_queries (the fleet-solver).
+  explicit QueryClient(const roadfleet::transport::DdsConfig& cfg,
+                       const roadfleet::transport::TopicSpec& query_topic = roadfleet::transport::topics::kQueries)
       : cfg_(cfg),
         participant_(cfg),
         client_id_("fleetctl-" + std::to_string(::getpid())),
@@ -102,7 +111,7 @@ class QueryClient {
                    replies_by_id_.emplace(r.correlation_id(), r);
                    cv_.notify_all();
                  }),
-        queries_(participant_, roadfleet::transport::topics::kQueries) {}
+        queries_(participant_, query_topic) {}
 
   /// Sends the query (again every second) until a reply arrives; throws on timeout.
   fleet::QueryReply ask(std::string_view query_kind, const std::vector<std::pair<std::string, std::string>>& args,
@@ -440,7 +449,18 @@ void run_export(const ExportOptions& o) {
 }
 
 void run_resolve(const ShowOptions& o) {
-  QueryClient client(load_dds(o.dds));
+  const auto cfg = load_dds(o.dds);
+  std::optional<QueryClient> c;
+  try {
+    c.emplace(cfg, roadfleet::transport::topics::kAdminQueries);
+  } catch (const roadfleet::transport::TransportError& e) {
+    if (!cfg.security.enabled) throw;
+    // Access control refuses the admin writer to a read-only role.
+    throw std::runtime_error("resolve is an admin command: DDS Security role '" + cfg.security.role +
+                             "' may not write fleet/admin_queries (use --role fleetctl-admin with its certificate): " +
+                             e.what());
+  }
+  QueryClient& client = *c;
   const auto reply =
       client.ask(kind::kResolve, {{std::string(arg::kSectionId), o.section_id}}, timeout_of(o.dds), "fleet solver");
   if (o.dds.json) {

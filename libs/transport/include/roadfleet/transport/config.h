@@ -4,6 +4,8 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace roadfleet::transport {
 
@@ -18,16 +20,40 @@ class ConfigError : public std::runtime_error {
 /// (port = 7400 + 250 * domain + offsets must stay below 65536).
 inline constexpr int kMaxDomainId = 232;
 
+/// DDS Security (OMG DDS Security 1.1 with the Fast DDS builtin plugins: PKI-DH
+/// authentication, Access-Permissions, AES-GCM-GMAC). The files are made by
+/// tools/security/make_certs.sh into `dir`:
+///   dir/identity_ca.pem, dir/permissions_ca.pem, dir/governance.p7s,
+///   dir/<role>/cert.pem, dir/<role>/key.pem, dir/<role>/permissions.p7s.
+/// The role is the participant's part in the fleet (vehicle-agent, fleet-solver,
+/// profile-store, fleetctl, fleetctl-admin): each program sets its own with
+/// set_default_role(); ROADFLEET_DDS_SECURITY_ROLE overrides it (e.g. fleetctl-admin).
+struct DdsSecurity {
+  bool enabled = false;
+  std::filesystem::path dir;  ///< absolute after load() (relative to dds.yaml)
+  std::string role;
+
+  /// Sets `role` unless the environment or an earlier call already set one.
+  void set_default_role(const std::string& program_role) {
+    if (role.empty()) role = program_role;
+  }
+  /// Fast DDS participant properties (name, value) for `role`. Throws ConfigError naming
+  /// the role and the missing file, or when no role is set.
+  std::vector<std::pair<std::string, std::string>> participant_properties() const;
+};
+
 struct DdsConfig {
   int domain_id = 0;
   std::string participant_profile = "rf_participant_udp_loopback";
   std::filesystem::path qos_file;                    ///< absolute after load()
   std::map<std::string, std::string> service_ids;    ///< e.g. {"fleet_solver": "solver-1"}
+  DdsSecurity security;                              ///< off unless dds.yaml or env turn it on
 
   /// Parses YAML text. Relative `qos_file` is resolved against base_dir; `origin` names
   /// the source in error messages. Schema:
   ///   dds: {domain_id: int 0..232, participant_profile: str, qos_file: path}
   ///   services: {<name>: <id>, ...}        (optional)
+  ///   security: {enabled: bool, dir: path} (optional; off by default)
   /// Throws ConfigError naming the field on any missing/ill-typed/out-of-range value,
   /// and when qos_file does not exist.
   static DdsConfig parse(const std::string& yaml_text, const std::filesystem::path& base_dir,
@@ -36,7 +62,8 @@ struct DdsConfig {
   static DdsConfig load(const std::filesystem::path& file);
 
   /// Environment overrides, applied after loading: ROADFLEET_DDS_DOMAIN (int),
-  /// ROADFLEET_DDS_PROFILE, ROADFLEET_DDS_QOS_FILE. Throws ConfigError on bad values.
+  /// ROADFLEET_DDS_PROFILE, ROADFLEET_DDS_QOS_FILE, ROADFLEET_DDS_SECURITY (1/0, true/false),
+  /// ROADFLEET_DDS_SECURITY_DIR, ROADFLEET_DDS_SECURITY_ROLE. Throws ConfigError on bad values.
   void apply_env_overrides();
 
   /// Service id for `name`, or `fallback` when not configured.

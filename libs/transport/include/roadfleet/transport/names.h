@@ -36,6 +36,10 @@ inline constexpr TopicSpec kVehicleCalibrations{"fleet/vehicle_calibrations", "r
                                                 "rf_vehicle_calibrations_reader"};
 /// fleet::Query, unkeyed; reliable, volatile, keep-last 64.
 inline constexpr TopicSpec kQueries{"fleet/queries", "rf_queries_writer", "rf_queries_reader"};
+/// fleet::Query, unkeyed, admin commands (resolve) to the fleet-solver; same QoS as fleet/queries.
+/// Its own topic so that DDS Security access control can grant read queries without admin
+/// commands (role fleetctl vs fleetctl-admin). Replies come on fleet/query_replies.
+inline constexpr TopicSpec kAdminQueries{"fleet/admin_queries", "rf_admin_queries_writer", "rf_admin_queries_reader"};
 /// fleet::QueryReply, unkeyed; reliable, volatile, keep-last 64, asynchronous (large replies).
 inline constexpr TopicSpec kQueryReplies{"fleet/query_replies", "rf_query_replies_writer",
                                          "rf_query_replies_reader"};

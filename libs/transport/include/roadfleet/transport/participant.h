@@ -9,11 +9,13 @@
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
+class DomainParticipantListener;
 }
 
 namespace roadfleet::transport {
 
 struct DdsConfig;
+struct DdsSecurity;
 
 /// A DDS entity could not be created (unknown profile, inconsistent QoS, bad XML, ...).
 /// what() names the entity, topic and profile.
@@ -35,10 +37,17 @@ struct ParticipantState;
 class Participant {
  public:
   /// Loads config.qos_file and creates the participant from config.participant_profile
-  /// on config.domain_id.
-  explicit Participant(const DdsConfig& config);
-  /// Same with explicit values; throws TransportError naming the file/profile on failure.
+  /// on config.domain_id; with config.security.enabled, secured as config.security.role
+  /// (DDS Security properties added to the profile's QoS; config.h DdsSecurity).
+  /// `listener` (optional, not owned, must outlive the participant) gets participant
+  /// discovery and authentication callbacks from the start.
+  explicit Participant(const DdsConfig& config,
+                       eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
+  /// Unsecured, with explicit values; throws TransportError naming the file/profile on failure.
   Participant(const std::filesystem::path& qos_file, std::string_view participant_profile, int domain_id);
+  /// Same, secured when `security` is not null (its role and files).
+  Participant(const std::filesystem::path& qos_file, std::string_view participant_profile, int domain_id,
+              const DdsSecurity* security, eprosima::fastdds::dds::DomainParticipantListener* listener);
   ~Participant();
   Participant(Participant&&) noexcept;
   Participant& operator=(Participant&&) noexcept;
@@ -47,6 +56,8 @@ class Participant {
 
   int domain_id() const;
   const std::string& profile() const;
+  /// The DDS Security role this participant authenticated as; empty when unsecured.
+  const std::string& security_role() const;
   /// The underlying Fast DDS participant (for what this wrapper does not cover).
   eprosima::fastdds::dds::DomainParticipant* native() const;
   const std::shared_ptr<detail::ParticipantState>& state() const { return state_; }
