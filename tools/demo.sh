@@ -17,23 +17,17 @@
 # OUT/security (unless ROADFLEET_DDS_SECURITY_DIR names one), every participant
 # authenticated (PKI-DH), encrypted (AES-GCM) and limited to its role's topics.
 set -euo pipefail
-keep=0
-for a in "$@"; do
-  case $a in
-    --keep) keep=1 ;;
-    *) echo "usage: tools/demo.sh [--keep]   (--keep: services and the web page stay up until Ctrl-C)"; exit 2 ;;
-  esac
-done
-root=$(cd "$(dirname "$0")/.." && pwd)
-secure=0
+keep=0 secure=0
 case ${ROADFLEET_DDS_SECURITY:-0} in 1|true|on|yes) secure=1 ;; esac
 for a in "$@"; do
   case $a in
+    --keep) keep=1 ;;
     --secure) secure=1 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
-    *) echo "demo.sh: unknown argument $a (expected --secure)" >&2; exit 2 ;;
+    *) echo "usage: tools/demo.sh [--keep] [--secure]   (--keep: services and the web page stay up until Ctrl-C;"
+       echo "       --secure: DDS Security on)"; exit 2 ;;
   esac
 done
+root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
 "$root/tools/build.sh"
 build=${ROADFLEET_BUILD_DIR:-$root/build}
@@ -162,6 +156,12 @@ echo "accuracy against the simulated truth:"
 "$fleetctl" evaluate --solve "$out/export" --truth "$out/scenario/truth" --out "$out/evaluation.csv" | tail -n 2
 echo
 "$fleetctl" status --timeout 3 || true
+if [[ $secure == 1 ]]; then  # what an outsider gets: an unsecured participant sees no service
+  if ROADFLEET_DDS_SECURITY=0 "$fleetctl" status --timeout 3 > "$out/logs/unsecured-status.log" 2>&1; then
+    echo "security: an unsecured fleetctl saw the services (log: $out/logs/unsecured-status.log)"; exit 1
+  fi
+  echo "security: an unsecured fleetctl sees no service ($(grep -o 'no services seen[^;]*' "$out/logs/unsecured-status.log" | head -n 1))"
+fi
 if [[ $keep == 1 ]]; then
   kept=1
   echo "--keep: profile-store, fleet-solver${web_url:+ and fleet-web} keep running${web_url:+; web page: $web_url}. Ctrl-C stops them."

@@ -11,7 +11,9 @@
 //   iri_above {iri_m_per_km}                     profile store: sections with IRI strictly above
 //   sections  {}                                 profile store: latest of every section
 //   vehicles  {} or {vehicle_id}                 profile store: calibrations (not found if the one asked is unknown)
-//   resolve   {section_id}                       fleet-solver: solves the section now, replies with its profile
+//   resolve   {section_id}                       fleet-solver: solves the section now, replies with its profile;
+//                                                sent on fleet/admin_queries (an admin command: with DDS
+//                                                Security only role fleetctl-admin may write it)
 // Unknown kinds are the profile store's (it replies bad request). Collections may be
 // empty with status ok.
 #include <cstdint>
