@@ -38,7 +38,9 @@ agent=$build/services/vehicle-agent/vehicle-agent
 web=$build/services/fleet-web/fleet-web
 scenario=$root/config/scenario/demo.yaml
 out=${ROADFLEET_DEMO_DIR:-$root/out/demo}
-timeout_s=${ROADFLEET_DEMO_TIMEOUT_S:-300}
+# Secured, every 64 kB fragment of a 1 MB pass is encrypted and the first samples after a
+# match can be lost until the keys are exchanged (the agent resends after 30 s): more time.
+timeout_s=${ROADFLEET_DEMO_TIMEOUT_S:-$(( secure ? 900 : 300 ))}
 rm -rf "$out"
 mkdir -p "$out/logs" "$out/var"
 
