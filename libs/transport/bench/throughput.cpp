@@ -1,6 +1,9 @@
 // Raw Fast DDS throughput of Pass-sized samples between two processes, per participant
 // profile. Usage: transport_bench [--seconds 60] [--rate 1000] [--count 200]
 //                                 [--profile udp|shm|shm_only|both] [--qos FILE] [--domain D]
+//                                 [--secure DIR]
+// --secure DIR: DDS Security on (tools/security/make_certs.sh DIR), the writer as role
+// vehicle-agent, the reader as fleet-solver: the cost of authentication and encryption.
 // Pass payload = seconds * rate samples x 2 channels (double) + GPS fixes at 10 Hz.
 // The reader runs in a child process (--role reader); the writer times first write ->
 // all samples acknowledged, so the figure includes delivery.
@@ -15,6 +18,7 @@
 #include <cstring>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <fastdds/dds/log/Log.hpp>
 
@@ -22,6 +26,7 @@
 #include "roadfleet/transport/config.h"
 #include "roadfleet/transport/endpoint.h"
 #include "roadfleet/transport/names.h"
+#include "roadfleet/transport/participant.h"
 
 using namespace roadfleet::transport;
 using namespace std::chrono_literals;
@@ -37,7 +42,17 @@ struct Options {
   std::string role = "writer";
   std::string qos = std::string(ROADFLEET_SOURCE_DIR) + "/config/dds/qos_profiles.xml";
   int domain = -1;
+  std::string secure_dir;  ///< empty: unsecured
 };
+
+Participant make_participant(const Options& o, std::string_view profile, int domain, const char* role) {
+  if (o.secure_dir.empty()) return Participant(o.qos, profile, domain);
+  DdsSecurity sec;
+  sec.enabled = true;
+  sec.dir = o.secure_dir;
+  sec.role = role;
+  return Participant(o.qos, profile, domain, &sec, nullptr);
+}
 
 fleet::Pass make_pass(const Options& o) {
   const auto n = static_cast<std::size_t>(o.seconds * o.rate_hz);
@@ -69,7 +84,7 @@ fleet::Pass make_pass(const Options& o) {
 }
 
 int run_reader(const Options& o, std::string_view profile, int domain) {
-  Participant part(o.qos, profile, domain);
+  Participant part = make_participant(o, profile, domain, "fleet-solver");
   std::atomic<int> n{0};
   std::atomic<long long> bytes{0};
   Clock::time_point first{}, last{};
@@ -105,15 +120,21 @@ int run_profile(const Options& o, std::string_view profile, int domain) {
                     secs = std::to_string(o.seconds), rate = std::to_string(o.rate_hz);
   const pid_t child = ::fork();
   if (child == 0) {
-    ::execl("/proc/self/exe", "transport_bench", "--role", "reader", "--profile", prof.c_str(), "--domain",
-            dom.c_str(), "--count", cnt.c_str(), "--qos", o.qos.c_str(), "--seconds", secs.c_str(), "--rate",
-            rate.c_str(), static_cast<char*>(nullptr));
+    std::vector<const char*> args{"transport_bench", "--role",   "reader",   "--profile",    prof.c_str(),
+                                  "--domain",        dom.c_str(), "--count", cnt.c_str(),   "--qos",
+                                  o.qos.c_str(),     "--seconds", secs.c_str(), "--rate",   rate.c_str()};
+    if (!o.secure_dir.empty()) {
+      args.push_back("--secure");
+      args.push_back(o.secure_dir.c_str());
+    }
+    args.push_back(nullptr);
+    ::execv("/proc/self/exe", const_cast<char* const*>(args.data()));
     std::_Exit(127);
   }
 
   int rc = 0;
   {
-    Participant part(o.qos, profile, domain);
+    Participant part = make_participant(o, profile, domain, "vehicle-agent");
     Publisher<fleet::Pass> pub(part, topics::kPasses);
     if (!pub.wait_for_matched(1, 20s)) {
       std::printf("%-28s no reader matched\n", std::string(profile).c_str());
@@ -155,6 +176,7 @@ int main(int argc, char** argv) {
     else if (k == "--qos") o.qos = v;
     else if (k == "--domain") o.domain = std::stoi(v);
     else if (k == "--role") o.role = v;
+    else if (k == "--secure") o.secure_dir = std::filesystem::absolute(v).string();
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
@@ -165,8 +187,8 @@ int main(int argc, char** argv) {
   set_intraprocess_delivery(false);
   if (o.role == "reader") return run_reader(o, o.profile, o.domain);
   const int domain = o.domain >= 0 ? o.domain : test_domain_id(100);
-  std::printf("Pass payload: %.0f s at %.0f Hz, 2 channels; %d samples per profile; domain %d\n", o.seconds,
-              o.rate_hz, o.count, domain);
+  std::printf("Pass payload: %.0f s at %.0f Hz, 2 channels; %d samples per profile; domain %d%s\n", o.seconds,
+              o.rate_hz, o.count, domain, o.secure_dir.empty() ? "" : "; DDS Security on");
   int rc = 0;
   if (o.profile == "udp" || o.profile == "both") rc |= run_profile(o, profiles::kParticipantUdpLoopback, domain);
   if (o.profile == "shm" || o.profile == "both") rc |= run_profile(o, profiles::kParticipantShmUdp, (domain + 1) % 230);
