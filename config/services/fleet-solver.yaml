@@ -13,3 +13,4 @@ fleet_solver:
   min_rate_hz: 100               # accepted sample rates (fleet-pass/1: 100 Hz - 5 kHz)
   max_rate_hz: 5000
   max_samples: 10000000          # largest pass accepted
+  revision_sync_s: 3              # listen to the store's section revisions this long before publishing (revisions never go back)

@@ -13,3 +13,4 @@ vehicle_agent:
   exit_when_done: false          # exit when the source is exhausted and all acked (--exit-when-done)
   max_chunk_samples: 60000       # passes longer than this are sent in chunks (60 s at 1 kHz)
   resend_interval_s: 30          # resend a pass still unacked after this long
+  spool_limit_mb: 0              # unacked pass data kept at most; passes beyond wait in the source (0: no limit)

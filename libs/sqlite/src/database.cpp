@@ -32,6 +32,11 @@ void Database::configure() {
   // The first statement that reads the header tells a file that is not a database.
   if (sqlite3_exec(db_, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr) != SQLITE_OK)
     throw Error(path_.string() + ": not a " + options_.kind + " (SQLite: " + sqlite3_errmsg(db_) + ")");
+  // SQLite falls back to read-only when the file or its directory cannot be written:
+  // a writer must fail here, naming the file, not at its first write.
+  if (!options_.read_only && sqlite3_db_readonly(db_, "main") == 1)
+    throw Error(path_.string() + ": cannot open " + options_.kind +
+                " for writing (the file or its directory is read-only)");
   if (!options_.read_only) {
     Statement wal(*this, "PRAGMA journal_mode=WAL");
     if (wal.step() && wal.text(0) != "wal")
@@ -39,6 +44,19 @@ void Database::configure() {
     exec("PRAGMA synchronous=NORMAL");
   }
   if (options_.foreign_keys) exec("PRAGMA foreign_keys=ON");
+  if (options_.check_integrity) {
+    std::string problems;
+    try {
+      Statement qc(*this, "PRAGMA quick_check(5)");
+      while (qc.step())
+        if (const std::string row = qc.text(0); row != "ok") problems += (problems.empty() ? "" : "; ") + row;
+    } catch (const Error& e) {  // so damaged that the check itself fails
+      problems = e.what();
+    }
+    if (!problems.empty())
+      throw Error(path_.string() + ": " + options_.kind + " is damaged (PRAGMA quick_check: " + problems +
+                  "); move it aside to start with an empty one, or restore a backup");
+  }
 }
 
 Database::~Database() {

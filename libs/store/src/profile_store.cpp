@@ -111,6 +111,7 @@ sqlite::OpenOptions open_options(const StoreOptions& o) {
   so.read_only = o.read_only;
   so.busy_timeout_ms = o.busy_timeout_ms;
   so.foreign_keys = true;
+  so.check_integrity = o.check_integrity;
   return so;
 }
 

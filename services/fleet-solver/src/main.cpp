@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     const ServiceContext ctx = load_service_context(config_file, "fleet_solver");
     keep_freed_memory_for_reuse();
     ctx.check_keys({"service_id", "roads", "pipeline_config", "vehicles", "state_db", "debounce_s",
-                    "chunk_timeout_s", "min_rate_hz", "max_rate_hz", "max_samples"});
+                    "chunk_timeout_s", "min_rate_hz", "max_rate_hz", "max_samples", "revision_sync_s"});
     if (roads.empty()) roads = ctx.get_path("roads");
     if (roads.empty()) throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.roads: missing (or --roads)");
     net = load_road_network(roads);
@@ -49,6 +49,9 @@ int main(int argc, char** argv) {
     settings.limits.min_rate_hz = ctx.get_double("min_rate_hz", 100.0);
     settings.limits.max_rate_hz = ctx.get_double("max_rate_hz", 5000.0);
     settings.limits.max_samples = static_cast<std::size_t>(ctx.get_int("max_samples", 10'000'000));
+    settings.revision_sync_s = ctx.get_double("revision_sync_s", 3.0);
+    if (!(settings.revision_sync_s >= 0 && settings.revision_sync_s <= 600))
+      throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.revision_sync_s: expected seconds in [0, 600]");
     return ServiceIdentity{settings.solver_id, "fleet-solver", ctx.dds, ctx.health_period};
   };
 
@@ -80,6 +83,13 @@ int main(int argc, char** argv) {
                  rt.identity().dds.domain_id, net.roads().size(), settings.state_db.string(),
                  pcfg.min_distinct_vehicles);
     SolverCore core(std::move(net), pcfg, known, settings, outs);
+    // The store's transient-local state (and our own echo): revisions never go back, also
+    // when the state DB was lost (solver_core.h).
+    transport::Subscriber<fleet::SectionProfile> seen_profiles(
+        participant, transport::topics::kSectionProfiles, [&](const fleet::SectionProfile& p) { core.on_profile_seen(p); });
+    transport::Subscriber<fleet::VehicleCalibration> seen_calibrations(
+        participant, transport::topics::kVehicleCalibrations,
+        [&](const fleet::VehicleCalibration& c) { core.on_calibration_seen(c); });
     core.publish_calibrations();
     transport::Subscriber<fleet::Pass> passes(participant, transport::topics::kPasses,
                                               [&](const fleet::Pass& p) { core.on_chunk(p); });
@@ -88,8 +98,14 @@ int main(int argc, char** argv) {
                                                 [&](const fleet::Query& q) { core.on_query(q); });
     auto& health = rt.health();
     health.set_state("running");
-    while (!rt.shutdown().wait_for(std::chrono::milliseconds(500)))
+    bool degraded = false;
+    while (!rt.shutdown().wait_for(std::chrono::milliseconds(500))) {
       for (const auto& [name, value] : core.stats().health_counters()) health.set(name, value);
+      if (core.degraded() != degraded) {  // storage trouble: passes are not acked until it clears
+        degraded = !degraded;
+        health.set_state(degraded ? "degraded" : "running");
+      }
+    }
     health.set_state("stopping");
     acks.wait_for_acknowledgments(std::chrono::seconds(2));
     profiles.wait_for_acknowledgments(std::chrono::seconds(2));

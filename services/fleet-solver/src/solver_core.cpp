@@ -9,6 +9,7 @@
 #include "roadfleet/pipeline/section_eligibility.h"
 #include "roadfleet/pipeline/known_vehicles.h"
 #include "roadfleet/services/section_result_convert.h"
+#include "roadfleet/sqlite/database.h"
 
 namespace roadfleet::services {
 namespace {
@@ -29,6 +30,8 @@ SolverCore::SolverCore(RoadNetwork network, PipelineConfig config, std::vector<V
   add_known_vehicles(known_vehicles, book_, config_);  // calibrations and wheelbases, as fleetctl solve
   for (const Vehicle& v : known_vehicles) models_[v.vehicle_id] = v.model();
   restore();
+  sync_until_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(std::max(0.0, settings_.revision_sync_s)));
   ingest_thread_ = std::thread([this] { ingest_loop(); });
   solve_thread_ = std::thread([this] { solve_loop(); });
 }
@@ -149,6 +152,13 @@ void SolverCore::ingest_loop() {
     lk.unlock();
     try {
       handle_chunk(chunk);
+    } catch (const sqlite::Error& e) {
+      // Storage trouble (disk full, read-only, I/O): the pass is not acked, so the agent
+      // keeps it and resends it; health reports "degraded" until a write succeeds.
+      spdlog::error("pass {}: not stored, not acked (the agent resends it): {}", chunk.pass_id(), e.what());
+      std::lock_guard dl(mu_);
+      ++stats_.storage_errors;
+      degraded_ = true;
     } catch (const std::exception& e) {  // never crash on input
       spdlog::error("pass {}: {}", chunk.pass_id(), e.what());
       ack(chunk.pass_id(), chunk.vehicle_id(), false, std::string("internal error: ") + e.what());
@@ -221,6 +231,7 @@ void SolverCore::handle_chunk(const fleet::Pass& chunk) {
   }
   {
     std::lock_guard lk(mu_);
+    degraded_ = false;
     ++stats_.passes_received;
     verdicts_[id] = accepted;
     if (accepted) {
@@ -269,6 +280,23 @@ void SolverCore::solve_loop() {
   while (true) {
     if (stop_) return;
     std::optional<Request> job;
+    if (const auto now = Clock::now(); now < sync_until_) {  // the store's revisions first
+      cv_.wait_until(lk, sync_until_);
+      continue;
+    }
+    if (!sync_checked_) {
+      sync_checked_ = true;
+      // The store is there (it sent sections) but lacks some we solved before a restart:
+      // those solves never reached it; solve them again.
+      if (!seen_.empty())
+        for (auto& [sid, rev] : revisions_)
+          if (rev > 0 && !seen_.count(sid) && !published_.count(sid) && segments_.count(sid)) {
+            spdlog::warn("section {}: revision {} is not in the store, solving it again", sid, rev);
+            rev = 0;
+            dirty_[sid] = Clock::now() - std::chrono::hours(1);
+            ++stats_.revision_conflicts;
+          }
+    }
     if (!requests_.empty()) {
       job = std::move(requests_.front());
       requests_.pop_front();
@@ -309,6 +337,13 @@ void SolverCore::solve_loop() {
     lk.unlock();
     try {
       solve_one(*job);
+    } catch (const sqlite::Error& e) {  // not recorded, not published: tried again later
+      spdlog::error("section {}: solve not stored (tried again in 10 s): {}", job->section_id, e.what());
+      if (job->query) reply_error(*job->query, QueryStatus::kInternalError, e.what());
+      std::lock_guard dl(mu_);
+      ++stats_.storage_errors;
+      degraded_ = true;
+      dirty_[job->section_id] = Clock::now() + std::chrono::seconds(10);
     } catch (const std::exception& e) {
       spdlog::error("section {}: solve failed: {}", job->section_id, e.what());
       if (job->query) reply_error(*job->query, QueryStatus::kInternalError, e.what());
@@ -356,9 +391,13 @@ void SolverCore::solve_one(const Request& req) {
     stats_.solve_seconds_total += result.solve_seconds;
     if (result.has_profile()) {
       revision = ++revisions_[req.section_id];
+      published_[req.section_id] = {revision, now_ns};
       ++stats_.sections_solved;
     }
-    for (const auto& c : updated) cal_out.push_back(to_dds(c, ++calibration_revisions_[c.vehicle_id], now_ns));
+    for (const auto& c : updated) {
+      cal_out.push_back(to_dds(c, ++calibration_revisions_[c.vehicle_id], now_ns));
+      published_calibrations_[c.vehicle_id] = {cal_out.back().revision(), now_ns};
+    }
   }
   {
     std::vector<SolverStateDb::StoredCalibration> stored;
@@ -373,6 +412,8 @@ void SolverCore::solve_one(const Request& req) {
     state_.record_solve({req.section_id, revision, still_dirty, result.status, result.iri_m_per_km, result.n_passes,
                          result.n_vehicles, now_ns},
                         stored);
+    std::lock_guard lk(mu_);
+    degraded_ = false;
   }
   if (result.has_profile()) {
     spdlog::info("section {}: {} ({} passes, {} vehicles), IRI {:.2f} m/km, class {}, revision {}, {:.2f} s",
@@ -412,6 +453,87 @@ void SolverCore::publish_calibrations() {
     if (out_.calibration) out_.calibration(c);
 }
 
+void SolverCore::on_profile_seen(const fleet::SectionProfile& p) {
+  const std::string& sid = p.section_id();
+  const Stamp stamp{p.revision(), p.updated_unix_ns()};
+  std::uint32_t raise_to = 0;
+  {
+    std::lock_guard lk(mu_);
+    const auto pub = published_.find(sid);
+    if (pub != published_.end() && pub->second == stamp) return;  // our own sample
+    seen_.insert(sid);
+    std::uint32_t& own = revisions_[sid];
+    bool solve_again = false;
+    if (pub != published_.end()) {
+      // Another solve at or above the one we published: ours was ignored as stale (our
+      // revisions restarted, e.g. a lost state DB). Below it: an older state, ignored.
+      if (stamp.first >= pub->second.first) {
+        own = std::max(own, stamp.first);
+        raise_to = own;
+        solve_again = true;
+        spdlog::warn("section {}: the store has revision {}, ours {} did not reach it; solving again", sid, stamp.first,
+                     pub->second.first);
+      }
+    } else if (stamp.first > own) {
+      own = stamp.first;
+      raise_to = own;
+      ++stats_.revisions_learned;
+      spdlog::info("section {}: revision {} learned from fleet/section_profiles", sid, own);
+    } else if (stamp.first < own && segments_.count(sid)) {
+      // Our last solve before a restart never reached the store: again, above its revision.
+      spdlog::warn("section {}: the store has revision {}, our revision {} never reached it; solving again", sid,
+                   stamp.first, own);
+      own = stamp.first;
+      solve_again = true;
+    }
+    if (solve_again) {
+      ++stats_.revision_conflicts;
+      if (segments_.count(sid)) dirty_[sid] = Clock::now() - std::chrono::hours(1);
+    }
+  }
+  cv_.notify_all();
+  if (raise_to > 0) {
+    try {
+      std::lock_guard dl(db_mu_);
+      state_.raise_revision(sid, raise_to);
+    } catch (const std::exception& e) {  // kept in memory; the store's state teaches it again after a restart
+      spdlog::error("section {}: learned revision not stored: {}", sid, e.what());
+    }
+  }
+}
+
+void SolverCore::on_calibration_seen(const fleet::VehicleCalibration& c) {
+  const std::string& vid = c.vehicle_id();
+  const Stamp stamp{c.revision(), c.updated_unix_ns()};
+  std::optional<fleet::VehicleCalibration> again;
+  {
+    std::lock_guard lk(mu_);
+    const auto pub = published_calibrations_.find(vid);
+    if (pub != published_calibrations_.end() && pub->second == stamp) return;  // our own sample
+    std::uint32_t& own = calibration_revisions_[vid];
+    if (pub != published_calibrations_.end() && stamp.first >= pub->second.first) {
+      // Ours was ignored as stale: publish the book's calibration again above the store's.
+      own = std::max(own, stamp.first) + 1;
+      std::lock_guard bl(book_mu_);
+      if (const auto* k = book_.find(vid)) {
+        const std::int64_t now_ns = unix_now_ns();
+        again = to_dds(*k, own, now_ns);
+        published_calibrations_[vid] = {own, now_ns};
+        ++stats_.revision_conflicts;
+      }
+    } else if (stamp.first > own) {
+      own = stamp.first;
+      ++stats_.revisions_learned;
+    }
+  }
+  if (again && out_.calibration) out_.calibration(*again);
+}
+
+bool SolverCore::degraded() const {
+  std::lock_guard lk(mu_);
+  return degraded_;
+}
+
 bool SolverCore::wait_idle(std::chrono::milliseconds timeout) {
   std::unique_lock lk(mu_);
   return cv_.wait_for(lk, timeout, [this] {
@@ -432,7 +554,9 @@ std::vector<std::pair<std::string, double>> SolverStats::health_counters() const
           {"passes_rejected", d(passes_rejected)},       {"passes_duplicate", d(passes_duplicate)},
           {"chunks_received", d(chunks_received)},       {"sections_solved", d(sections_solved)},
           {"sections_with_data", d(sections_with_data)}, {"solve_seconds_total", solve_seconds_total},
-          {"queue_length", d(queue_length)},             {"partial_passes", d(partial_passes)}};
+          {"queue_length", d(queue_length)},             {"partial_passes", d(partial_passes)},
+          {"revisions_learned", d(revisions_learned)},   {"revision_conflicts", d(revision_conflicts)},
+          {"storage_errors", d(storage_errors)}};
 }
 
 }  // namespace roadfleet::services

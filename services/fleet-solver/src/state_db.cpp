@@ -13,6 +13,7 @@ sqlite::OpenOptions state_options() {
   sqlite::OpenOptions o;
   o.kind = "fleet-solver state file";
   o.create_parent_directories = true;
+  o.check_integrity = true;  // a damaged state file fails at start, naming the file
   return o;
 }
 
@@ -114,6 +115,13 @@ void SolverStateDb::record_solve(const SectionSolve& s, const std::vector<Stored
     cs.bind(6, static_cast<std::int64_t>(c.revision)).bind(7, s.updated_unix_ns).run();
   }
   tx.commit();
+}
+
+void SolverStateDb::raise_revision(const std::string& section_id, std::uint32_t revision) {
+  sqlite::Statement st(db_,
+                       "INSERT INTO sections(section_id, revision) VALUES(?1, ?2) ON CONFLICT(section_id) DO UPDATE "
+                       "SET revision=max(revision, ?2)");
+  st.bind(1, section_id).bind(2, static_cast<std::int64_t>(revision)).run();
 }
 
 }  // namespace roadfleet::services

@@ -66,7 +66,9 @@ int main(int argc, char** argv) {
   auto run = [&](ServiceRuntime& rt) {
     const std::string& service_id = rt.identity().service_id;
     if (db.has_parent_path()) fs::create_directories(db.parent_path());
-    ProfileStore store(db);
+    StoreOptions store_options;
+    store_options.check_integrity = true;  // damaged pages fail at start, naming the file
+    ProfileStore store(db, store_options);
     const auto c0 = store.counts();
     spdlog::info("{}: store {} (schema v{}): {} sections, {} revisions, {} vehicles; roads: {}", service_id,
                  db.string(), store.schema_version(), c0.sections, c0.section_revisions, c0.vehicles,
@@ -97,8 +99,15 @@ int main(int argc, char** argv) {
     health.set_state("running");
     spdlog::info("{}: running on DDS domain {} ({})", service_id, rt.identity().dds.domain_id,
                  rt.identity().dds.participant_profile);
-    while (!rt.shutdown().requested())
-      if (core.process_next(200ms)) report();
+    bool degraded = false;
+    while (!rt.shutdown().requested()) {
+      if (core.process_next(200ms) || core.degraded() != degraded) report();
+      if (core.degraded() != degraded) {  // samples the file refused wait in memory (store_core.h)
+        degraded = !degraded;
+        health.set_state(degraded ? "degraded" : "running");
+      }
+    }
+    if (degraded) spdlog::error("{}: {} samples not stored at shutdown", service_id, core.counters().unstored);
   };
   return run_service(app, argc, argv, configure, run);
 }

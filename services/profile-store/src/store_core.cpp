@@ -6,6 +6,17 @@
 #include "roadfleet/services/store_records.h"
 
 namespace roadfleet::profile_store {
+namespace {
+template <typename Variant>
+std::uint32_t revision_of(const Variant& item) {
+  return std::visit(
+      [](const auto& v) -> std::uint32_t {
+        if constexpr (requires { v.revision(); }) return v.revision();
+        else return 0u;
+      },
+      item);
+}
+}  // namespace
 
 std::vector<std::pair<std::string, double>> StoreCounters::health_counters() const {
   const auto d = [](std::size_t n) { return static_cast<double>(n); };
@@ -17,7 +28,9 @@ std::vector<std::pair<std::string, double>> StoreCounters::health_counters() con
           {"bad_queries", d(bad_queries)},
           {"errors", d(errors)},
           {"samples_ignored", d(samples_ignored)},
-          {"republished", d(republished)}};
+          {"republished", d(republished)},
+          {"storage_errors", d(storage_errors)},
+          {"unstored", d(unstored)}};
 }
 
 StoreCore::StoreCore(ProfileStore& store, std::optional<RoadNetwork> network, std::string service_id,
@@ -54,6 +67,10 @@ void StoreCore::enqueue(Item item) {
 }
 
 bool StoreCore::process_next(std::chrono::milliseconds timeout) {
+  if (!unstored_.empty() && std::chrono::steady_clock::now() >= next_retry_) {
+    retry_unstored();
+    next_retry_ = std::chrono::steady_clock::now() + retry_period;
+  }
   std::optional<Item> item;
   {
     std::unique_lock lk(queue_mu_);
@@ -78,7 +95,9 @@ void StoreCore::handle(const fleet::SectionProfile& s) {
   }
   auto rec = services::to_record(s);
   if (network_) rec.bbox = section_bbox(*network_, rec.section_id);
-  if (!store_.put_section(rec)) {
+  const auto put = store_or_keep("s:" + rec.section_id, s, [&] { return store_.put_section(rec); });
+  if (!put) return;  // kept for a retry
+  if (!*put) {
     count(&StoreCounters::samples_ignored);  // revision <= stored (redelivery, our own republication)
     return;
   }
@@ -100,7 +119,10 @@ void StoreCore::handle(const fleet::VehicleCalibration& c) {
     count(&StoreCounters::errors);
     return;
   }
-  if (!store_.put_calibration(services::to_record(c))) {
+  const auto put =
+      store_or_keep("c:" + c.vehicle_id(), c, [&] { return store_.put_calibration(services::to_record(c)); });
+  if (!put) return;  // kept for a retry
+  if (!*put) {
     count(&StoreCounters::samples_ignored);
     return;
   }
@@ -126,6 +148,45 @@ void StoreCore::handle(const fleet::Query& q) {
     count(&StoreCounters::errors);
   }
   count(&StoreCounters::queries_answered);
+}
+
+std::optional<bool> StoreCore::store_or_keep(const std::string& key, const Item& item,
+                                             const std::function<bool()>& put) {
+  bool stored = false;
+  try {
+    stored = put();
+  } catch (const sqlite::Error& e) {  // the file refused it: keep the latest for a retry
+    auto it = unstored_.find(key);
+    if (it == unstored_.end() || revision_of(it->second) <= revision_of(item)) unstored_[key] = item;
+    spdlog::error("{}: not stored, kept in memory and tried again every {} ms: {}", service_id_, retry_period.count(),
+                  e.what());
+    std::lock_guard lk(counters_mu_);
+    ++counters_.storage_errors;
+    counters_.unstored = unstored_.size();
+    return std::nullopt;
+  }
+  if (auto it = unstored_.find(key); it != unstored_.end() && revision_of(it->second) <= revision_of(item))
+    unstored_.erase(it);
+  std::lock_guard lk(counters_mu_);
+  counters_.unstored = unstored_.size();
+  return stored;
+}
+
+void StoreCore::retry_unstored() {
+  auto pending = unstored_;
+  spdlog::info("{}: trying {} unstored samples again", service_id_, pending.size());
+  for (const auto& [key, item] : pending) {
+    try {
+      std::visit([this](const auto& sample) { handle(sample); }, item);
+    } catch (const std::exception& e) {
+      spdlog::error("{}: {}", service_id_, e.what());
+    }
+  }
+}
+
+bool StoreCore::degraded() const {
+  std::lock_guard lk(counters_mu_);
+  return counters_.unstored > 0;
 }
 
 void StoreCore::count(std::size_t StoreCounters::*counter, std::size_t n) {

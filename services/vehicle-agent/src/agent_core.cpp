@@ -11,7 +11,10 @@ std::vector<std::pair<std::string, double>> AgentStatus::health_counters() const
           {"published", published},
           {"acked", acked},
           {"rejected", rejected},
-          {"source_remaining", static_cast<double>(source_remaining)}};
+          {"source_remaining", static_cast<double>(source_remaining)},
+          {"spool_bytes", static_cast<double>(spool_bytes)},
+          {"spool_full", spool_full ? 1.0 : 0.0},
+          {"spool_full_events", spool_full_events}};
 }
 
 AgentCore::AgentCore(PassSpool& spool, std::vector<Pass> source, AgentSettings settings, ChunkWriter write)
@@ -44,14 +47,27 @@ AgentStatus AgentCore::step(Clock::time_point now, std::size_t matched, const st
     }
   }
   // 2. Release source passes into the spool (paced in real time if asked).
+  bool full = false;
   while (next_source_ < source_.size() && now >= next_release_) {
-    const Pass& p = source_[next_source_++];
-    if (spool_.add(p)) spdlog::info("pass {} spooled ({} samples)", dds_pass_id(p), p.size());
+    const Pass& p = source_[next_source_];
+    const auto added = spool_.add(p, settings_.spool_limit_bytes);
+    if (added == PassSpool::AddResult::full) {  // stays in the source until acks make room
+      full = true;
+      if (!spool_full_) {
+        ++spool_full_events_;
+        spdlog::warn("spool full ({} bytes limit): pass {} and {} more wait in the source", settings_.spool_limit_bytes,
+                     dds_pass_id(p), source_.size() - next_source_ - 1);
+      }
+      break;
+    }
+    ++next_source_;
+    if (added == PassSpool::AddResult::added) spdlog::info("pass {} spooled ({} samples)", dds_pass_id(p), p.size());
     else spdlog::debug("pass {} already in the spool", dds_pass_id(p));
     if (settings_.realtime)
       next_release_ = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
                                 static_cast<double>(p.size()) * p.sample_interval_s()));
   }
+  spool_full_ = full;
   // 3. (Re)send: a new reader matched -> everything unacked again.
   if (matched > last_matched_) {
     ++epoch_;
@@ -84,6 +100,9 @@ AgentStatus AgentCore::step(Clock::time_point now, std::size_t matched, const st
   s.accepted_total = counts.accepted;
   s.rejected_total = counts.rejected;
   s.source_remaining = source_.size() - next_source_;
+  s.spool_bytes = counts.pending_bytes;
+  s.spool_full = spool_full_;
+  s.spool_full_events = spool_full_events_;
   s.published = published_;
   s.acked = acked_;
   s.rejected = rejected_;

@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   auto configure = [&] {
     const ServiceContext ctx = load_service_context(config_file, "vehicle_agent");
     ctx.check_keys({"vehicle_id", "source", "scenario", "spool", "realtime", "exit_when_done", "max_chunk_samples",
-                    "resend_interval_s", "service_id", "wheelbase_m"});
+                    "resend_interval_s", "service_id", "wheelbase_m", "spool_limit_mb"});
     if (vehicle_id.empty() && !all_vehicles) vehicle_id = ctx.get_string("vehicle_id", "");
     if (all_vehicles) vehicle_id.clear();
     if (source.empty()) source = ctx.get_string("source", "simulate");
@@ -60,6 +60,10 @@ int main(int argc, char** argv) {
     if (chunk_samples <= 0) throw ServiceConfigError("vehicle_agent.max_chunk_samples must be > 0");
     settings.max_chunk_samples = static_cast<std::size_t>(chunk_samples);
     settings.resend_interval_s = ctx.get_double("resend_interval_s", 30.0);
+    const double spool_limit_mb = ctx.get_double("spool_limit_mb", 0.0);
+    if (!(spool_limit_mb >= 0 && spool_limit_mb <= 1e7))
+      throw ServiceConfigError(ctx.config_path.string() + ": vehicle_agent.spool_limit_mb: expected MB >= 0 (0: no limit)");
+    settings.spool_limit_bytes = static_cast<std::uint64_t>(spool_limit_mb * 1e6);
     const std::string vid = vehicle_id.empty() ? "all" : vehicle_id;
     settings.agent_id = replace_all(ctx.get_string("service_id", "vehicle-agent-{vehicle_id}"), "{vehicle_id}", vid);
     if (spool_path.empty())
@@ -90,8 +94,23 @@ int main(int argc, char** argv) {
     auto& health = rt.health();
     health.set_state("running");
     const auto stop = [&] { return rt.shutdown().requested(); };
+    bool degraded = false;
     while (!stop()) {
-      const AgentStatus s = core.step(AgentCore::Clock::now(), pub.matched(), stop);
+      AgentStatus s;
+      try {
+        s = core.step(AgentCore::Clock::now(), pub.matched(), stop);
+      } catch (const sqlite::Error& e) {
+        // The spool refused a write (disk full, read-only, I/O): what is not spooled stays
+        // in the source, an ack not recorded comes again with the resend; tried every second.
+        spdlog::error("{}: spool: {}", settings.agent_id, e.what());
+        health.add("storage_errors");
+        if (!degraded) health.set_state("degraded");
+        degraded = true;
+        rt.shutdown().wait_for(std::chrono::seconds(1));
+        continue;
+      }
+      if (degraded) health.set_state("running");
+      degraded = false;
       for (const auto& [name, value] : s.health_counters()) health.set(name, value);
       if (exit_when_done && s.done()) {
         spdlog::info("{}: source exhausted and every pass acked ({} accepted, {} rejected in total)", settings.agent_id,

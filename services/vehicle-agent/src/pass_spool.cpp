@@ -17,6 +17,7 @@ sqlite::OpenOptions spool_options() {
   sqlite::OpenOptions o;
   o.kind = "vehicle-agent spool";
   o.create_parent_directories = true;
+  o.check_integrity = true;  // a damaged spool fails at start, naming the file
   return o;
 }
 }  // namespace
@@ -25,15 +26,27 @@ PassSpool::PassSpool(const std::filesystem::path& file) : db_(file, spool_option
   sqlite::migrate(db_, spool_migrations());
 }
 
-bool PassSpool::add(const Pass& pass) {
+bool PassSpool::add(const Pass& pass) { return add(pass, 0) == AddResult::added; }
+
+PassSpool::AddResult PassSpool::add(const Pass& pass, std::uint64_t max_pending_bytes) {
   std::ostringstream os;
   write_pass_csv(os, pass);
   std::lock_guard lk(mu_);
+  if (max_pending_bytes > 0) {
+    sqlite::Statement known(db_, "SELECT 1 FROM spool WHERE pass_id=?");
+    known.bind(1, dds_pass_id(pass));
+    if (known.step()) return AddResult::known;
+    sqlite::Statement q(db_, "SELECT count(*), coalesce(sum(length(csv)), 0) FROM spool WHERE state='pending'");
+    q.step();
+    const auto n = q.int64(0);
+    const auto bytes = static_cast<std::uint64_t>(q.int64(1));
+    if (n > 0 && bytes + os.str().size() > max_pending_bytes) return AddResult::full;
+  }
   sqlite::Statement st(db_,
                        "INSERT OR IGNORE INTO spool(pass_id, vehicle_id, state, added_unix_ns, csv) "
                        "VALUES(?,?,'pending',?,?)");
   st.bind(1, dds_pass_id(pass)).bind(2, pass.vehicle_id).bind(3, unix_now_ns()).bind_blob(4, os.str()).run();
-  return db_.changes() > 0;
+  return db_.changes() > 0 ? AddResult::added : AddResult::known;
 }
 
 bool PassSpool::acknowledge(const std::string& pass_id, bool accepted, const std::string& reason) {
@@ -75,12 +88,12 @@ std::optional<Pass> PassSpool::load(const std::string& pass_id) const {
 
 PassSpool::Counts PassSpool::counts() const {
   std::lock_guard lk(mu_);
-  sqlite::Statement st(db_, "SELECT state, count(*) FROM spool GROUP BY state");
+  sqlite::Statement st(db_, "SELECT state, count(*), coalesce(sum(length(csv)), 0) FROM spool GROUP BY state");
   Counts c;
   while (st.step()) {
     const auto s = st.text(0);
     const auto n = static_cast<std::size_t>(st.int64(1));
-    if (s == "pending") c.pending = n;
+    if (s == "pending") c.pending = n, c.pending_bytes = static_cast<std::uint64_t>(st.int64(2));
     else if (s == "accepted") c.accepted = n;
     else if (s == "rejected") c.rejected = n;
   }

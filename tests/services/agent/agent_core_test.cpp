@@ -5,6 +5,8 @@
 
 #include <unistd.h>
 
+#include <map>
+
 #include "roadfleet/services/pass_convert.h"
 #include "roadfleet/vehicle_agent/agent_core.h"
 
@@ -132,7 +134,7 @@ TEST_F(AgentCoreTest, SendsOnlyWithAReaderAndResendsAfterTheIntervalOrANewReader
   EXPECT_EQ(st.pending, 0u);
   EXPECT_TRUE(st.done());
   const auto counters = st.health_counters();
-  ASSERT_EQ(counters.size(), 5u);
+  ASSERT_EQ(counters.size(), 8u);
   EXPECT_EQ(counters[0], (std::pair<std::string, double>{"spooled", 0.0}));
   EXPECT_EQ(counters[1], (std::pair<std::string, double>{"published", 8.0}));
 }
@@ -187,4 +189,57 @@ TEST_F(AgentCoreTest, StopEndsASendingRound) {
   const AgentStatus st = core.step(Clock::now(), 1, [&] { return ++asked > 2; });
   EXPECT_EQ(st.published, 2.0);
   EXPECT_EQ(written_ids().size(), 2u);
+}
+
+// Issue 9: the spool's size limit. Passes beyond it wait in the source, in order, and are
+// spooled as acks make room; nothing is dropped, and the health counters say so.
+TEST_F(AgentCoreTest, SpoolLimitKeepsPassesInTheSourceUntilAcksMakeRoom) {
+  std::vector<std::uint64_t> bytes;  // each pass's size in the spool
+  {
+    PassSpool probe(file_.string() + ".probe.sqlite");
+    for (const auto& p : source()) {
+      const std::uint64_t before = probe.counts().pending_bytes;
+      probe.add(p);
+      bytes.push_back(probe.counts().pending_bytes - before);
+    }
+  }
+  for (const char* ext : {"", "-wal", "-shm"}) fs::remove(file_.string() + ".probe.sqlite" + ext);
+  ASSERT_GT(bytes[0], 100000u);  // ~15000 samples of text
+  AgentSettings s;
+  s.spool_limit_bytes = std::max(bytes[0] + bytes[1], bytes[1] + bytes[2]);  // room for two passes, not three
+  ASSERT_GT(bytes[2] + bytes[3], bytes[0]);
+  AgentCore core(*spool_, source(), s, recorder());
+  const auto t0 = Clock::now();
+  AgentStatus st = core.step(t0, 0);
+  EXPECT_EQ(st.pending, 2u);
+  EXPECT_EQ(st.source_remaining, 2u);
+  EXPECT_TRUE(st.spool_full);
+  EXPECT_EQ(st.spool_full_events, 1.0);
+  EXPECT_LE(st.spool_bytes, s.spool_limit_bytes);
+  st = core.step(t0 + 1s, 0);  // still full: the same event
+  EXPECT_EQ(st.spool_full_events, 1.0);
+  const auto counters = st.health_counters();
+  const std::map<std::string, double> m(counters.begin(), counters.end());
+  EXPECT_EQ(m.at("spool_full"), 1.0);
+  EXPECT_EQ(m.at("spool_full_events"), 1.0);
+  EXPECT_EQ(m.at("spool_bytes"), static_cast<double>(st.spool_bytes));
+
+  st = core.step(t0 + 2s, 1);  // a reader: the two spooled ones are sent
+  EXPECT_EQ(written_ids(), (std::vector<std::string>{dds_pass_id(source()[0]), dds_pass_id(source()[1])}));
+  core.on_ack(ack(source()[0], true));
+  st = core.step(t0 + 3s, 1);  // room for one more: the third, in source order
+  EXPECT_EQ(st.pending, 2u);
+  EXPECT_EQ(st.source_remaining, 1u);
+  EXPECT_TRUE(st.spool_full);
+  core.on_ack(ack(source()[1], true));
+  core.on_ack(ack(source()[2], true));
+  st = core.step(t0 + 4s, 1);
+  EXPECT_FALSE(st.spool_full);
+  EXPECT_EQ(st.source_remaining, 0u);
+  EXPECT_EQ(st.spool_full_events, 1.0);
+  core.on_ack(ack(source()[3], true));
+  st = core.step(t0 + 5s, 1);
+  EXPECT_TRUE(st.done());
+  EXPECT_EQ(st.accepted_total, 4u);  // every pass delivered
+  EXPECT_EQ(written_ids().size(), 4u);
 }

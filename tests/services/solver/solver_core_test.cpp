@@ -200,15 +200,86 @@ TEST_F(SolverCoreTest, StateSurvivesRestartAndResolveIncrementsRevision) {
   EXPECT_EQ(rec3.replies[0].profiles()[0].revision(), 3u);
 }
 
+// Issue 9: a solver whose state DB is lost must not restart revisions at 1 (the store
+// would ignore them as stale). It continues above what it sees on fleet/section_profiles,
+// and solves again a section whose published revision the store already had.
+TEST_F(SolverCoreTest, RevisionsContinueAboveTheStoresAfterTheStateDbIsLost) {
+  const auto& passes = scenario().passes;
+  std::vector<fleet::SectionProfile> first;
+  {
+    Recorder rec;
+    auto core = make(rec);
+    for (int i = 0; i < 3; ++i) core->on_chunk(to_dds_chunks(passes[i], "t", 100000)[0]);
+    ASSERT_TRUE(core->wait_idle(60s));
+    first = rec.profiles;
+  }
+  ASSERT_GE(first.size(), 3u);
+  for (const char* ext : {"", "-wal", "-shm"}) fs::remove(dir_.string() + "/state.sqlite" + ext);
+
+  Recorder rec;
+  auto core = make(rec);
+  EXPECT_EQ(core->stats().stored_passes, 0u);
+  // The store's transient-local state: R1/fwd/2 at revision 7, R1/fwd/1 at revision 1.
+  fleet::SectionProfile r2, r1;
+  for (const auto& p : first) {
+    if (p.section_id() == "R1/fwd/2") r2 = p;
+    if (p.section_id() == "R1/fwd/1") r1 = p;
+  }
+  ASSERT_EQ(r2.section_id(), "R1/fwd/2");
+  ASSERT_EQ(r1.section_id(), "R1/fwd/1");
+  r2.revision(7);
+  core->on_profile_seen(r2);
+  core->on_profile_seen(r2);  // redelivery: nothing new
+  EXPECT_EQ(core->stats().revisions_learned, 1u);
+  for (int i = 0; i < 3; ++i) core->on_chunk(to_dds_chunks(passes[i], "t", 100000)[0]);
+  ASSERT_TRUE(core->wait_idle(60s));
+  std::map<std::string, std::uint32_t> latest;
+  for (const auto& p : rec.profiles) latest[p.section_id()] = std::max(latest[p.section_id()], p.revision());
+  EXPECT_EQ(latest.at("R1/fwd/2"), 8u);
+  EXPECT_EQ(latest.at("R1/fwd/1"), 1u);  // nothing known of it: starts at 1
+
+  // The store already had another revision 1 of R1/fwd/1 (the lost DB's): ours was
+  // ignored, so the section is solved again as revision 2. Our own echo changes nothing.
+  fleet::SectionProfile ours;
+  for (const auto& p : rec.profiles)
+    if (p.section_id() == "R1/fwd/3") ours = p;
+  core->on_profile_seen(ours);
+  const std::size_t before = rec.profiles.size();
+  core->on_profile_seen(r1);
+  ASSERT_TRUE(core->wait_idle(60s));
+  EXPECT_EQ(core->stats().revision_conflicts, 1u);
+  ASSERT_EQ(rec.profiles.size(), before + 1);
+  EXPECT_EQ(rec.profiles.back().section_id(), "R1/fwd/1");
+  EXPECT_EQ(rec.profiles.back().revision(), 2u);
+
+  // The learned revision is kept in the state DB: a restart continues above it.
+  core.reset();
+  Recorder rec2;
+  auto again = make(rec2);
+  fleet::Query q;
+  q.correlation_id("c-1");
+  q.client_id("test");
+  q.kind("resolve");
+  fleet::Argument a;
+  a.name("section_id");
+  a.value("R1/fwd/2");
+  q.arguments({a});
+  again->on_query(q);
+  ASSERT_TRUE(again->wait_idle(60s));
+  ASSERT_EQ(rec2.replies.size(), 1u);
+  ASSERT_EQ(rec2.replies[0].profiles().size(), 1u);
+  EXPECT_EQ(rec2.replies[0].profiles()[0].revision(), 9u);
+}
+
 TEST(SolverStats, HealthCountersNameEveryStatistic) {
   SolverStats s;
   s.passes_accepted = 3;
   s.solve_seconds_total = 1.5;
   s.queue_length = 2;
   const auto h = s.health_counters();
-  ASSERT_EQ(h.size(), 10u);
+  ASSERT_EQ(h.size(), 13u);
   const std::map<std::string, double> m(h.begin(), h.end());
-  EXPECT_EQ(m.size(), 10u);  // distinct names
+  EXPECT_EQ(m.size(), 13u);  // distinct names
   EXPECT_EQ(m.at("passes_accepted"), 3.0);
   EXPECT_EQ(m.at("solve_seconds_total"), 1.5);
   EXPECT_EQ(m.at("queue_length"), 2.0);

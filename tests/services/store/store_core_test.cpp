@@ -106,7 +106,7 @@ TEST_F(StoreCoreTest, StoresAndRepublishesOnlyNewerRevisions) {
   EXPECT_EQ(c.samples_ignored, 3u);
   EXPECT_EQ(c.errors, 0u);
   const auto h = c.health_counters();
-  ASSERT_EQ(h.size(), 9u);
+  ASSERT_EQ(h.size(), 11u);
   EXPECT_EQ(h[0], (std::pair<std::string, double>{"profiles_stored", 1.0}));
   EXPECT_EQ(h[7], (std::pair<std::string, double>{"samples_ignored", 3.0}));
 }

@@ -37,6 +37,9 @@ struct OpenOptions {
   int busy_timeout_ms = 5000;
   /// PRAGMA foreign_keys=ON.
   bool foreign_keys = false;
+  /// PRAGMA quick_check at open: a file whose pages are damaged fails here ("<path>:
+  /// <kind> is damaged: ..."), not later on some read. O(file size): service state files.
+  bool check_integrity = false;
 };
 
 class Database {

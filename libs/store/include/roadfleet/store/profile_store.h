@@ -91,6 +91,8 @@ struct StoreOptions {
   int migrate_to_version = 0;
   /// Open an existing file read-only (no migration; its schema must be the latest).
   bool read_only = false;
+  /// PRAGMA quick_check at open (the profile-store service): damaged pages fail at start.
+  bool check_integrity = false;
 };
 
 struct StoreCounts {

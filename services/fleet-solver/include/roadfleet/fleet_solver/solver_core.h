@@ -19,6 +19,16 @@
 // rejected with the reason), pass_sections, sections (revision, dirty), calibrations. On start the
 // accepted passes are segmented again, the book restored and dirty sections re-queued:
 // nothing acked is lost.
+//
+// Revisions never go back (also when the state DB is lost): the service feeds every
+// sample it sees on fleet/section_profiles and fleet/vehicle_calibrations (the store's
+// transient-local state, its republications, our own echo) to on_profile_seen /
+// on_calibration_seen. A revision above ours is adopted (and kept in the state DB), so the
+// next solve publishes above it; a sample at or above one this process published, with
+// other content, means ours did not reach the store: the section is solved again on top
+// of it. A store revision below our stored one for a section not published since start
+// means the last solve before a crash never reached the store: solved again likewise.
+// Nothing is published during the first `revision_sync_s` (the store's state arrives).
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -52,6 +62,9 @@ struct SolverSettings {
   double debounce_s = 1.0;
   std::chrono::seconds chunk_timeout{600};
   PassLimits limits{};
+  /// Seconds after start before the first section is published, so that the store's
+  /// transient-local revisions are known first (0: at once; the service default is 3).
+  double revision_sync_s = 0.0;
 };
 
 /// Where results go (DDS writers in the service, vectors in tests). Called from the
@@ -76,9 +89,13 @@ struct SolverStats {
   std::size_t partial_passes = 0;
   std::size_t sections_with_data = 0;
   std::size_t stored_passes = 0;       ///< accepted passes in the state DB
+  std::uint64_t revisions_learned = 0; ///< section/vehicle revisions adopted from fleet/section_profiles, vehicle_calibrations
+  std::uint64_t revision_conflicts = 0;  ///< our published revision did not reach the store: solved/published again
+  std::uint64_t storage_errors = 0;    ///< state DB writes that failed (pass not acked, the agent resends)
   /// fleet/health counters: passes_received, passes_accepted, passes_rejected,
   /// passes_duplicate, chunks_received, sections_solved, sections_with_data,
-  /// solve_seconds_total, queue_length, partial_passes.
+  /// solve_seconds_total, queue_length, partial_passes, revisions_learned,
+  /// revision_conflicts, storage_errors.
   std::vector<std::pair<std::string, double>> health_counters() const;
 };
 
@@ -94,6 +111,12 @@ class SolverCore {
   void on_query(const fleet::Query& query);
   /// Publishes every calibration of the book (e.g. on start-up).
   void publish_calibrations();
+  /// A sample seen on fleet/section_profiles / fleet/vehicle_calibrations (any thread;
+  /// see "Revisions never go back" above).
+  void on_profile_seen(const fleet::SectionProfile& profile);
+  void on_calibration_seen(const fleet::VehicleCalibration& calibration);
+  /// True while the last state DB write failed (fleet/health "degraded").
+  bool degraded() const;
 
   /// True when nothing is queued, due, dirty-and-solvable or running, within `timeout`.
   bool wait_idle(std::chrono::milliseconds timeout);
@@ -137,6 +160,13 @@ class SolverCore {
   std::map<std::string, VehicleModel, std::less<>> models_;
   std::map<std::string, std::uint32_t> revisions_;
   std::map<std::string, std::uint32_t> calibration_revisions_;
+  using Stamp = std::pair<std::uint32_t, std::int64_t>;  // (revision, updated_unix_ns)
+  std::map<std::string, Stamp> published_;               // section -> what this process published last
+  std::map<std::string, Stamp> published_calibrations_;  // vehicle -> likewise
+  std::set<std::string> seen_;                           // sections seen on fleet/section_profiles
+  std::chrono::steady_clock::time_point sync_until_;
+  bool sync_checked_ = false;
+  bool degraded_ = false;
   CalibrationBook book_;            // solve thread (and restore) only, plus book_mu_ for readers
   mutable std::mutex book_mu_;
   SolverStats stats_;

@@ -62,6 +62,9 @@ class SolverStateDb {
   void record_pass(const StoredPass& pass, std::int64_t received_unix_ns, const std::vector<std::string>& section_ids);
   /// One transaction: the section's row and the calibrations the solve changed.
   void record_solve(const SectionSolve& solve, const std::vector<StoredCalibration>& calibrations);
+  /// The section's stored revision becomes max(stored, revision) (a revision learned
+  /// from the store); creates the row if missing.
+  void raise_revision(const std::string& section_id, std::uint32_t revision);
 
  private:
   sqlite::Database db_;

@@ -8,12 +8,16 @@
 // Samples arrive on listener threads (push: cheap, any thread) and are handled one at a
 // time by the thread calling process_next, so that SQLite and the writers are used from
 // one thread. A failure on one sample (store error, failed write) is logged and counted
-// in `errors`; it never stops the service.
+// in `errors`; it never stops the service. A sample the file cannot take (disk full,
+// read-only, I/O error) is kept in memory, latest per section/vehicle, and tried again
+// every `retry_period` until it is stored: `degraded()` is true meanwhile (fleet/health
+// "degraded", counters storage_errors and unstored), so nothing is lost silently.
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -42,8 +46,11 @@ struct StoreCounters {
   std::size_t errors = 0;            ///< invalid samples, store failures, failed writes
   std::size_t samples_ignored = 0;   ///< revision not newer than the stored one (redelivery, own republication)
   std::size_t republished = 0;       ///< samples written by republish()
+  std::size_t storage_errors = 0;    ///< writes the store file refused (each try)
+  std::size_t unstored = 0;          ///< samples kept in memory until the file takes them
   /// fleet/health counters: profiles_stored, revisions, vehicles_stored,
-  /// calibration_revisions, queries_answered, bad_queries, errors, samples_ignored, republished.
+  /// calibration_revisions, queries_answered, bad_queries, errors, samples_ignored, republished,
+  /// storage_errors, unstored.
   std::vector<std::pair<std::string, double>> health_counters() const;
 };
 
@@ -64,6 +71,9 @@ class StoreCore {
   bool process_next(std::chrono::milliseconds timeout);
 
   StoreCounters counters() const;
+  /// True while samples wait in memory because the file refused them.
+  bool degraded() const;
+  std::chrono::milliseconds retry_period{2000};
 
  private:
   using Item = std::variant<fleet::SectionProfile, fleet::VehicleCalibration, fleet::Query>;
@@ -72,6 +82,10 @@ class StoreCore {
   void handle(const fleet::VehicleCalibration& sample);
   void handle(const fleet::Query& query);
   void count(std::size_t StoreCounters::*counter, std::size_t n = 1);
+  /// Stores a sample with `put` (true: stored, false: not newer); on a storage error keeps
+  /// `item` under `key` for a retry and returns nullopt.
+  std::optional<bool> store_or_keep(const std::string& key, const Item& item, const std::function<bool()>& put);
+  void retry_unstored();
 
   ProfileStore& store_;
   std::optional<RoadNetwork> network_;
@@ -81,6 +95,8 @@ class StoreCore {
   std::mutex queue_mu_;
   std::condition_variable queue_cv_;
   std::deque<Item> queue_;
+  std::map<std::string, Item> unstored_;  // "s:<section>" / "c:<vehicle>" -> latest refused sample (processing thread)
+  std::chrono::steady_clock::time_point next_retry_{};
 
   mutable std::mutex counters_mu_;
   StoreCounters counters_;

@@ -4,6 +4,7 @@
 // An acked pass keeps a row without its data (so replaying the same source after a
 // restart does not send it again); unacked passes are resent after reconnects/restarts.
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -23,12 +24,18 @@ class PassSpool {
  public:
   struct Counts {
     std::size_t pending = 0, accepted = 0, rejected = 0;
+    std::uint64_t pending_bytes = 0;  ///< fleet-pass/1 text of the unacked passes
   };
+  enum class AddResult { added, known, full };
   /// Opens (creating it and its directory) and migrates the file; throws sqlite::Error.
   explicit PassSpool(const std::filesystem::path& file);
 
   /// Stores a pass (fleet-pass/1 text) unless its id is already known; true if added.
   bool add(const Pass& pass);
+  /// As add(), but a pass that would take the unacked data above `max_pending_bytes`
+  /// (0: no limit) is not stored (full). A pass is always taken into an empty spool, so
+  /// one larger than the limit does not block the agent.
+  AddResult add(const Pass& pass, std::uint64_t max_pending_bytes);
   /// Records the solver's verdict and drops the data; false if the id is unknown or
   /// already acked.
   bool acknowledge(const std::string& pass_id, bool accepted, const std::string& reason);
