@@ -30,8 +30,16 @@ void Database::configure() {
   sqlite3_extended_result_codes(db_, 1);
   sqlite3_busy_timeout(db_, options_.busy_timeout_ms);
   // The first statement that reads the header tells a file that is not a database.
-  if (sqlite3_exec(db_, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr) != SQLITE_OK)
-    throw Error(path_.string() + ": not a " + options_.kind + " (SQLite: " + sqlite3_errmsg(db_) + ")");
+  if (const int rc = sqlite3_exec(db_, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr);
+      rc != SQLITE_OK) {
+    const int primary = rc & 0xff;
+    if (primary == SQLITE_CANTOPEN || primary == SQLITE_READONLY || primary == SQLITE_PERM)
+      throw Error(path_.string() + ": cannot open " + options_.kind + ": " + sqlite3_errmsg(db_) +
+                  " (a WAL file needs its directory writable: read-only file or directory?)");
+    if (primary == SQLITE_NOTADB || primary == SQLITE_CORRUPT)
+      throw Error(path_.string() + ": not a " + options_.kind + " (SQLite: " + sqlite3_errmsg(db_) + ")");
+    throw Error(path_.string() + ": cannot read " + options_.kind + ": " + sqlite3_errmsg(db_));
+  }
   // SQLite falls back to read-only when the file or its directory cannot be written:
   // a writer must fail here, naming the file, not at its first write.
   if (!options_.read_only && sqlite3_db_readonly(db_, "main") == 1)

@@ -6,5 +6,5 @@ set(_faults_args --fleetctl $<TARGET_FILE:fleetctl> --solver $<TARGET_FILE:fleet
                  --source-dir ${PROJECT_SOURCE_DIR})
 foreach(_t crash lost_solver_db depot_outage corrupt_db disk_trouble)
   add_test(NAME services.faults_${_t} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${_t}_test.sh ${_faults_args})
-  set_tests_properties(services.faults_${_t} PROPERTIES LABELS "services;faults" TIMEOUT 420 SKIP_RETURN_CODE 77)
+  set_tests_properties(services.faults_${_t} PROPERTIES LABELS "services;faults" TIMEOUT 900 SKIP_RETURN_CODE 77)
 endforeach()

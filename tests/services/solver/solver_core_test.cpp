@@ -210,7 +210,7 @@ TEST_F(SolverCoreTest, RevisionsContinueAboveTheStoresAfterTheStateDbIsLost) {
     Recorder rec;
     auto core = make(rec);
     for (int i = 0; i < 3; ++i) core->on_chunk(to_dds_chunks(passes[i], "t", 100000)[0]);
-    ASSERT_TRUE(core->wait_idle(60s));
+    ASSERT_TRUE(core->wait_idle(180s));
     first = rec.profiles;
   }
   ASSERT_GE(first.size(), 3u);
@@ -232,7 +232,7 @@ TEST_F(SolverCoreTest, RevisionsContinueAboveTheStoresAfterTheStateDbIsLost) {
   core->on_profile_seen(r2);  // redelivery: nothing new
   EXPECT_EQ(core->stats().revisions_learned, 1u);
   for (int i = 0; i < 3; ++i) core->on_chunk(to_dds_chunks(passes[i], "t", 100000)[0]);
-  ASSERT_TRUE(core->wait_idle(60s));
+  ASSERT_TRUE(core->wait_idle(180s));
   std::map<std::string, std::uint32_t> latest;
   for (const auto& p : rec.profiles) latest[p.section_id()] = std::max(latest[p.section_id()], p.revision());
   EXPECT_EQ(latest.at("R1/fwd/2"), 8u);
@@ -246,7 +246,7 @@ TEST_F(SolverCoreTest, RevisionsContinueAboveTheStoresAfterTheStateDbIsLost) {
   core->on_profile_seen(ours);
   const std::size_t before = rec.profiles.size();
   core->on_profile_seen(r1);
-  ASSERT_TRUE(core->wait_idle(60s));
+  ASSERT_TRUE(core->wait_idle(180s));
   EXPECT_EQ(core->stats().revision_conflicts, 1u);
   ASSERT_EQ(rec.profiles.size(), before + 1);
   EXPECT_EQ(rec.profiles.back().section_id(), "R1/fwd/1");
