@@ -67,7 +67,13 @@ mount -o remount,size=64m "$work/full-solver" || fail "remount"
 wait_until 90 "the store degraded with unstored profiles" health_is \
   's["profile-store-1"]["state"] == "degraded" and c("profile-store-1", "unstored") >= 1'
 cp "$work/status.json" "$work/status-store-full.json"
-log "store degraded: $(python3 -c 'import json,sys; c=[x for x in json.load(open(sys.argv[1])) if x["service_id"]=="profile-store-1"][0]["counters"]; print(f"unstored {c[\"unstored\"]:g}, storage_errors {c[\"storage_errors\"]:g}, profiles_stored {c[\"profiles_stored\"]:g}")' "$work/status-store-full.json"); growing its disk"
+store_figures=$(python3 - "$work/status-store-full.json" <<'PY'
+import json, sys
+c = [x for x in json.load(open(sys.argv[1])) if x["service_id"] == "profile-store-1"][0]["counters"]
+print("unstored %g, storage_errors %g, profiles_stored %g" % (c["unstored"], c["storage_errors"], c["profiles_stored"]))
+PY
+)
+log "store degraded: $store_figures; growing its disk"
 mount -o remount,size=64m "$work/full-store" || fail "remount"
 for v in veh-01 veh-02 veh-03 veh-04; do
   wait_exit "$v"; [[ $rc == 0 ]] || fail "agent $v exited with $rc"
