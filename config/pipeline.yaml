@@ -6,6 +6,8 @@ section_margin_m: 20.0        # each section solved on [start - margin, end + ma
 min_coverage_margin_m: 2.0    # a pass must cover the section plus this on each side (after settling, both axles)
 road_end_allowance_m: 15.0    # at a road's ends: to within this of the end; solved on what the passes cover
 min_distinct_vehicles: 3      # fewer distinct (uncalibrated) vehicles: section not solved
+junction_tolerance_m: 5.0     # road ends closer than this are a junction (geo/map_matching.h continue_through_junctions)
+junction_continuation_m: 60.0 # a pass keeps this much of its record beyond a junction for the sections on both sides (0: off)
 shortest_wavelength_m: 1.0    # band limit of the measured signals: cut-off = max speed / this (inverse/band_limit.h)
 calibration_shortest_wavelength_m: 1.5  # vehicle parameters searched on >= 1.5 m only: no noise bias (consensus/fleet_consensus.h)
 settle_time_s: 0.3            # leading inverse samples discarded (unknown initial state)
@@ -21,6 +23,16 @@ max_disagreement: 0.3         # half-car consensus J above this: passes disagree
 calibration_merge: running_mean   # running_mean | latest
 calibrate_sections: 2         # consensus sections after which a vehicle counts as calibrated
 threads: 1                    # consensus objective threads (0 = all cores)
+interval_min_vehicles: 5      # sections with a profile from fewer distinct vehicles are flagged few_vehicles
+max_relative_interval_width: 0.5  # sections whose 90 % IRI interval is wider than this x IRI are flagged wide_interval
+
+iri_interval:                 # 90 % interval on every section's IRI (pipeline/iri_interval.h, docs/decisions.md D18)
+  enabled: true
+  level: 0.90
+  replicates: 200             # cluster bootstrap over vehicles (their passes with them), GNSS datum included
+  model_error_low: 0.08       # fleet-common error the bootstrap cannot see, fraction of the IRI, below ...
+  model_error_high: 0.12      # ... and above the estimate; from the campaign matrix's tuning seeds only
+  seed: 1
 
 wheelbase_estimate:           # rear axle = front axle's road one wheelbase later (pipeline/wheelbase_estimate.h)
   enabled: true               # estimate when nothing gives the wheelbase; check given ones against it

@@ -61,6 +61,12 @@ struct Row {
   double iri_estimate = kNaN, iri_true = kNaN, iri_signed_error = kNaN, band_correlation = kNaN;
   double rho = kNaN, offset_m = kNaN, datum_bound_m = kNaN, datum_ratio = kNaN;
   double objective = kNaN;  ///< the section's consensus J
+  // IRI interval (pipeline/iri_interval.h): the reported one and the bootstrap part alone.
+  double iri_low = kNaN, iri_high = kNaN, iri_bootstrap_low = kNaN, iri_bootstrap_high = kNaN;
+  std::string flags;          ///< ';'-separated
+  bool at_junction = false;   ///< the section next to a junction on either road
+  bool undriven = false;      ///< on a road nobody drives (must get no profile)
+  bool covered() const { return iri_true >= iri_low && iri_true <= iri_high; }
   bool solved() const { return std::isfinite(iri_estimate); }
 };
 
@@ -115,6 +121,14 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
                                            config.road_end_allowance_m))
       expected.emplace(e.section_id, e);
     run.expected = expected.size();
+    // Sections next to the junction: R1's last and R2's first, both directions.
+    std::set<std::string> junction_sections;
+    if (s.network)
+      for (TravelDirection d : {TravelDirection::forward, TravelDirection::reverse})
+        for (const std::string road : {"R1", "R2"}) {
+          const auto secs = campaign.network.network.sections(*campaign.network.network.find(road), d);
+          junction_sections.insert(road == "R1" ? secs.back().section_id : secs.front().section_id);
+        }
     std::set<std::string> seen;
     for (const SectionResult& r : report.sections) {
       const bool is_expected = expected.count(r.section.section_id) > 0;
@@ -128,6 +142,13 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
       row.section_vehicles = r.n_vehicles;
       row.objective = r.objective;
       row.reported_length_m = r.reported_end_m() - r.reported_start_m();
+      row.at_junction = junction_sections.count(row.section_id) > 0;
+      row.undriven = std::count(campaign.undriven_roads.begin(), campaign.undriven_roads.end(), r.section.road_id) > 0;
+      row.iri_low = r.iri_interval.low_m_per_km;
+      row.iri_high = r.iri_interval.high_m_per_km;
+      row.iri_bootstrap_low = r.iri_interval.bootstrap_low_m_per_km;
+      row.iri_bootstrap_high = r.iri_interval.bootstrap_high_m_per_km;
+      for (const auto& f : r.flags) row.flags += (row.flags.empty() ? "" : ";") + f;
       seen.insert(row.section_id);
       if (r.has_profile()) {
         const LaneTruth* truth = campaign.truth(r.section.road_id, r.section.direction);
@@ -154,6 +175,7 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
       row.direction = id.find("/rev/") != std::string::npos ? "rev" : "fwd";
       row.status = "not_attempted";
       row.expected = true;
+      row.at_junction = junction_sections.count(id) > 0;
       row.section_passes = e.passes;
       row.section_vehicles = e.vehicles;
       if (const auto sec = campaign.network.network.find_section(id)) row.reported_length_m = sec->length_m();
@@ -184,13 +206,18 @@ struct GroupSummary {
   double iri_err_median = kNaN, iri_err_p90 = kNaN, iri_err_worst = kNaN, iri_bias = kNaN;
   double rho_median = kNaN, rho_p10 = kNaN, rho_worst = kNaN, rho_accurate_fraction = kNaN;
   double datum_ratio_median = kNaN, datum_ratio_p90 = kNaN;
+  /// IRI interval: share of sections whose true IRI lies in it, and the median width / IRI.
+  double interval_coverage = kNaN, interval_width_median = kNaN;
+  std::size_t junction_expected = 0, junction_solved = 0;  ///< sections next to a junction
+  std::size_t undriven_solved = 0;  ///< sections of roads nobody drives that got a profile (must be 0)
 };
 
 GroupSummary summarise_group(const std::string& name, const std::vector<const CampaignRun*>& runs,
                               double min_length_m) {
   GroupSummary g;
   g.group = name;
-  std::vector<double> abs_err, err, rho, ratio;
+  std::vector<double> abs_err, err, rho, ratio, width;
+  std::size_t covered = 0, with_interval = 0;
   for (const CampaignRun* r : runs) {
     ++g.campaigns;
     if (!r->error.empty()) {
@@ -201,7 +228,12 @@ GroupSummary summarise_group(const std::string& name, const std::vector<const Ca
     g.solved_expected += r->solved_expected;
     g.solved += r->solved;
     for (const Row& row : r->rows) {
+      if (row.at_junction && row.expected) {
+        ++g.junction_expected;
+        g.junction_solved += row.solved();
+      }
       if (!row.solved()) continue;
+      g.undriven_solved += row.undriven;
       if (row.reported_length_m < min_length_m) {
         ++g.short_solved;
         continue;
@@ -210,7 +242,16 @@ GroupSummary summarise_group(const std::string& name, const std::vector<const Ca
       err.push_back(row.iri_signed_error);
       rho.push_back(row.rho);
       ratio.push_back(row.datum_ratio);
+      if (std::isfinite(row.iri_low) && std::isfinite(row.iri_high)) {
+        ++with_interval;
+        covered += row.covered();
+        width.push_back((row.iri_high - row.iri_low) / row.iri_estimate);
+      }
     }
+  }
+  if (with_interval) {
+    g.interval_coverage = static_cast<double>(covered) / static_cast<double>(with_interval);
+    g.interval_width_median = quantile(width, 0.5);
   }
   if (!err.empty()) {
     g.iri_err_median = quantile(abs_err, 0.5);
@@ -243,7 +284,8 @@ void write_sections_csv(const fs::path& path, const std::vector<CampaignRun>& ru
   o << "campaign_id,seed,family,road_class,speed_mode,snr_power_ratio,gnss_kind,gnss_sigma_m,gnss_tau_s,gnss_rate_hz,"
        "n_vehicles,n_passes,section_id,direction,reported_length_m,status,expected,section_passes,section_vehicles,iri_estimate_m_per_km,"
        "iri_true_m_per_km,iri_signed_error,band_correlation,iri_filtered_correlation,iri_filtered_offset_m,"
-       "datum_bound_m,datum_error_over_bound,objective\n";
+       "datum_bound_m,datum_error_over_bound,objective,iri_low_m_per_km,iri_high_m_per_km,iri_bootstrap_low_m_per_km,"
+       "iri_bootstrap_high_m_per_km,iri_in_interval,flags,at_junction\n";
   o.precision(6);
   for (const auto& r : runs)
     for (const Row& x : r.rows)
@@ -252,20 +294,25 @@ void write_sections_csv(const fs::path& path, const std::vector<CampaignRun>& ru
         << x.vehicles << ',' << x.passes << ',' << x.section_id << ',' << x.direction << ',' << x.reported_length_m << ',' << x.status << ','
         << (x.expected ? 1 : 0) << ',' << x.section_passes << ',' << x.section_vehicles << ',' << x.iri_estimate << ','
         << x.iri_true << ',' << x.iri_signed_error << ',' << x.band_correlation << ',' << x.rho << ',' << x.offset_m
-        << ',' << x.datum_bound_m << ',' << x.datum_ratio << ',' << x.objective << '\n';
+        << ',' << x.datum_bound_m << ',' << x.datum_ratio << ',' << x.objective << ',' << x.iri_low << ','
+        << x.iri_high << ',' << x.iri_bootstrap_low << ',' << x.iri_bootstrap_high << ','
+        << (x.solved() ? (x.covered() ? "1" : "0") : "") << ',' << x.flags << ',' << (x.at_junction ? 1 : 0) << '\n';
 }
 
 std::string summary_markdown(const std::vector<GroupSummary>& groups) {
   std::ostringstream o;
   o << "| group | campaigns (failed) | solved / expected | solved total (short) | IRI err median | p90 | worst | IRI bias "
-       "| rho median | p10 | worst | rho>=0.90 | datum/(σ/√N) median | p90 |\n";
-  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "| rho median | p10 | worst | rho>=0.90 | datum/(σ/√N) median | p90 | 90 % interval holds truth | width median "
+       "| junction sections solved / expected | undriven with profile |\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& g : groups)
     o << "| " << g.group << " | " << g.campaigns << " (" << g.failed << ") | " << g.solved_expected << " / "
       << g.expected << " | " << g.solved << " (" << g.short_solved << ") | " << pct(g.iri_err_median) << " | " << pct(g.iri_err_p90) << " | "
       << pct(g.iri_err_worst) << " | " << fmt(100 * g.iri_bias, "%+.1f%%") << " | " << fmt(g.rho_median) << " | "
       << fmt(g.rho_p10) << " | " << fmt(g.rho_worst) << " | " << pct(g.rho_accurate_fraction) << " | "
-      << fmt(g.datum_ratio_median, "%.2f") << " | " << fmt(g.datum_ratio_p90, "%.2f") << " |\n";
+      << fmt(g.datum_ratio_median, "%.2f") << " | " << fmt(g.datum_ratio_p90, "%.2f") << " | "
+      << pct(g.interval_coverage) << " | " << pct(g.interval_width_median) << " | " << g.junction_solved << " / "
+      << g.junction_expected << " | " << g.undriven_solved << " |\n";
   return o.str();
 }
 
@@ -274,13 +321,15 @@ void write_summary_csv(const fs::path& path, const std::vector<GroupSummary>& gr
   if (!o) throw std::runtime_error(path.string() + ": cannot write");
   o << "group,campaigns,failed,expected_sections,solved_expected,solved_sections,short_solved_sections,iri_abs_error_median,"
        "iri_abs_error_p90,iri_abs_error_worst,iri_signed_error_mean,rho_median,rho_p10,rho_worst,rho_accurate_fraction,"
-       "datum_ratio_median,datum_ratio_p90\n";
+       "datum_ratio_median,datum_ratio_p90,interval_coverage,interval_width_median,junction_solved,junction_expected,undriven_solved\n";
   o.precision(6);
   for (const auto& g : groups)
     o << g.group << ',' << g.campaigns << ',' << g.failed << ',' << g.expected << ',' << g.solved_expected << ','
       << g.solved << ',' << g.short_solved << ',' << g.iri_err_median << ',' << g.iri_err_p90 << ',' << g.iri_err_worst << ',' << g.iri_bias
       << ',' << g.rho_median << ',' << g.rho_p10 << ',' << g.rho_worst << ',' << g.rho_accurate_fraction << ','
-      << g.datum_ratio_median << ',' << g.datum_ratio_p90 << '\n';
+      << g.datum_ratio_median << ',' << g.datum_ratio_p90 << ',' << g.interval_coverage << ','
+      << g.interval_width_median << ',' << g.junction_solved << ',' << g.junction_expected << ','
+      << g.undriven_solved << '\n';
 }
 
 struct Args {
@@ -337,18 +386,20 @@ int run(const Args& a) {
   double cpu_s = 0;
   for (const auto& r : runs) cpu_s += r.cpu_s;
 
-  std::vector<const CampaignRun*> all, good_snr, poor_snr;
+  std::vector<const CampaignRun*> all, good_snr, poor_snr, network;
   std::map<std::string, std::vector<const CampaignRun*>> by_family;
   for (const auto& r : runs) {
     all.push_back(&r);
     if (r.spec.snr_power_ratio >= 30 && r.spec.vehicles >= 6) good_snr.push_back(&r);
     if (r.spec.snr_power_ratio <= 10 && r.spec.vehicles >= 20) poor_snr.push_back(&r);
+    if (r.spec.network) network.push_back(&r);
     by_family[std::string(to_string(r.spec.family))].push_back(&r);
   }
   const double l = a.min_length_m;
   std::vector<GroupSummary> groups{summarise_group("all", all, l),
                                    summarise_group("SNR>=30, >=6 vehicles", good_snr, l),
-                                   summarise_group("SNR 10, >=20 vehicles", poor_snr, l)};
+                                   summarise_group("SNR 10, >=20 vehicles", poor_snr, l),
+                                   summarise_group("networks (junction, undriven road)", network, l)};
   for (const auto& [family, rs] : by_family) groups.push_back(summarise_group("family " + family, rs, l));
 
   write_sections_csv(out / "sections.csv", runs);
@@ -358,7 +409,9 @@ int run(const Args& a) {
     std::ofstream o(out / "summary.md");
     o << "# Campaign matrix, " << a.set << " set (" << runs.size() << " campaigns)\n\n" << md;
     o << "\nIRI error |est - true| / true per section (bias: mean of the signed error); rho: IRI-filtered "
-         "cross-correlation (>= 0.90 accurate); datum: |rho's offset| / (GNSS sigma / sqrt(section passes)). "
+         "cross-correlation (>= 0.90 accurate); datum: |rho's offset| / (GNSS sigma / sqrt(section passes)); "
+         "interval: share of sections whose true IRI lies in the reported 90 % interval, and its median width / IRI "
+         "(pipeline/iri_interval.h); junction: expected sections next to a junction (R1's last, R2's first) solved. "
          "Distributions over sections solved on >= "
       << fmt(a.min_length_m, "%.0f") << " m; (short): solved on less.\n";
     o << "\nTotal " << fmt(total_s, "%.0f") << " s wall on " << a.threads << " thread(s), " << fmt(cpu_s, "%.0f")

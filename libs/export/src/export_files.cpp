@@ -52,14 +52,6 @@ std::string joined(const std::vector<T>& v, F&& cell) {
   return o;
 }
 
-double mean_finite(const std::vector<double>& v) {
-  double s = 0;
-  std::size_t n = 0;
-  for (double x : v)
-    if (std::isfinite(x)) s += x, ++n;
-  return n ? s / static_cast<double>(n) : NAN;
-}
-
 /// Appends the cells with ',' between them and '\n' at the end.
 void row(std::string& out, const std::vector<std::string>& cells) {
   bool first = true;
@@ -104,10 +96,11 @@ std::string sections_csv(std::span<const SectionExport> sections) {
   for (const auto& s : sections)
     row(o, {text(s.section_id), text(s.road_id), text(s.direction), num(s.start_m, 10), num(s.end_m, 10),
             std::to_string(s.n_passes), std::to_string(s.n_vehicles), num(s.iri_m_per_km, 6), text(s.iso8608_class),
-            text(s.status), num(s.gd_n0_m3, 6), num(s.objective, 6), num(mean_finite(s.spread_m), 6),
-            num(s.solve_seconds, 4), joined(s.alignment_offsets_m, n4), num(s.band_uncertainty_m, 6),
+            text(s.status), num(s.gd_n0_m3, 6), num(s.objective, 6),
+            num(s.solve_seconds, 4), joined(s.alignment_offsets_m, n4), num(s.pass_spread_rms_m, 6),
             text(joined(s.vehicle_ids, [](const std::string& id) { return id; })), opt(s.revision),
-            opt(s.updated_unix_ns)});
+            opt(s.updated_unix_ns), num(s.iri_low_m_per_km, 6), num(s.iri_high_m_per_km, 6),
+            text(joined(s.flags, [](const std::string& f) { return f; }))});
   return o;
 }
 
@@ -167,6 +160,8 @@ nlohmann::json sections_geojson(const RoadNetwork& net, std::span<const SectionE
     }
     features.push_back({it->second, nlohmann::json{
                                         {"iri_m_per_km", or_null(std::isfinite(s.iri_m_per_km), s.iri_m_per_km)},
+                                        {"iri_low_m_per_km", or_null(std::isfinite(s.iri_low_m_per_km), s.iri_low_m_per_km)},
+                                        {"iri_high_m_per_km", or_null(std::isfinite(s.iri_high_m_per_km), s.iri_high_m_per_km)},
                                         {"iso8608_class", or_null(!s.iso8608_class.empty(), s.iso8608_class)},
                                         {"n_passes", s.n_passes},
                                         {"n_vehicles", s.n_vehicles},

@@ -16,12 +16,15 @@ SectionExport to_section_export(const SectionProfileRecord& r) {
   e.updated_unix_ns = r.updated_unix_ns;
   if (r.elevations_m.empty()) return e;
   e.iri_m_per_km = r.iri_m_per_km;
+  e.iri_low_m_per_km = r.iri_low_m_per_km;
+  e.iri_high_m_per_km = r.iri_high_m_per_km;
+  e.flags = r.flags;
   e.iso8608_class = r.iso8608_class;
   e.elevation_m = r.elevations_m;
   e.chainage_m.resize(r.elevations_m.size());
   for (std::size_t k = 0; k < e.chainage_m.size(); ++k) e.chainage_m[k] = r.start_m + r.spacing_m * static_cast<double>(k);
-  e.spread_m = r.band_spread_m;
-  e.band_uncertainty_m = r.band_uncertainty_m;
+  e.spread_m = r.pass_spread_m;
+  e.pass_spread_rms_m = r.pass_spread_rms_m;
   return e;
 }
 

@@ -46,7 +46,10 @@ SectionExport profiled_section() {
   s.chainage_m = {100, 100.1, 100.2};
   s.elevation_m = {1e-3, -2e-3, 0.5e-3};
   s.spread_m = {1e-4, 2e-4, 2e-4};
-  s.band_uncertainty_m = spread_rms_m(s.spread_m);
+  s.pass_spread_rms_m = spread_rms_m(s.spread_m);
+  s.iri_low_m_per_km = 2.1;
+  s.iri_high_m_per_km = 2.6;
+  s.flags = {"few_vehicles"};
   return s;
 }
 
@@ -68,11 +71,11 @@ TEST(ExportFiles, SectionsCsvHeaderAndAbsentCells) {
   ASSERT_EQ(l.size(), 3u);
   EXPECT_EQ(l[0],
             "section_id,road_id,direction,start_m,end_m,n_passes,n_vehicles,iri_m_per_km,iso8608_class,status,gd_n0_m3,"
-            "objective,mean_spread_m,solve_seconds,alignment_offsets_m,band_uncertainty_m,vehicle_ids,revision,"
-            "updated_unix_ns");
-  // mean spread 1.666..e-4, RMS sqrt((1+4+4)/3) e-4 = 1.732..e-4
-  EXPECT_EQ(l[1], "R1/fwd/1,R1,fwd,100,100.2,4,3,2.34568,B,,,,0.000166667,,,0.000173205,veh-01;veh-02;veh-03,,");
-  EXPECT_EQ(l[2], "R1/rev/0,R1,rev,0,100,1,1,,,,,,,,,,,,");
+            "objective,solve_seconds,alignment_offsets_m,pass_spread_rms_m,vehicle_ids,revision,"
+            "updated_unix_ns,iri_low_m_per_km,iri_high_m_per_km,flags");
+  // RMS spread sqrt((1+4+4)/3) e-4 = 1.732..e-4; interval and flags as given
+  EXPECT_EQ(l[1], "R1/fwd/1,R1,fwd,100,100.2,4,3,2.34568,B,,,,,,0.000173205,veh-01;veh-02;veh-03,,,2.1,2.6,few_vehicles");
+  EXPECT_EQ(l[2], "R1/rev/0,R1,rev,0,100,1,1,,,,,,,,,,,,,,");
 }
 
 TEST(ExportFiles, SectionsCsvProvenanceAndQuoting) {
@@ -88,8 +91,8 @@ TEST(ExportFiles, SectionsCsvProvenanceAndQuoting) {
   const auto l = lines_of(sections_csv(std::vector{s}));
   ASSERT_EQ(l.size(), 2u);
   EXPECT_EQ(l[1],
-            "R1/fwd/1,\"Main St, north\",fwd,100,100.2,4,3,2.34568,B,solved,3.2e-05,0.125,0.000166667,1.235,"
-            "0.1235;-0.5,0.000173205,veh-01;veh-02;veh-03,7,1800000000000000001");
+            "R1/fwd/1,\"Main St, north\",fwd,100,100.2,4,3,2.34568,B,solved,3.2e-05,0.125,1.235,"
+            "0.1235;-0.5,0.000173205,veh-01;veh-02;veh-03,7,1800000000000000001,2.1,2.6,few_vehicles");
 }
 
 TEST(ExportFiles, ProfileCsvWithAndWithoutSpread) {
@@ -208,8 +211,8 @@ TEST(FromStore, RecordBecomesExportOnItsGrid) {
   r.end_m = 10.3;
   r.spacing_m = 0.1;
   r.elevations_m = {1e-3, 2e-3, 3e-3, 4e-3};
-  r.band_spread_m = {1e-4, 1e-4, 1e-4, 1e-4};
-  r.band_uncertainty_m = 1e-4;
+  r.pass_spread_m = {1e-4, 1e-4, 1e-4, 1e-4};
+  r.pass_spread_rms_m = 1e-4;
   r.iri_m_per_km = 3.5;
   r.iso8608_class = "C";
   r.n_vehicles = 2;
@@ -221,7 +224,7 @@ TEST(FromStore, RecordBecomesExportOnItsGrid) {
   ASSERT_EQ(e.chainage_m.size(), 4u);
   EXPECT_DOUBLE_EQ(e.chainage_m[3], 10.3);
   EXPECT_EQ(e.elevation_m, r.elevations_m);
-  EXPECT_EQ(e.spread_m, r.band_spread_m);
+  EXPECT_EQ(e.spread_m, r.pass_spread_m);
   EXPECT_EQ(e.revision, 4u);
   EXPECT_EQ(e.updated_unix_ns, 99);
   EXPECT_TRUE(e.status.empty());

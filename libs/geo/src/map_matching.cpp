@@ -3,6 +3,7 @@
 #include "roadfleet/signal/random_walk_smoother.h"
 #include "roadfleet/signal/statistics.h"
 
+#include <GeographicLib/Geodesic.hpp>
 #include <GeographicLib/LocalCartesian.hpp>
 
 #include <algorithm>
@@ -412,6 +413,70 @@ std::vector<MatchedSpan> match_pass(const NetworkProjector& proj, const Pass& pa
 std::vector<MatchedSpan> match_pass(const RoadNetwork& net, const Pass& pass, const MapMatchingOptions& options) {
   const NetworkProjector proj(net);
   return match_pass(proj, pass, options);
+}
+
+std::vector<MatchedSpan> continue_through_junctions(const RoadNetwork& net, const Pass& pass,
+                                                    const std::vector<MatchedSpan>& spans, const JunctionOptions& opt) {
+  std::vector<MatchedSpan> out = spans;
+  if (spans.size() < 2 || !(opt.continuation_m > 0)) return out;
+  const std::vector<double> dist = distance_from_speed(pass);
+  const GeographicLib::Geodesic& geod = GeographicLib::Geodesic::WGS84();
+  for (std::size_t k = 0; k + 1 < spans.size(); ++k) {
+    const MatchedSpan& a = spans[k];
+    const MatchedSpan& b = spans[k + 1];
+    if (b.first_sample <= a.last_sample || a.chainage_m.empty() || b.chainage_m.empty()) continue;
+    const Road& ra = net.roads()[a.road_index];
+    const Road& rb = net.roads()[b.road_index];
+    // A leaves at the end it drives towards, B enters at the end it drives away from.
+    const double ea = a.forward ? ra.length_m() : 0.0, sa = a.forward ? 1.0 : -1.0;
+    const double eb = b.forward ? 0.0 : rb.length_m(), sb = b.forward ? 1.0 : -1.0;
+    const GeoPoint pa = a.forward ? ra.vertices.back() : ra.vertices.front();
+    const GeoPoint pb = b.forward ? rb.vertices.front() : rb.vertices.back();
+    double gap_m = 0;
+    geod.Inverse(pa.lat_deg, pa.lon_deg, pb.lat_deg, pb.lon_deg, gap_m);
+    if (gap_m > opt.tolerance_m) continue;
+    const double to_junction_a = std::abs(ea - a.chainage_m.back());
+    const double from_junction_b = std::abs(b.chainage_m.front() - eb);
+    const double travelled = dist[b.first_sample] - dist[a.last_sample];
+    const double placed = to_junction_a + from_junction_b;
+    if (!(travelled >= 0) || std::abs(travelled - placed) > std::max(10.0, 0.25 * travelled)) continue;
+    const double scale = travelled > 1e-6 ? placed / travelled : 1.0;
+    // Distance driven past the junction at sample i (negative before it), on the
+    // speed-integrated distance between A's last and B's first sample, B's chainage after.
+    const auto past_junction = [&](std::size_t i) {
+      if (i <= a.last_sample) return -std::abs(a.chainage_m[i - a.first_sample] - ea);
+      if (i >= b.first_sample) return std::abs(b.chainage_m[i - b.first_sample] - eb);
+      return scale * (dist[i] - dist[a.last_sample]) - to_junction_a;
+    };
+    MatchedSpan& ca = out[k];
+    for (std::size_t i = a.last_sample + 1; i <= b.last_sample; ++i) {
+      const double d = past_junction(i);
+      if (d > opt.continuation_m) break;
+      ca.chainage_m.push_back(ea + sa * d);
+      ca.last_sample = i;
+      if (d > 0) ++ca.run_out_samples;
+    }
+    MatchedSpan& cb = out[k + 1];
+    std::vector<double> before;
+    std::size_t first = cb.first_sample;
+    for (std::size_t i = b.first_sample; i-- > a.first_sample;) {
+      const double d = past_junction(i);
+      if (-d > opt.continuation_m) break;
+      before.push_back(eb + sb * d);
+      first = i;
+      if (d < 0) ++cb.lead_in_samples;
+    }
+    std::reverse(before.begin(), before.end());
+    before.insert(before.end(), cb.chainage_m.begin(), cb.chainage_m.end());
+    cb.chainage_m = std::move(before);
+    cb.first_sample = first;
+    // Keep the chainage monotonic across the joint (the two fits meet within metres).
+    for (MatchedSpan* s : {&ca, &cb})
+      for (std::size_t i = 1; i < s->chainage_m.size(); ++i)
+        s->chainage_m[i] = s->forward ? std::max(s->chainage_m[i], s->chainage_m[i - 1])
+                                      : std::min(s->chainage_m[i], s->chainage_m[i - 1]);
+  }
+  return out;
 }
 
 std::vector<bool> matched_samples(const std::vector<MatchedSpan>& spans, std::size_t sample_count) {

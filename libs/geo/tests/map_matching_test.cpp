@@ -372,28 +372,35 @@ TEST(MapMatching, GpsOutliersRejected) {
   EXPECT_LE(e.rms, 0.6);
 }
 
-TEST(MapMatching, PassOverTwoRoads) {
-  // R1 (as above) and R2 starting at R1's end, 45° to the right of R1's end heading.
+// R1 (as above) and R2 starting at R1's end, 45° to the right of R1's end heading; a pass
+// at 20 m/s over both, from R1 chainage 1300 m (direction +1) or back from R2 chainage
+// 600 m (direction -1), 3 m GPS at 1 Hz.
+struct TwoRoadPass {
+  GeneratedNetwork two;
+  Pass pass;
+  std::vector<double> true_c;  ///< route chainage: along R1, then R1's length + R2's chainage
+};
+
+TwoRoadPass two_road_pass(int direction) {
   const Road& r1 = test_network().roads()[0];
-  const GeneratedNetwork two = generate_road_network(
-      {smooth_curved_road_spec("R1", {53.3, -6.22}, 30.0, 2000.0, 90.0),
-       smooth_curved_road_spec("R2", r1.vertices.back(), 300.0 + 45.0, 800.0, -30.0)});
-  const Road& r2 = two.network.roads()[1];
+  TwoRoadPass out{generate_road_network({smooth_curved_road_spec("R1", {53.3, -6.22}, 30.0, 2000.0, 90.0),
+                                         smooth_curved_road_spec("R2", r1.vertices.back(), 300.0 + 45.0, 800.0, -30.0)}),
+                  {}, {}};
+  const Road& r2 = out.two.network.roads()[1];
   GeographicLib::LocalCartesian lc(53.3, -6.22, 0.0);
   std::mt19937 rng(21);
   std::normal_distribution<double> noise(0.0, 3.0 / std::sqrt(2.0)), vnoise(0.0, 0.05);
-  Pass p;
+  Pass& p = out.pass;
   p.vehicle_id = "v";
   p.model = VehicleModel::sprung_mass;
   p.start_utc = "2026-12-01T10:00:00Z";
-  std::vector<double> true_c;  // along R1 then R2 (c - L1)
-  const double rate = 200, v = 20, c0 = 1300;
+  const double rate = 200, v = 20, c0 = direction > 0 ? 1300 : r1.length_m() + 600;
   for (std::size_t i = 0; i <= 60 * 200; ++i) {
-    const double t = double(i) / rate, c = c0 + v * t;
+    const double t = double(i) / rate, c = c0 + direction * v * t;
     const GeoPoint q = c <= r1.length_m() ? point_at_chainage(r1, c) : point_at_chainage(r2, c - r1.length_m());
     p.t_s.push_back(t);
     p.accel_z_mps2.push_back(0);
-    true_c.push_back(c);
+    out.true_c.push_back(c);
     if (i % 200 == 0) {
       double x, y, z, h;
       GpsFix f;
@@ -404,7 +411,16 @@ TEST(MapMatching, PassOverTwoRoads) {
       p.fixes.push_back(f);
     }
   }
-  const auto spans = match_pass(two.network, p);
+  return out;
+}
+
+TEST(MapMatching, PassOverTwoRoads) {
+  const TwoRoadPass tp = two_road_pass(+1);
+  const Road& r1 = tp.two.network.roads()[0];
+  const Pass& p = tp.pass;
+  const auto& true_c = tp.true_c;
+  const double rate = 200, v = 20, c0 = 1300;
+  const auto spans = match_pass(tp.two.network, p);
   ASSERT_EQ(spans.size(), 2u);
   EXPECT_EQ(spans[0].road_id, "R1");
   EXPECT_EQ(spans[1].road_id, "R2");
@@ -425,6 +441,68 @@ TEST(MapMatching, PassOverTwoRoads) {
               spans[0].first_sample, spans[0].last_sample, e1, spans[1].first_sample, spans[1].last_sample, e2, junction);
   EXPECT_LE(e1, 1.5);
   EXPECT_LE(e2, 1.5);
+}
+
+// Both directions over the junction: each span continued by continuation_m past its
+// road's end (R1 above its length, R2 below 0, or the reverse), on the true chainage.
+TEST(MapMatching, SpansContinueThroughJunction) {
+  for (int direction : {+1, -1}) {
+    const TwoRoadPass tp = two_road_pass(direction);
+    const RoadNetwork& net = tp.two.network;
+    const double l1 = net.roads()[0].length_m();
+    const auto spans = match_pass(net, tp.pass);
+    ASSERT_EQ(spans.size(), 2u);
+    JunctionOptions jo;
+    jo.continuation_m = 50.0;
+    const auto joined = continue_through_junctions(net, tp.pass, spans, jo);
+    ASSERT_EQ(joined.size(), 2u);
+    // R1's span (first going forward, second going back) and R2's.
+    const MatchedSpan& on_r1 = joined[direction > 0 ? 0 : 1];
+    const MatchedSpan& on_r2 = joined[direction > 0 ? 1 : 0];
+    ASSERT_EQ(on_r1.road_id, "R1");
+    ASSERT_EQ(on_r2.road_id, "R2");
+    // R1 continued beyond its end, R2 before its start, each by ~50 m.
+    const double r1_far = direction > 0 ? on_r1.chainage_m.back() : on_r1.chainage_m.front();
+    const double r2_far = direction > 0 ? on_r2.chainage_m.front() : on_r2.chainage_m.back();
+    EXPECT_NEAR(r1_far, l1 + 50.0, 1.0);
+    EXPECT_NEAR(r2_far, -50.0, 1.0);
+    EXPECT_GT(on_r1.lead_in_samples + on_r1.run_out_samples, 400u);  // >= 2 s at 20 m/s, 200 Hz
+    EXPECT_GT(on_r2.lead_in_samples + on_r2.run_out_samples, 400u);
+    double e1 = 0, e2 = 0;
+    for (std::size_t i = on_r1.first_sample; i <= on_r1.last_sample; ++i)
+      e1 = std::max(e1, std::abs(on_r1.chainage_m[i - on_r1.first_sample] - tp.true_c[i]));
+    for (std::size_t i = on_r2.first_sample; i <= on_r2.last_sample; ++i)
+      e2 = std::max(e2, std::abs(on_r2.chainage_m[i - on_r2.first_sample] - (tp.true_c[i] - l1)));
+    std::printf("through the junction (%s): max chainage error R1 %.3f m, R2 %.3f m\n", direction > 0 ? "fwd" : "rev",
+                e1, e2);
+    EXPECT_LE(e1, 1.5);
+    EXPECT_LE(e2, 1.5);
+    for (const MatchedSpan* s : {&on_r1, &on_r2})
+      for (std::size_t i = 1; i < s->chainage_m.size(); ++i)
+        ASSERT_TRUE(s->forward ? s->chainage_m[i] >= s->chainage_m[i - 1] : s->chainage_m[i] <= s->chainage_m[i - 1]);
+    // Off: unchanged.
+    jo.continuation_m = 0;
+    const auto off = continue_through_junctions(net, tp.pass, spans, jo);
+    EXPECT_EQ(off[0].chainage_m, spans[0].chainage_m);
+    EXPECT_EQ(off[1].first_sample, spans[1].first_sample);
+  }
+}
+
+// Roads whose ends are apart are no junction: nothing is continued.
+TEST(MapMatching, NoContinuationWithoutJunction) {
+  const TwoRoadPass tp = two_road_pass(+1);
+  const auto spans = match_pass(tp.two.network, tp.pass);
+  ASSERT_EQ(spans.size(), 2u);
+  // The same pass on a network whose R2 starts ~110 m north of R1's end.
+  const Road& r1 = tp.two.network.roads()[0];
+  const GeneratedNetwork apart = generate_road_network(
+      {smooth_curved_road_spec("R1", {53.3, -6.22}, 30.0, 2000.0, 90.0),
+       smooth_curved_road_spec("R2", {r1.vertices.back().lat_deg + 0.001, r1.vertices.back().lon_deg}, 345.0, 800.0,
+                               -30.0)});
+  const auto joined = continue_through_junctions(apart.network, tp.pass, spans, JunctionOptions{});
+  EXPECT_EQ(joined[0].last_sample, spans[0].last_sample);
+  EXPECT_EQ(joined[1].first_sample, spans[1].first_sample);
+  EXPECT_EQ(joined[0].run_out_samples + joined[1].lead_in_samples, 0u);
 }
 
 TEST(MapMatching, NoFixOrFarAway) {

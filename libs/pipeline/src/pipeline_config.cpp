@@ -56,7 +56,8 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
                {"grid_spacing_m", "section_margin_m", "min_coverage_margin_m", "road_end_allowance_m", "min_distinct_vehicles",
                 "map_matching", "shortest_wavelength_m", "calibration_shortest_wavelength_m", "settle_time_s", "drift_cutoff_wavelength_m", "consensus",
                 "alignment", "iri", "default_wheelbase_m", "wheelbase_m", "wheelbase_estimate", "fast_path", "min_fast_path_passes", "max_disagreement", "calibration_merge",
-                "calibrate_sections", "threads"});
+                "calibrate_sections", "threads", "iri_interval", "interval_min_vehicles", "max_relative_interval_width",
+                "junction_tolerance_m", "junction_continuation_m"});
   r.get(node, "", "grid_spacing_m", c.grid_spacing_m);
   r.positive("grid_spacing_m", c.grid_spacing_m);
   r.get(node, "", "section_margin_m", c.section_margin_m);
@@ -82,6 +83,28 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   r.get(node, "", "max_disagreement", c.max_disagreement);
   if (!(c.max_disagreement >= 0)) r.fail("max_disagreement", "must be >= 0");
   r.get(node, "", "calibrate_sections", c.calibrate_sections);
+  r.get(node, "", "interval_min_vehicles", c.interval_min_vehicles);
+  r.get(node, "", "max_relative_interval_width", c.max_relative_interval_width);
+  if (!(c.max_relative_interval_width > 0)) r.fail("max_relative_interval_width", "must be > 0");
+  r.get(node, "", "junction_tolerance_m", c.junction.tolerance_m);
+  if (!(c.junction.tolerance_m >= 0)) r.fail("junction_tolerance_m", "must be >= 0");
+  r.get(node, "", "junction_continuation_m", c.junction.continuation_m);
+  if (!(c.junction.continuation_m >= 0)) r.fail("junction_continuation_m", "must be >= 0 (0: off)");
+  if (const auto w = node["iri_interval"]) {
+    r.check_keys(w, "iri_interval", {"enabled", "level", "replicates", "model_error_low", "model_error_high", "seed"});
+    auto& o = c.iri_interval;
+    const std::string p = "iri_interval";
+    r.get(w, p, "enabled", o.enabled);
+    r.get(w, p, "level", o.level);
+    if (!(o.level > 0 && o.level < 1)) r.fail(p + ".level", "must be in (0, 1)");
+    r.get(w, p, "replicates", o.replicates);
+    if (o.replicates < 20) r.fail(p + ".replicates", "must be >= 20");
+    r.get(w, p, "model_error_low", o.model_error_low);
+    if (!(o.model_error_low >= 0 && o.model_error_low < 1)) r.fail(p + ".model_error_low", "must be in [0, 1)");
+    r.get(w, p, "model_error_high", o.model_error_high);
+    if (!(o.model_error_high >= 0)) r.fail(p + ".model_error_high", "must be >= 0");
+    r.get(w, p, "seed", o.seed);
+  }
   r.get(node, "", "threads", c.threads);
   if (const auto m = node["calibration_merge"]) {
     const std::string s = m.as<std::string>("");

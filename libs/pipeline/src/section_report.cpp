@@ -18,6 +18,16 @@ std::vector<double> pass_profile(const Eigen::MatrixXd& profiles, std::size_t pa
   return out;
 }
 
+std::vector<std::string> section_flags(const SectionResult& r, const PipelineConfig& config) {
+  std::vector<std::string> out;
+  if (!r.has_profile()) return out;
+  if (r.n_vehicles < config.interval_min_vehicles) out.push_back(kFlagFewVehicles);
+  const double width = r.iri_interval.high_m_per_km - r.iri_interval.low_m_per_km;
+  if (std::isfinite(width) && width > config.max_relative_interval_width * r.iri_m_per_km)
+    out.push_back(kFlagWideInterval);
+  return out;
+}
+
 void report_section(const Section& section, const ConsensusResult& cr, const PipelineConfig& config,
                     SectionResult& r) {
   const bool hc = cr.model == VehicleModel::half_car;

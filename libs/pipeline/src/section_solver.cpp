@@ -13,6 +13,7 @@
 #include "roadfleet/consensus/fleet_objective.h"
 #include "roadfleet/inverse/chainage_mapping.h"
 #include "roadfleet/passfile/pass_kinematics.h"
+#include "roadfleet/pipeline/iri_interval.h"
 #include "roadfleet/pipeline/section_alignment.h"
 #include "roadfleet/pipeline/section_eligibility.h"
 #include "roadfleet/pipeline/section_report.h"
@@ -36,7 +37,8 @@ std::vector<PassSegment> segment_pass(const NetworkProjector& projector, const P
     if (warnings) warnings->push_back(pass.pass_id() + ": " + w);
   };
   std::vector<PassSegment> out;
-  const std::vector<MatchedSpan> spans = match_pass(projector, pass, config.map_matching);
+  const std::vector<MatchedSpan> spans =
+      continue_through_junctions(net, pass, match_pass(projector, pass, config.map_matching), config.junction);
   if (spans.empty()) {
     warn("no part of the pass could be matched to a road");
     return out;
@@ -306,6 +308,23 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       return finish();
     }
     report_section(section, cr, config, r);
+    if (config.iri_interval.enabled) {
+      IriIntervalInput in;
+      in.consensus = &cr;
+      for (std::size_t p = 0; p < segs.size(); ++p) {
+        const auto v = std::find(el.vehicle_ids.begin(), el.vehicle_ids.end(), segs[p].vehicle_id) - el.vehicle_ids.begin();
+        in.pass_vehicle.push_back(static_cast<std::size_t>(v));
+        in.pass_datum_offset_m.push_back(r.alignments[p].valid ? r.alignments[p].offset_m : 0.0);
+      }
+      in.report_start_m = r.reported_start_m();
+      in.report_end_m = r.reported_end_m();
+      in.iri_m_per_km = r.iri_m_per_km;
+      in.grid_spacing_m = config.grid_spacing_m;
+      in.drift_cutoff_wavelength_m = config.drift_cutoff_wavelength_m;
+      in.iri = config.iri;
+      r.iri_interval = iri_interval(section, in, config.iri_interval);
+    }
+    r.flags = section_flags(r, config);
   } catch (const std::exception& e) {
     r.status = kStatusError;
     r.message += e.what();

@@ -22,13 +22,16 @@ SectionExport to_section_export(const SectionResult& r) {
   for (const auto& a : r.alignments) e.alignment_offsets_m.push_back(a.offset_m);
   if (!r.has_profile()) return e;
   e.iri_m_per_km = r.iri_m_per_km;
+  e.iri_low_m_per_km = r.iri_interval.low_m_per_km;
+  e.iri_high_m_per_km = r.iri_interval.high_m_per_km;
+  e.flags = r.flags;
   e.gd_n0_m3 = r.gd_n0_m3;
   if (std::isfinite(r.gd_n0_m3)) e.iso8608_class = to_string(r.iso_class);
   e.chainage_m = r.chainage_m;
   e.elevation_m = r.elevation_m;
   e.spread_m = r.spread_m;
   e.pass_profiles_m = r.pass_profiles_m;
-  e.band_uncertainty_m = spread_rms_m(r.spread_m);
+  e.pass_spread_rms_m = spread_rms_m(r.spread_m);
   return e;
 }
 

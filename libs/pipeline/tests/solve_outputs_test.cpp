@@ -64,8 +64,8 @@ SectionProfileRecord stored(const SectionResult& r) {
   s.end_m = r.reported_end_m();
   s.spacing_m = r.spacing_m;
   s.elevations_m = r.elevation_m;
-  s.band_spread_m = r.spread_m;
-  s.band_uncertainty_m = spread_rms_m(r.spread_m);
+  s.pass_spread_m = r.spread_m;
+  s.pass_spread_rms_m = spread_rms_m(r.spread_m);
   s.iri_m_per_km = r.iri_m_per_km;
   s.iso8608_class = to_string(r.iso_class);
   s.n_vehicles = static_cast<std::uint32_t>(r.n_vehicles);
@@ -166,7 +166,7 @@ TEST_F(SolveOutputs, SolveAndStoreWriteTheSameFiles) {
   ASSERT_EQ(sb[1].size(), kSectionsCsvColumns.size());
   for (std::size_t c = 0; c < 9; ++c) EXPECT_EQ(sa[1][c], sb[1][c]) << kSectionsCsvColumns[c];
   EXPECT_EQ(sa[1][0] + "|" + sa[1][3] + "|" + sa[1][4] + "|" + sa[1][7] + "|" + sa[1][8], "R1/fwd/1|100|200|2.71828|B");
-  for (const char* col : {"mean_spread_m", "band_uncertainty_m", "vehicle_ids"}) {
+  for (const char* col : {"pass_spread_rms_m", "vehicle_ids"}) {
     const auto c = static_cast<std::size_t>(std::find(kSectionsCsvColumns.begin(), kSectionsCsvColumns.end(), col) -
                                             kSectionsCsvColumns.begin());
     EXPECT_EQ(sa[1][c], sb[1][c]) << col;
@@ -174,8 +174,10 @@ TEST_F(SolveOutputs, SolveAndStoreWriteTheSameFiles) {
   }
   EXPECT_EQ(sa[1][9], "solved");
   EXPECT_EQ(sb[1][9], "");
-  EXPECT_EQ(sa[1][17], "");
-  EXPECT_EQ(sb[1][17], "3");
+  const auto revision = static_cast<std::size_t>(
+      std::find(kSectionsCsvColumns.begin(), kSectionsCsvColumns.end(), "revision") - kSectionsCsvColumns.begin());
+  EXPECT_EQ(sa[1][revision], "");
+  EXPECT_EQ(sb[1][revision], "3");
 
   // Profiles read back (evaluation's reader) to the same grid and values.
   const RoadProfile pa = read_profile_csv(from_solve / "profiles/R1_fwd_1.csv");

@@ -28,7 +28,7 @@ SectionProfileRecord section(int i, std::uint32_t rev) {
   r.spacing_m = 0.25;
   r.elevations_m.resize(400);
   for (int k = 0; k < 400; ++k) r.elevations_m[k] = 1e-3 * std::sin(0.05 * k + i);
-  r.band_spread_m.assign(400, 1e-4);
+  r.pass_spread_m.assign(400, 1e-4);
   r.iri_m_per_km = 1.0 + 0.01 * (i % 300);
   r.iso8608_class = "A";
   r.vehicle_ids = {"veh-01", "veh-02", "veh-03"};

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <cstring>
 #include <functional>
 #include <mutex>
@@ -62,8 +64,9 @@ std::vector<double> read_doubles(const Statement& q, int c, const std::string& w
 
 constexpr std::string_view kSectionColumns =
     "r.section_id, r.revision, r.road_id, r.direction, r.start_m, r.end_m, r.spacing_m, r.elevations_blob, "
-    "r.band_spread_blob, r.band_uncertainty_m, r.iri_m_per_km, r.iso8608_class, r.n_vehicles, r.n_passes, "
-    "r.vehicle_ids_list, r.updated_unix_ns, s.min_lat_deg, s.min_lon_deg, s.max_lat_deg, s.max_lon_deg";
+    "r.pass_spread_blob, r.pass_spread_rms_m, r.iri_m_per_km, r.iso8608_class, r.n_vehicles, r.n_passes, "
+    "r.vehicle_ids_list, r.updated_unix_ns, s.min_lat_deg, s.min_lon_deg, s.max_lat_deg, s.max_lon_deg, "
+    "r.iri_low_m_per_km, r.iri_high_m_per_km, r.flags_list";
 
 SectionProfileRecord read_section(const Statement& q, const std::string& where) {
   SectionProfileRecord r;
@@ -75,8 +78,8 @@ SectionProfileRecord read_section(const Statement& q, const std::string& where) 
   r.end_m = q.real(5);
   r.spacing_m = q.real(6);
   r.elevations_m = read_doubles(q, 7, where);
-  r.band_spread_m = read_doubles(q, 8, where);
-  r.band_uncertainty_m = q.real(9);
+  r.pass_spread_m = read_doubles(q, 8, where);
+  r.pass_spread_rms_m = q.real(9);
   r.iri_m_per_km = q.real(10);
   r.iso8608_class = q.text(11);
   r.n_vehicles = static_cast<std::uint32_t>(q.int64(12));
@@ -85,6 +88,10 @@ SectionProfileRecord read_section(const Statement& q, const std::string& where) 
   r.updated_unix_ns = q.int64(15);
   if (!q.is_null(16) && !q.is_null(17) && !q.is_null(18) && !q.is_null(19))
     r.bbox = LatLonBox{q.real(16), q.real(17), q.real(18), q.real(19)};
+  // NULL (stored before schema 3, or NaN bound): unknown.
+  r.iri_low_m_per_km = q.is_null(20) ? std::numeric_limits<double>::quiet_NaN() : q.real(20);
+  r.iri_high_m_per_km = q.is_null(21) ? std::numeric_limits<double>::quiet_NaN() : q.real(21);
+  r.flags = split_list(q.text(22));
   return r;
 }
 
@@ -116,6 +123,17 @@ sqlite::OpenOptions open_options(const StoreOptions& o) {
 }
 
 }  // namespace
+
+bool SectionProfileRecord::operator==(const SectionProfileRecord& o) const {
+  const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+  return section_id == o.section_id && road_id == o.road_id && direction == o.direction && start_m == o.start_m &&
+         end_m == o.end_m && spacing_m == o.spacing_m && elevations_m == o.elevations_m &&
+         pass_spread_m == o.pass_spread_m && pass_spread_rms_m == o.pass_spread_rms_m &&
+         iri_m_per_km == o.iri_m_per_km && same(iri_low_m_per_km, o.iri_low_m_per_km) &&
+         same(iri_high_m_per_km, o.iri_high_m_per_km) && flags == o.flags && iso8608_class == o.iso8608_class &&
+         n_vehicles == o.n_vehicles && n_passes == o.n_passes && vehicle_ids == o.vehicle_ids &&
+         revision == o.revision && updated_unix_ns == o.updated_unix_ns && bbox == o.bbox;
+}
 
 struct ProfileStore::Impl {
   Impl(const std::filesystem::path& file, const StoreOptions& options)
@@ -187,9 +205,10 @@ bool ProfileStore::put_section(const SectionProfileRecord& r) {
   }
   Statement ins(im.db,
                 "INSERT INTO section_revisions (section_id, revision, road_id, direction, start_m, end_m, spacing_m, "
-                "elevations_blob, band_spread_blob, band_uncertainty_m, iri_m_per_km, iso8608_class, n_vehicles, "
-                "n_passes, vehicle_ids_list, updated_unix_ns, stored_unix_ns) "
-                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)");
+                "elevations_blob, pass_spread_blob, pass_spread_rms_m, iri_m_per_km, iso8608_class, n_vehicles, "
+                "n_passes, vehicle_ids_list, updated_unix_ns, stored_unix_ns, iri_low_m_per_km, iri_high_m_per_km, "
+                "flags_list) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20)");
   ins.bind(1, r.section_id)
       .bind(2, static_cast<std::int64_t>(r.revision))
       .bind(3, r.road_id)
@@ -197,16 +216,20 @@ bool ProfileStore::put_section(const SectionProfileRecord& r) {
       .bind(5, r.start_m)
       .bind(6, r.end_m)
       .bind(7, r.spacing_m)
-      .bind(10, r.band_uncertainty_m)
+      .bind(10, r.pass_spread_rms_m)
       .bind(11, r.iri_m_per_km)
       .bind(12, r.iso8608_class)
       .bind(13, static_cast<std::int64_t>(r.n_vehicles))
       .bind(14, static_cast<std::int64_t>(r.n_passes))
       .bind(15, join_list(r.vehicle_ids))
       .bind(16, r.updated_unix_ns)
-      .bind(17, unix_now_ns());
+      .bind(17, unix_now_ns())
+      .bind(20, join_list(r.flags));
+  // An unknown interval is stored as NULL.
+  if (std::isfinite(r.iri_low_m_per_km)) ins.bind(18, r.iri_low_m_per_km);
+  if (std::isfinite(r.iri_high_m_per_km)) ins.bind(19, r.iri_high_m_per_km);
   bind_doubles(ins, 8, r.elevations_m);
-  bind_doubles(ins, 9, r.band_spread_m);
+  bind_doubles(ins, 9, r.pass_spread_m);
   ins.run();
   Statement up(im.db,
                "INSERT INTO sections (section_id, latest_revision, road_id, iri_m_per_km, min_lat_deg, min_lon_deg, "

@@ -38,8 +38,8 @@ SectionProfileRecord make_section(const std::string& road, const std::string& di
   r.end_m = 100.0 * (index + 1);
   r.spacing_m = 0.25;
   for (int k = 0; k < 400; ++k) r.elevations_m.push_back(1e-3 * std::sin(0.05 * k + index) + 1e-6 * revision);
-  r.band_spread_m.assign(400, 2e-4 * (index + 1));
-  r.band_uncertainty_m = 1.5e-4;
+  r.pass_spread_m.assign(400, 2e-4 * (index + 1));
+  r.pass_spread_rms_m = 1.5e-4;
   r.iri_m_per_km = iri;
   r.iso8608_class = iri < 2 ? "A" : "B";
   r.n_vehicles = 3 + revision;
@@ -47,6 +47,9 @@ SectionProfileRecord make_section(const std::string& road, const std::string& di
   r.vehicle_ids = {"veh-01", "veh-02", "veh-03"};
   r.revision = revision;
   r.updated_unix_ns = 1'800'000'000'000'000'000LL + revision;
+  r.iri_low_m_per_km = 0.9 * iri;
+  r.iri_high_m_per_km = 1.15 * iri;
+  if (index % 2) r.flags = {"few_vehicles"};
   // Box around a point moving north-east with the index.
   const double lat = 53.30 + 0.001 * index, lon = -6.22 + 0.001 * index + (road == "R2" ? 0.1 : 0.0);
   r.bbox = LatLonBox{lat, lon, lat + 0.0009, lon + 0.0009};
@@ -152,6 +155,10 @@ TEST_F(StoreTest, MigratesVersionOneFileKeepingItsData) {
   EXPECT_EQ(got->elevations_m, (std::vector<double>{1.0, 2.0}));
   EXPECT_EQ(got->vehicle_ids, (std::vector<std::string>{"veh-01", "veh-02", "veh-03"}));
   EXPECT_FALSE(got->bbox);
+  // Migration 3: revisions stored before the IRI interval have none (NaN) and no flags.
+  EXPECT_TRUE(std::isnan(got->iri_low_m_per_km) && std::isnan(got->iri_high_m_per_km));
+  EXPECT_TRUE(got->flags.empty());
+  EXPECT_DOUBLE_EQ(got->pass_spread_rms_m, 0.1);
   // Migration 2 filled the query columns from the latest revision.
   EXPECT_EQ(ids(s.sections_by_road("R1")), std::vector<std::string>{"R1/fwd/0"});
   EXPECT_EQ(ids(s.sections_iri_above(3.0)), std::vector<std::string>{"R1/fwd/0"});

@@ -1,9 +1,27 @@
 #include "roadfleet/services/section_result_convert.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace roadfleet::services {
+
+std::string join_flags(const std::vector<std::string>& flags) {
+  std::string out;
+  for (const auto& f : flags) out += (out.empty() ? "" : ";") + f;
+  return out;
+}
+
+std::vector<std::string> split_flags(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const auto end = std::min(text.find(';', pos), text.size());
+    if (end > pos) out.push_back(text.substr(pos, end - pos));
+    pos = end + 1;
+  }
+  return out;
+}
 
 std::vector<std::string> parameter_names(VehicleModel model) {
   if (model == VehicleModel::half_car) return {kHalfCarParameterNames.begin(), kHalfCarParameterNames.end()};
@@ -19,12 +37,12 @@ fleet::SectionProfile to_dds(const SectionResult& r, std::uint32_t revision, std
   s.end_m(r.reported_end_m());
   s.spacing_m(r.spacing_m);
   s.elevations_m(r.elevation_m);
-  s.band_spread_m(r.spread_m);
+  s.pass_spread_m(r.spread_m);
   double ss = 0.0;
   std::size_t n = 0;
   for (double v : r.spread_m)
     if (std::isfinite(v)) ss += v * v, ++n;
-  s.band_uncertainty_m(n ? std::sqrt(ss / static_cast<double>(n)) : 0.0);
+  s.pass_spread_rms_m(n ? std::sqrt(ss / static_cast<double>(n)) : 0.0);
   s.iri_m_per_km(r.iri_m_per_km);
   s.iso8608_class(to_string(r.iso_class));
   s.n_vehicles(static_cast<std::uint32_t>(r.n_vehicles));
@@ -32,6 +50,9 @@ fleet::SectionProfile to_dds(const SectionResult& r, std::uint32_t revision, std
   s.vehicle_ids(r.vehicle_ids);
   s.revision(revision);
   s.updated_unix_ns(updated_unix_ns);
+  s.iri_low_m_per_km(r.iri_interval.low_m_per_km);
+  s.iri_high_m_per_km(r.iri_interval.high_m_per_km);
+  s.flags(join_flags(r.flags));
   return s;
 }
 

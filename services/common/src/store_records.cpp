@@ -1,6 +1,9 @@
 #include "roadfleet/services/store_records.h"
 
 #include <cmath>
+#include <limits>
+
+#include "roadfleet/services/section_result_convert.h"
 
 namespace roadfleet::services {
 namespace {
@@ -22,8 +25,8 @@ SectionProfileRecord to_record(const fleet::SectionProfile& s) {
   r.end_m = s.end_m();
   r.spacing_m = s.spacing_m();
   r.elevations_m = s.elevations_m();
-  r.band_spread_m = s.band_spread_m();
-  r.band_uncertainty_m = s.band_uncertainty_m();
+  r.pass_spread_m = s.pass_spread_m();
+  r.pass_spread_rms_m = s.pass_spread_rms_m();
   r.iri_m_per_km = s.iri_m_per_km();
   r.iso8608_class = s.iso8608_class();
   r.n_vehicles = s.n_vehicles();
@@ -31,6 +34,11 @@ SectionProfileRecord to_record(const fleet::SectionProfile& s) {
   r.vehicle_ids = s.vehicle_ids();
   r.revision = s.revision();
   r.updated_unix_ns = s.updated_unix_ns();
+  // Both 0 is a writer that does not fill the interval (IDL default): unknown.
+  const bool unset = s.iri_low_m_per_km() == 0.0 && s.iri_high_m_per_km() == 0.0;
+  r.iri_low_m_per_km = unset ? std::numeric_limits<double>::quiet_NaN() : s.iri_low_m_per_km();
+  r.iri_high_m_per_km = unset ? std::numeric_limits<double>::quiet_NaN() : s.iri_high_m_per_km();
+  r.flags = split_flags(s.flags());
   return r;
 }
 
@@ -43,8 +51,8 @@ fleet::SectionProfile to_dds(const SectionProfileRecord& r) {
   s.end_m(r.end_m);
   s.spacing_m(r.spacing_m);
   s.elevations_m(r.elevations_m);
-  s.band_spread_m(r.band_spread_m);
-  s.band_uncertainty_m(r.band_uncertainty_m);
+  s.pass_spread_m(r.pass_spread_m);
+  s.pass_spread_rms_m(r.pass_spread_rms_m);
   s.iri_m_per_km(r.iri_m_per_km);
   s.iso8608_class(r.iso8608_class);
   s.n_vehicles(r.n_vehicles);
@@ -52,6 +60,9 @@ fleet::SectionProfile to_dds(const SectionProfileRecord& r) {
   s.vehicle_ids(r.vehicle_ids);
   s.revision(r.revision);
   s.updated_unix_ns(r.updated_unix_ns);
+  s.iri_low_m_per_km(r.iri_low_m_per_km);
+  s.iri_high_m_per_km(r.iri_high_m_per_km);
+  s.flags(join_flags(r.flags));
   return s;
 }
 
@@ -89,11 +100,17 @@ std::string validate(const fleet::SectionProfile& s) {
   if (!s.elevations_m().empty() && !(s.spacing_m() > 0 && std::isfinite(s.spacing_m())))
     return "spacing_m: must be > 0 with elevations";
   if (!all_finite(s.elevations_m())) return "elevations_m: not finite";
-  if (!s.band_spread_m().empty() && s.band_spread_m().size() != s.elevations_m().size())
-    return "band_spread_m: length differs from elevations_m";
-  if (!all_finite(s.band_spread_m())) return "band_spread_m: not finite";
+  if (!s.pass_spread_m().empty() && s.pass_spread_m().size() != s.elevations_m().size())
+    return "pass_spread_m: length differs from elevations_m";
+  if (!all_finite(s.pass_spread_m())) return "pass_spread_m: not finite";
   if (!std::isfinite(s.iri_m_per_km())) return "iri_m_per_km: not finite";
-  if (!std::isfinite(s.band_uncertainty_m())) return "band_uncertainty_m: not finite";
+  if (!std::isfinite(s.pass_spread_rms_m())) return "pass_spread_rms_m: not finite";
+  // The interval is NaN when unknown (both 0: not filled in); when known it holds the IRI.
+  const double lo = s.iri_low_m_per_km(), hi = s.iri_high_m_per_km();
+  if (lo == 0.0 && hi == 0.0) return {};
+  if (std::isinf(lo) || std::isinf(hi) || (std::isfinite(lo) != std::isfinite(hi)) ||
+      (std::isfinite(lo) && !(lo <= s.iri_m_per_km() && s.iri_m_per_km() <= hi)))
+    return "iri_low_m_per_km/iri_high_m_per_km: expected low <= iri_m_per_km <= high, or both NaN (unknown)";
   return {};
 }
 

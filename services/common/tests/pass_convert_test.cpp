@@ -201,7 +201,7 @@ TEST(SectionResultConvert, ProfileFields) {
   EXPECT_EQ(s.direction(), "fwd");
   EXPECT_EQ(s.iso8608_class(), "B");
   EXPECT_EQ(s.elevations_m().size(), 3u);
-  EXPECT_NEAR(s.band_uncertainty_m(), std::sqrt((9e-8 + 16e-8) / 3), 1e-12);
+  EXPECT_NEAR(s.pass_spread_rms_m(), std::sqrt((9e-8 + 16e-8) / 3), 1e-12);
   EXPECT_EQ(s.revision(), 7u);
   EXPECT_EQ(s.vehicle_ids().size(), 3u);
 }

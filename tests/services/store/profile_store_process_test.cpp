@@ -83,8 +83,8 @@ fleet::SectionProfile make_section(int i, std::uint32_t revision) {
   std::vector<double> z(200), spread(200, 1e-4);
   for (std::size_t k = 0; k < z.size(); ++k) z[k] = 1e-3 * std::sin(0.1 * static_cast<double>(k) + i) * revision;
   s.elevations_m(z);
-  s.band_spread_m(spread);
-  s.band_uncertainty_m(1e-4);
+  s.pass_spread_m(spread);
+  s.pass_spread_rms_m(1e-4);
   s.iri_m_per_km(1.0 + 0.5 * i + (revision - 1) * 10.0);
   s.iso8608_class("B");
   s.n_vehicles(3);
@@ -383,7 +383,7 @@ TEST_F(ProfileStoreProcess, DISABLED_IngestAndQueryFigures) {
     std::vector<double> z(400);
     for (std::size_t k = 0; k < z.size(); ++k) z[k] = 1e-3 * std::sin(0.05 * static_cast<double>(k) + i);
     s.elevations_m(z);
-    s.band_spread_m(std::vector<double>(400, 1e-4));
+    s.pass_spread_m(std::vector<double>(400, 1e-4));
     v.push_back(s);
   }
   const auto t0 = std::chrono::steady_clock::now();

@@ -17,8 +17,8 @@ fleet::SectionProfile sample() {
   s.end_m(500.0);
   s.spacing_m(0.5);
   s.elevations_m({1e-3, -2e-3, 3e-3});
-  s.band_spread_m({1e-4, 2e-4, 3e-4});
-  s.band_uncertainty_m(2.2e-4);
+  s.pass_spread_m({1e-4, 2e-4, 3e-4});
+  s.pass_spread_rms_m(2.2e-4);
   s.iri_m_per_km(3.25);
   s.iso8608_class("C");
   s.n_vehicles(4);
@@ -26,6 +26,9 @@ fleet::SectionProfile sample() {
   s.vehicle_ids({"a", "b", "c", "d"});
   s.revision(7);
   s.updated_unix_ns(1'800'000'000'123'456'789LL);
+  s.iri_low_m_per_km(2.9);
+  s.iri_high_m_per_km(3.7);
+  s.flags("few_vehicles;wide_interval");
   return s;
 }
 }  // namespace
@@ -37,9 +40,32 @@ TEST(StoreRecords, SectionProfileRoundTripsEveryField) {
   EXPECT_EQ(r.direction, "rev");
   EXPECT_EQ(r.revision, 7u);
   EXPECT_EQ(r.vehicle_ids.size(), 4u);
-  EXPECT_DOUBLE_EQ(r.band_uncertainty_m, 2.2e-4);
+  EXPECT_DOUBLE_EQ(r.pass_spread_rms_m, 2.2e-4);
   EXPECT_FALSE(r.bbox);
+  EXPECT_DOUBLE_EQ(r.iri_low_m_per_km, 2.9);
+  EXPECT_DOUBLE_EQ(r.iri_high_m_per_km, 3.7);
+  EXPECT_EQ(r.flags, (std::vector<std::string>{"few_vehicles", "wide_interval"}));
   EXPECT_EQ(services::to_dds(r), s);  // fastddsgen types compare field by field
+}
+
+TEST(StoreRecords, IriIntervalUnknownOrHoldingTheIri) {
+  auto s = sample();
+  EXPECT_EQ(services::validate(s), "");
+  // A writer that does not fill the interval (both 0) and NaN: unknown, accepted.
+  s.iri_low_m_per_km(0.0);
+  s.iri_high_m_per_km(0.0);
+  EXPECT_EQ(services::validate(s), "");
+  EXPECT_TRUE(std::isnan(services::to_record(s).iri_low_m_per_km));
+  s.iri_low_m_per_km(std::nan(""));
+  s.iri_high_m_per_km(std::nan(""));
+  EXPECT_EQ(services::validate(s), "");
+  // An interval that misses the IRI, or half known: rejected naming the fields.
+  s.iri_low_m_per_km(3.3);
+  s.iri_high_m_per_km(3.7);
+  EXPECT_NE(services::validate(s).find("iri_low_m_per_km"), std::string::npos);
+  s.iri_low_m_per_km(2.9);
+  s.iri_high_m_per_km(std::nan(""));
+  EXPECT_NE(services::validate(s).find("iri_high_m_per_km"), std::string::npos);
 }
 
 TEST(StoreRecords, CalibrationRoundTripsEveryField) {
@@ -72,8 +98,8 @@ TEST(StoreRecords, ValidationNamesTheField) {
   s.spacing_m(0.0);
   EXPECT_NE(services::validate(s).find("spacing_m"), std::string::npos);
   s = sample();
-  s.band_spread_m({1.0});
-  EXPECT_NE(services::validate(s).find("band_spread_m"), std::string::npos);
+  s.pass_spread_m({1.0});
+  EXPECT_NE(services::validate(s).find("pass_spread_m"), std::string::npos);
   s = sample();
   s.end_m(100.0);
   EXPECT_NE(services::validate(s).find("end_m"), std::string::npos);

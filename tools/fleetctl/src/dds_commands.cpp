@@ -28,6 +28,7 @@
 #include "roadfleet/export/from_store.h"
 #include "roadfleet/geo/road_network.h"
 #include "roadfleet/services/query_protocol.h"
+#include "roadfleet/services/section_result_convert.h"
 #include "roadfleet/services/store_records.h"
 #include "roadfleet/transport/config.h"
 #include "roadfleet/transport/endpoint.h"
@@ -166,6 +167,16 @@ void check_reply(const fleet::QueryReply& r) {
 
 // ---------------------------------------------------------------- formatting
 
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(); }
+
+// "2.10 .. 2.55" or "-" when unknown.
+std::string interval_text(const fleet::SectionProfile& s) {
+  if (!std::isfinite(s.iri_low_m_per_km()) || !std::isfinite(s.iri_high_m_per_km())) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.3f .. %.3f", s.iri_low_m_per_km(), s.iri_high_m_per_km());
+  return b;
+}
+
 json profile_json(const fleet::SectionProfile& s, bool with_samples) {
   json j{{"section_id", s.section_id()},
          {"road_id", s.road_id()},
@@ -174,8 +185,11 @@ json profile_json(const fleet::SectionProfile& s, bool with_samples) {
          {"end_m", s.end_m()},
          {"spacing_m", s.spacing_m()},
          {"n_samples", s.elevations_m().size()},
-         {"band_uncertainty_m", s.band_uncertainty_m()},
+         {"pass_spread_rms_m", s.pass_spread_rms_m()},
          {"iri_m_per_km", s.iri_m_per_km()},
+         {"iri_low_m_per_km", finite_or_null(s.iri_low_m_per_km())},
+         {"iri_high_m_per_km", finite_or_null(s.iri_high_m_per_km())},
+         {"flags", roadfleet::services::split_flags(s.flags())},
          {"iso8608_class", s.iso8608_class()},
          {"n_vehicles", s.n_vehicles()},
          {"n_passes", s.n_passes()},
@@ -184,7 +198,7 @@ json profile_json(const fleet::SectionProfile& s, bool with_samples) {
          {"updated_unix_ns", s.updated_unix_ns()}};
   if (with_samples) {
     j["elevations_m"] = s.elevations_m();
-    j["band_spread_m"] = s.band_spread_m();
+    j["pass_spread_m"] = s.pass_spread_m();
   }
   return j;
 }
@@ -226,9 +240,11 @@ void print_sections(const std::vector<fleet::SectionProfile>& v) {
   std::vector<std::vector<std::string>> rows;
   for (const auto& s : v)
     rows.push_back({s.section_id(), fmt("%.1f", s.start_m()), fmt("%.1f", s.end_m()), fmt("%.3f", s.iri_m_per_km()),
-                    s.iso8608_class(), std::to_string(s.n_vehicles()), std::to_string(s.n_passes()),
-                    std::to_string(s.revision())});
-  print_table({"section_id", "start_m", "end_m", "iri_m_per_km", "class", "vehicles", "passes", "revision"}, rows);
+                    interval_text(s), s.iso8608_class(), std::to_string(s.n_vehicles()), std::to_string(s.n_passes()),
+                    std::to_string(s.revision()), s.flags().empty() ? "-" : s.flags()});
+  print_table({"section_id", "start_m", "end_m", "iri_m_per_km", "iri_90%_interval", "class", "vehicles", "passes",
+               "revision", "flags"},
+              rows);
   std::cout << v.size() << " section(s)\n";
 }
 
@@ -376,9 +392,11 @@ void run_show(const ShowOptions& o) {
             << "chainage       " << fmt("%.2f", s.start_m()) << " .. " << fmt("%.2f", s.end_m()) << " m\n"
             << "IRI            " << fmt("%.3f", s.iri_m_per_km()) << " m/km, ISO 8608 class " << s.iso8608_class()
             << "\n"
+            << "IRI interval   " << interval_text(s) << " m/km (90 %)\n"
             << "profile        " << z.size() << " samples every " << fmt("%.3f", s.spacing_m()) << " m, "
             << fmt("%.2f", lo * 1e3) << " .. " << fmt("%.2f", hi * 1e3) << " mm\n"
-            << "uncertainty    " << fmt("%.2f", s.band_uncertainty_m() * 1e3) << " mm RMS spread\n"
+            << "pass spread    " << fmt("%.2f", s.pass_spread_rms_m() * 1e3) << " mm RMS about the consensus\n"
+            << "flags          " << (s.flags().empty() ? "-" : s.flags()) << "\n"
             << "vehicles       " << s.n_vehicles() << " (" << vehicles << "), " << s.n_passes() << " passes\n"
             << "revision       " << s.revision() << "\n";
 }

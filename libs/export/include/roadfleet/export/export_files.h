@@ -4,10 +4,12 @@
 //
 //   OUT/sections.csv   one row per section, kSectionsCsvColumns:
 //       section_id,road_id,direction,start_m,end_m,n_passes,n_vehicles,iri_m_per_km,
-//       iso8608_class (the contract), then status,gd_n0_m3,objective,mean_spread_m,
-//       solve_seconds,alignment_offsets_m,band_uncertainty_m,vehicle_ids,revision,
-//       updated_unix_ns. Lists (alignment_offsets_m, vehicle_ids) are ';'-separated;
-//       mean_spread_m is the mean of the finite spread_m.
+//       iso8608_class (the contract), then status,gd_n0_m3,objective,
+//       solve_seconds,alignment_offsets_m,pass_spread_rms_m,vehicle_ids,revision,
+//       updated_unix_ns,iri_low_m_per_km,iri_high_m_per_km,flags. Lists
+//       (alignment_offsets_m, vehicle_ids, flags) are ';'-separated; pass_spread_rms_m is
+//       the RMS of the passes' spread about the consensus (a spread, not an uncertainty);
+//       iri_low/high_m_per_km the IRI's 90 % interval (its uncertainty).
 //   OUT/profiles/<section_file_stem>.csv   chainage_m,elevation_m[,spread_m] for each
 //       section with a profile (spread_m when the section has one).
 //   OUT/plots/<section_file_stem>.svg      section_plot_svg (section_plot.h), same sections.
@@ -41,11 +43,12 @@ namespace roadfleet {
 /// File stem of a section's profile and plot: `R1/fwd/3` -> `R1_fwd_3` (`/` and `\` -> `_`).
 std::string section_file_stem(std::string_view section_id);
 
-inline constexpr std::array<std::string_view, 19> kSectionsCsvColumns{
+inline constexpr std::array<std::string_view, 21> kSectionsCsvColumns{
     "section_id",  "road_id",         "direction",   "start_m",       "end_m",
     "n_passes",    "n_vehicles",      "iri_m_per_km", "iso8608_class", "status",
-    "gd_n0_m3",    "objective",       "mean_spread_m", "solve_seconds", "alignment_offsets_m",
-    "band_uncertainty_m", "vehicle_ids", "revision",  "updated_unix_ns"};
+    "gd_n0_m3",    "objective",       "solve_seconds", "alignment_offsets_m",
+    "pass_spread_rms_m", "vehicle_ids", "revision",  "updated_unix_ns",
+    "iri_low_m_per_km", "iri_high_m_per_km", "flags"};
 
 /// sections.csv, header and one row per section, in the given order.
 std::string sections_csv(std::span<const SectionExport> sections);

@@ -3,8 +3,8 @@
 // of the latest revisions (fleet::SectionProfile reaches here through
 // services::to_record, so no DDS is needed to export).
 //
-// Section: the profile on chainage start_m + k * spacing_m, band_spread_m as spread_m,
-// band_uncertainty_m, revision and updated_unix_ns as stored; no status, pass profiles,
+// Section: the profile on chainage start_m + k * spacing_m, pass_spread_m as spread_m,
+// pass_spread_rms_m, revision and updated_unix_ns as stored; no status, pass profiles,
 // Gd(n0), objective, solve time or offsets (the store does not keep them). A record with
 // no elevations has no profile (IRI and class absent).
 // Vehicle: parameters by name as stored; `known` absent.

@@ -29,6 +29,10 @@ struct SectionExport {
   std::size_t n_vehicles = 0;
   std::vector<std::string> vehicle_ids;
   double iri_m_per_km = std::numeric_limits<double>::quiet_NaN();  ///< NaN: no profile
+  /// The IRI's 90 % interval (pipeline/iri_interval.h); NaN: unknown.
+  double iri_low_m_per_km = std::numeric_limits<double>::quiet_NaN();
+  double iri_high_m_per_km = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::string> flags;  ///< e.g. few_vehicles, wide_interval (pipeline/section_result.h)
   std::string iso8608_class;  ///< "A".."H"; empty: not classified
   /// Pipeline status (kStatus* of pipeline/section_solver.h); empty where the source does
   /// not record it (the store keeps published profiles only, not how they were solved).
@@ -42,7 +46,7 @@ struct SectionExport {
   /// Each pass's aligned profile on the same grid (plot only; the store does not keep them).
   std::vector<std::vector<double>> pass_profiles_m;
   /// RMS of spread_m over its finite points (spread_rms_m()); NaN: unknown.
-  double band_uncertainty_m = std::numeric_limits<double>::quiet_NaN();
+  double pass_spread_rms_m = std::numeric_limits<double>::quiet_NaN();
 
   // Provenance of an offline solve (NaN / empty from the store).
   double gd_n0_m3 = std::numeric_limits<double>::quiet_NaN();  ///< ISO 8608 Gd(n0), m^3
@@ -71,7 +75,7 @@ struct VehicleExport {
 };
 
 /// sqrt(mean(s^2)) over the finite values of spread_m; 0 if there are none (the value
-/// fleet::SectionProfile.band_uncertainty_m carries).
+/// fleet::SectionProfile.pass_spread_rms_m carries).
 double spread_rms_m(std::span<const double> spread_m);
 
 }  // namespace roadfleet

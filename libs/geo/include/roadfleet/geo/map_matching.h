@@ -107,6 +107,11 @@ struct MatchedSpan {
   double lateral_rms_m = 0.0;        ///< lateral distance of the inlier fixes
   std::size_t fixes_used = 0;
   std::size_t fixes_rejected = 0;    ///< fixes inside the run's time range not used (off road or outliers)
+  /// Through a junction (continue_through_junctions): the first lead_in_samples /
+  /// last run_out_samples of the span were driven on the neighbouring road; their
+  /// chainage continues this road's below 0 / above its length. 0 from match_pass.
+  std::size_t lead_in_samples = 0;
+  std::size_t run_out_samples = 0;
 
   std::size_t sample_count() const { return last_sample - first_sample + 1; }
   TravelDirection direction() const { return forward ? TravelDirection::forward : TravelDirection::reverse; }
@@ -123,6 +128,30 @@ struct MatchedSpan {
 std::vector<MatchedSpan> match_pass(const NetworkProjector& projector, const Pass& pass,
                                     const MapMatchingOptions& options = {});
 std::vector<MatchedSpan> match_pass(const RoadNetwork& net, const Pass& pass, const MapMatchingOptions& options = {});
+
+/// Roads whose ends meet, as a pass drives from one onto the next.
+struct JunctionOptions {
+  double tolerance_m = 5.0;       ///< road ends closer than this are one junction
+  /// How far a span is continued beyond its road's end onto the next road (and back
+  /// before its start); enough for a section's margins, settling and the rear axle. 0: off.
+  double continuation_m = 60.0;
+};
+
+/// Spans continued through junctions. Map matching ends each span at its last fix on its
+/// road, so without this the section after a junction misses its margins, settling and
+/// rear axle in every pass and the section before it its last metres. For consecutive
+/// spans A, B of the pass where A leaves its road at the end it drives towards and B
+/// enters its road at an end within tolerance_m of it (a junction), A is continued by
+/// up to continuation_m past its end (chainage eA + sA·d, d the distance driven past the
+/// junction) and B back before its entry (eB - sB·d), so the profile under the vehicle
+/// stays one continuous record across the junction. Between A's last and B's first
+/// sample the chainage follows the speed-integrated distance, scaled so that both spans'
+/// junction points agree; if the two spans' junction points disagree by more than
+/// max(10 m, 25 % of the distance between them), they are not joined. The result
+/// overlaps where continued (lead_in_samples / run_out_samples say by how much).
+std::vector<MatchedSpan> continue_through_junctions(const RoadNetwork& net, const Pass& pass,
+                                                    const std::vector<MatchedSpan>& spans,
+                                                    const JunctionOptions& options = {});
 
 /// Per-sample flag: true where some span covers the sample.
 std::vector<bool> matched_samples(const std::vector<MatchedSpan>& spans, std::size_t sample_count);

@@ -15,6 +15,7 @@
 #include "roadfleet/consensus/fleet_consensus.h"
 #include "roadfleet/geo/map_matching.h"
 #include "roadfleet/pipeline/alignment.h"
+#include "roadfleet/pipeline/iri_interval.h"
 #include "roadfleet/pipeline/wheelbase_estimate.h"
 #include "roadfleet/inverse/band_limit.h"
 #include "roadfleet/inverse/drift_removal.h"
@@ -62,6 +63,11 @@ struct PipelineConfig {
   double road_end_allowance_m = 15.0;
   std::size_t min_distinct_vehicles = 3;
   MapMatchingOptions map_matching{};
+  /// Passes that drive from one road onto the next keep their record across the
+  /// junction (continue_through_junctions, map_matching.h), so the sections on both
+  /// sides have margins, settling and the rear axle (YAML junction_tolerance_m,
+  /// junction_continuation_m; D19).
+  JunctionOptions junction{};
   /// Band limit of the measured signals: cut-off = max speed of the pass / this (band_limit.h).
   double shortest_wavelength_m = kShortestWavelength_m;
   /// The consensus searches the vehicle parameters on data band-limited at max speed /
@@ -107,6 +113,13 @@ struct PipelineConfig {
   /// 0.4-3. Not applied to sprung masses, whose profiles (x + (m/k) a) disagree at long
   /// wavelengths even when right (J ~ 0.5 measured on a correct section). 0: off.
   double max_disagreement = 0.3;
+  /// The 90 % interval on every section's IRI (iri_interval.h, D18); YAML `iri_interval:`.
+  IriIntervalOptions iri_interval{};
+  /// Sections with a profile from fewer distinct vehicles are flagged few_vehicles: a
+  /// bootstrap over 3-4 vehicles has few distinct draws.
+  std::size_t interval_min_vehicles = 5;
+  /// Sections whose interval is wider than this times their IRI are flagged wide_interval.
+  double max_relative_interval_width = 0.5;
   CalibrationMerge calibration_merge = CalibrationMerge::running_mean;
   /// A vehicle counts as calibrated (anchor / fast path) after this many consensus sections.
   std::size_t calibrate_sections = 2;

@@ -10,6 +10,7 @@
 
 #include "roadfleet/geo/road_network.h"
 #include "roadfleet/pipeline/calibration_book.h"
+#include "roadfleet/pipeline/iri_interval.h"
 #include "roadfleet/pipeline/section_alignment.h"
 #include "roadfleet/road/iso8608.h"
 
@@ -24,6 +25,18 @@ inline constexpr const char* kStatusInconsistentPasses = "inconsistent_passes";
 inline constexpr const char* kStatusNoData = "no_data";
 inline constexpr const char* kStatusError = "error";
 
+/// Flags on a published section (SectionResult::flags): its figures stand, with a caveat.
+/// Fewer distinct vehicles than PipelineConfig::interval_min_vehicles: the bootstrap over
+/// vehicles has too few to draw from, so its interval is less sure than its level says.
+inline constexpr const char* kFlagFewVehicles = "few_vehicles";
+/// The IRI interval is wider than PipelineConfig::max_relative_interval_width times the IRI.
+inline constexpr const char* kFlagWideInterval = "wide_interval";
+
+struct SectionResult;
+struct PipelineConfig;
+/// The flags (kFlag*) of a section with a profile; none without one.
+std::vector<std::string> section_flags(const SectionResult& result, const PipelineConfig& config);
+
 struct SectionResult {
   Section section;
   std::string status = kStatusNoData;  ///< one of kStatus*
@@ -37,6 +50,9 @@ struct SectionResult {
   /// Each pass's aligned profile on the same grid (mean of its axles for half-cars), for plots.
   std::vector<std::vector<double>> pass_profiles_m;
   double iri_m_per_km = std::numeric_limits<double>::quiet_NaN();
+  /// Its 90 % interval (iri_interval.h, docs/decisions.md D18); NaN without a profile.
+  IriInterval iri_interval;
+  std::vector<std::string> flags;  ///< kFlag*, on sections with a profile
   Iso8608Class iso_class = Iso8608Class::A;
   double gd_n0_m3 = std::numeric_limits<double>::quiet_NaN();
   std::size_t n_passes = 0;

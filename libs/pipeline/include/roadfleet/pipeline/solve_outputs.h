@@ -6,7 +6,7 @@
 // Section: the reported stretch (SectionResult::reported_start_m/_end_m), status, counts,
 // vehicle ids, objective, solve time and alignment offsets always; with a profile
 // (has_profile()) also IRI, the consensus, spread, each pass's profile, Gd(n0), the RMS
-// spread (band_uncertainty_m) and the ISO 8608 class when Gd(n0) is finite.
+// spread (pass_spread_rms_m) and the ISO 8608 class when Gd(n0) is finite.
 // Vehicle: the model's parameters by their vehicle YAML names (half-car
 // kHalfCarParameterNames; sprung mass m_kg, k_N_per_m), n_sections, objective, known.
 #include <filesystem>

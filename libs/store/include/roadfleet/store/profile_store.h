@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -54,8 +55,12 @@ struct SectionProfileRecord {
   double end_m = 0.0;      ///< road chainage of the section end
   double spacing_m = 0.0;  ///< spacing of elevations_m
   std::vector<double> elevations_m;
-  std::vector<double> band_spread_m;  ///< per-sample spread of the passes (may be empty)
-  double band_uncertainty_m = 0.0;
+  std::vector<double> pass_spread_m;  ///< per sample: std of the aligned passes about the consensus (may be empty)
+  double pass_spread_rms_m = 0.0;     ///< RMS of pass_spread_m
+  /// 90 % interval of iri_m_per_km (NaN: unknown, e.g. revisions stored before schema 3).
+  double iri_low_m_per_km = std::numeric_limits<double>::quiet_NaN();
+  double iri_high_m_per_km = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::string> flags;     ///< e.g. few_vehicles, wide_interval
   double iri_m_per_km = 0.0;
   std::string iso8608_class;
   std::uint32_t n_vehicles = 0;
@@ -67,7 +72,8 @@ struct SectionProfileRecord {
   /// kept. On read: the box currently stored for the section (same for every revision).
   std::optional<LatLonBox> bbox;
 
-  bool operator==(const SectionProfileRecord&) const = default;
+  /// Field by field; NaN equals NaN (an unknown interval is the same unknown).
+  bool operator==(const SectionProfileRecord&) const;
 };
 
 /// One revision of a vehicle's calibrated parameters (every field of fleet::VehicleCalibration).

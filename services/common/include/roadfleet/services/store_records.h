@@ -14,7 +14,7 @@ fleet::VehicleCalibration to_dds(const VehicleCalibrationRecord& record);
 
 /// Why a received sample cannot be stored, or empty if it can: empty key, direction not
 /// fwd/rev, non-finite numbers, end_m < start_m, spacing_m <= 0 with elevations,
-/// band_spread_m neither empty nor as long as elevations_m, names/values of different
+/// pass_spread_m neither empty nor as long as elevations_m, names/values of different
 /// lengths. The message names the field.
 std::string validate(const fleet::SectionProfile& sample);
 std::string validate(const fleet::VehicleCalibration& sample);
