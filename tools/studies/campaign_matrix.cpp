@@ -278,25 +278,31 @@ std::string fmt(double v, const char* f = "%.3f") {
 }
 std::string pct(double v) { return fmt(100 * v, "%.1f%%"); }
 
+constexpr const char* kSectionsCsvHeader =
+    "campaign_id,seed,family,road_class,speed_mode,snr_power_ratio,gnss_kind,gnss_sigma_m,gnss_tau_s,gnss_rate_hz,"
+    "n_vehicles,n_passes,section_id,direction,reported_length_m,status,expected,section_passes,section_vehicles,iri_estimate_m_per_km,"
+    "iri_true_m_per_km,iri_signed_error,band_correlation,iri_filtered_correlation,iri_filtered_offset_m,"
+    "datum_bound_m,datum_error_over_bound,objective,iri_low_m_per_km,iri_high_m_per_km,iri_bootstrap_low_m_per_km,"
+    "iri_bootstrap_high_m_per_km,iri_in_interval,flags,at_junction\n";
+
+void write_rows(std::ostream& o, const CampaignRun& r) {
+  o.precision(6);
+  for (const Row& x : r.rows)
+    o << x.campaign_id << ',' << x.seed << ',' << x.family << ',' << x.road_class << ',' << x.speed_mode << ','
+      << x.snr << ',' << x.gnss_kind << ',' << x.gnss_sigma_m << ',' << x.gnss_tau_s << ',' << x.gnss_rate_hz << ','
+      << x.vehicles << ',' << x.passes << ',' << x.section_id << ',' << x.direction << ',' << x.reported_length_m << ',' << x.status << ','
+      << (x.expected ? 1 : 0) << ',' << x.section_passes << ',' << x.section_vehicles << ',' << x.iri_estimate << ','
+      << x.iri_true << ',' << x.iri_signed_error << ',' << x.band_correlation << ',' << x.rho << ',' << x.offset_m
+      << ',' << x.datum_bound_m << ',' << x.datum_ratio << ',' << x.objective << ',' << x.iri_low << ','
+      << x.iri_high << ',' << x.iri_bootstrap_low << ',' << x.iri_bootstrap_high << ','
+      << (x.solved() ? (x.covered() ? "1" : "0") : "") << ',' << x.flags << ',' << (x.at_junction ? 1 : 0) << '\n';
+}
+
 void write_sections_csv(const fs::path& path, const std::vector<CampaignRun>& runs) {
   std::ofstream o(path);
   if (!o) throw std::runtime_error(path.string() + ": cannot write");
-  o << "campaign_id,seed,family,road_class,speed_mode,snr_power_ratio,gnss_kind,gnss_sigma_m,gnss_tau_s,gnss_rate_hz,"
-       "n_vehicles,n_passes,section_id,direction,reported_length_m,status,expected,section_passes,section_vehicles,iri_estimate_m_per_km,"
-       "iri_true_m_per_km,iri_signed_error,band_correlation,iri_filtered_correlation,iri_filtered_offset_m,"
-       "datum_bound_m,datum_error_over_bound,objective,iri_low_m_per_km,iri_high_m_per_km,iri_bootstrap_low_m_per_km,"
-       "iri_bootstrap_high_m_per_km,iri_in_interval,flags,at_junction\n";
-  o.precision(6);
-  for (const auto& r : runs)
-    for (const Row& x : r.rows)
-      o << x.campaign_id << ',' << x.seed << ',' << x.family << ',' << x.road_class << ',' << x.speed_mode << ','
-        << x.snr << ',' << x.gnss_kind << ',' << x.gnss_sigma_m << ',' << x.gnss_tau_s << ',' << x.gnss_rate_hz << ','
-        << x.vehicles << ',' << x.passes << ',' << x.section_id << ',' << x.direction << ',' << x.reported_length_m << ',' << x.status << ','
-        << (x.expected ? 1 : 0) << ',' << x.section_passes << ',' << x.section_vehicles << ',' << x.iri_estimate << ','
-        << x.iri_true << ',' << x.iri_signed_error << ',' << x.band_correlation << ',' << x.rho << ',' << x.offset_m
-        << ',' << x.datum_bound_m << ',' << x.datum_ratio << ',' << x.objective << ',' << x.iri_low << ','
-        << x.iri_high << ',' << x.iri_bootstrap_low << ',' << x.iri_bootstrap_high << ','
-        << (x.solved() ? (x.covered() ? "1" : "0") : "") << ',' << x.flags << ',' << (x.at_junction ? 1 : 0) << '\n';
+  o << kSectionsCsvHeader;
+  for (const auto& r : runs) write_rows(o, r);
 }
 
 std::string summary_markdown(const std::vector<GroupSummary>& groups) {
@@ -355,6 +361,10 @@ int run(const Args& a) {
   const fs::path write_dir = a.write_campaigns ? out / "campaigns" : fs::path();
 
   std::vector<CampaignRun> runs(seeds.size());
+  // Rows also go to OUT/sections.partial.csv as each campaign finishes (a long run that is
+  // stopped keeps what it did); OUT/sections.csv is written in seed order at the end.
+  std::ofstream partial(out / "sections.partial.csv");
+  partial << kSectionsCsvHeader << std::flush;
   std::atomic<std::size_t> next{0};
   std::mutex print;
   const auto t0 = std::chrono::steady_clock::now();
@@ -363,6 +373,8 @@ int run(const Args& a) {
       runs[i] = run_campaign(matrix, seeds[i], config, write_dir);
       const CampaignRun& r = runs[i];
       const std::lock_guard lock(print);
+      write_rows(partial, r);
+      partial.flush();
       if (!r.error.empty()) {
         std::printf("%-5s seed %-4llu FAILED: %s\n", r.spec.campaign_id.c_str(),
                     static_cast<unsigned long long>(seeds[i]), r.error.c_str());
