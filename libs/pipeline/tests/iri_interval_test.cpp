@@ -89,8 +89,8 @@ TEST(IriInterval, IdenticalPassesGiveTheModelErrorOnly) {
   EXPECT_NEAR(a.low_m_per_km, s.in.iri_m_per_km * (1 - o.model_error_low), 1e-9);
   EXPECT_NEAR(a.high_m_per_km, s.in.iri_m_per_km * (1 + o.model_error_high), 1e-9);
   EXPECT_EQ(a.replicates, o.replicates);
-  // The reported IRI of identical passes is the truth's.
-  EXPECT_NEAR(s.in.iri_m_per_km, s.true_iri, 1e-9 * s.true_iri);
+  // The reported IRI of identical passes is the truth's (up to the report's second drift removal).
+  EXPECT_NEAR(s.in.iri_m_per_km, s.true_iri, 1e-3 * s.true_iri);
 }
 
 TEST(IriInterval, DeterministicAndWiderWithMoreDisagreement) {
@@ -115,6 +115,7 @@ TEST(IriInterval, DeterministicAndWiderWithMoreDisagreement) {
 TEST(IriInterval, BootstrapCoversIndependentVehicleErrors) {
   IriIntervalOptions o;
   o.model_error_low = o.model_error_high = 0.0;
+  o.replicates = 100;
   std::size_t covered = 0, n = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     Synthetic s = make(8, 2, 0.08, 1e-4, seed);

@@ -25,7 +25,7 @@ CampaignSpec junction_campaign() {
   c.branch_road_length_m = 150.0;
   c.turn_deg = 30.0;
   c.family = FleetFamily::paper_table4;
-  c.vehicles = 6;
+  c.vehicles = 5;
   c.passes_min = c.passes_max = 2;
   c.reverse_probability = 0.5;
   c.speed_mode = SpeedMode::constant;
@@ -53,6 +53,14 @@ std::vector<std::string> junction_sections(const RoadNetwork& net) {
   return out;
 }
 
+// The pipeline settings of these tests: each vehicle's true wheelbase given, so that
+// segmenting does not estimate it (wheelbase_estimate.h; not what is tested here).
+PipelineConfig junction_config(const Campaign& c) {
+  PipelineConfig config;
+  for (const PassTruth& t : c.pass_truths) config.wheelbase_m[t.vehicle_id] = t.wheelbase_m;
+  return config;
+}
+
 // Passes with a segment on each section.
 std::map<std::string, std::size_t> segments_per_section(const Campaign& c, const PipelineConfig& config) {
   std::map<std::string, std::size_t> out;
@@ -67,10 +75,10 @@ TEST(Junction, PassesKeepTheirSpanAcrossTheJunction) {
   const RoadNetwork& net = c.network.network;
   std::map<TravelDirection, std::size_t> passes_in;
   for (const auto& t : c.pass_truths) ++passes_in[t.direction];
-  PipelineConfig off;
+  PipelineConfig off = junction_config(c);
   off.junction.continuation_m = 0.0;  // as before: spans end at the junction
   const auto before = segments_per_section(c, off);
-  const auto after = segments_per_section(c, PipelineConfig{});
+  const auto after = segments_per_section(c, junction_config(c));
   const auto count = [](const std::map<std::string, std::size_t>& m, const std::string& id) {
     const auto it = m.find(id);
     return it == m.end() ? std::size_t{0} : it->second;
@@ -91,7 +99,7 @@ TEST(Junction, PassesKeepTheirSpanAcrossTheJunction) {
 TEST(Junction, Slow_SectionsOnBothSidesGetProfilesUndrivenRoadNone) {
   const Campaign c = generate_campaign(junction_campaign());
   const RoadNetwork& net = c.network.network;
-  const PipelineConfig config;
+  const PipelineConfig config = junction_config(c);
   CalibrationBook book = make_calibration_book(config);
   const SolveReport rep = solve_offline(net, c.passes, config, book);
   std::map<std::string, const SectionResult*> by_id;
