@@ -7,7 +7,7 @@
 namespace roadfleet::fleet_web {
 
 SectionRevision revision_of(const SectionProfileRecord& r) {
-  return {r.revision, r.updated_unix_ns, r.iri_m_per_km, r.band_uncertainty_m, r.iso8608_class, r.n_vehicles,
+  return {r.revision, r.updated_unix_ns, r.iri_m_per_km, r.pass_spread_rms_m, r.iso8608_class, r.n_vehicles,
           r.n_passes};
 }
 

@@ -47,8 +47,10 @@ bool SectionFilter::accepts(const SectionProfileRecord& r) const {
   return true;
 }
 
-std::optional<std::pair<double, double>> iri_interval_m_per_km(const SectionProfileRecord&) {
-  return std::nullopt;  // fleet::SectionProfile carries no IRI interval yet (band_uncertainty_m only)
+std::optional<std::pair<double, double>> iri_interval_m_per_km(const SectionProfileRecord& r) {
+  // The 90 % interval of the IRI (pipeline/iri_interval.h); NaN: not known for this revision.
+  if (!std::isfinite(r.iri_low_m_per_km) || !std::isfinite(r.iri_high_m_per_km)) return std::nullopt;
+  return std::pair{r.iri_low_m_per_km, r.iri_high_m_per_km};
 }
 
 json bands_json(const IriBands& b) {
@@ -75,7 +77,7 @@ json section_json(const SectionProfileRecord& r, const IriBands& bands, bool wit
          {"end_m", r.end_m},
          {"spacing_m", r.spacing_m},
          {"n_samples", r.elevations_m.size()},
-         {"band_uncertainty_m", r.band_uncertainty_m},
+         {"pass_spread_rms_m", r.pass_spread_rms_m},
          {"iri_m_per_km", has_profile ? finite_or_null(r.iri_m_per_km) : json()},
          {"iri_band", has_profile ? bands.band_of(r.iri_m_per_km) : -1},
          {"iso8608_class", r.iso8608_class},
@@ -91,7 +93,7 @@ json section_json(const SectionProfileRecord& r, const IriBands& bands, bool wit
     for (std::size_t k = 0; k < x.size(); ++k) x[k] = r.start_m + r.spacing_m * static_cast<double>(k);
     j["chainage_m"] = x;
     j["elevations_m"] = r.elevations_m;
-    j["band_spread_m"] = r.band_spread_m;
+    j["pass_spread_m"] = r.pass_spread_m;
   }
   return j;
 }
@@ -120,7 +122,7 @@ json sections_geojson(const RoadNetwork& net, std::span<const SectionProfileReco
     auto& p = f["properties"];
     const SectionProfileRecord& r = *by_id.at(p["section_id"].get<std::string>());
     p["iri_band"] = r.elevations_m.empty() ? -1 : bands.band_of(r.iri_m_per_km);
-    p["band_uncertainty_m"] = r.band_uncertainty_m;
+    p["pass_spread_rms_m"] = r.pass_spread_rms_m;
     p["vehicle_ids"] = r.vehicle_ids;
     // The stretch the profile covers (a road-end section may be reported on less).
     if (!r.elevations_m.empty()) {
@@ -152,7 +154,7 @@ json revision_json(const SectionRevision& r) {
   return {{"revision", r.revision},
           {"updated_unix_ns", r.updated_unix_ns},
           {"iri_m_per_km", finite_or_null(r.iri_m_per_km)},
-          {"band_uncertainty_m", r.band_uncertainty_m},
+          {"pass_spread_rms_m", r.pass_spread_rms_m},
           {"iso8608_class", r.iso8608_class},
           {"n_vehicles", r.n_vehicles},
           {"n_passes", r.n_passes}};

@@ -37,8 +37,8 @@ fleet::SectionProfile profile(const std::string& road, const std::string& dir, i
   for (auto& v : z) v = n(gen);
   for (auto& v : spread) v = 1e-3;
   s.elevations_m(z);
-  s.band_spread_m(spread);
-  s.band_uncertainty_m(1e-3);
+  s.pass_spread_m(spread);
+  s.pass_spread_rms_m(1e-3);
   s.iri_m_per_km(iri);
   s.iso8608_class("B");
   s.n_vehicles(4);

@@ -28,7 +28,7 @@ struct SectionRevision {
   std::uint32_t revision = 0;
   std::int64_t updated_unix_ns = 0;
   double iri_m_per_km = 0.0;
-  double band_uncertainty_m = 0.0;
+  double pass_spread_rms_m = 0.0;
   std::string iso8608_class;
   std::uint32_t n_vehicles = 0;
   std::uint32_t n_passes = 0;

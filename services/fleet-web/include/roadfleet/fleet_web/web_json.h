@@ -46,11 +46,11 @@ struct SectionFilter {
 std::optional<std::pair<double, double>> iri_interval_m_per_km(const SectionProfileRecord& r);
 
 nlohmann::json bands_json(const IriBands& bands);
-/// One section; with_samples adds chainage_m, elevations_m and band_spread_m.
+/// One section; with_samples adds chainage_m, elevations_m and pass_spread_m.
 nlohmann::json section_json(const SectionProfileRecord& r, const IriBands& bands, bool with_samples);
 nlohmann::json sections_json(std::span<const SectionProfileRecord> records, const IriBands& bands);
 /// libs/export sections_geojson (the section's stretch of road, in direction of travel)
-/// plus iri_band, band_uncertainty_m and vehicle_ids. Sections not in the network are
+/// plus iri_band, pass_spread_rms_m and vehicle_ids. Sections not in the network are
 /// left out and listed in the collection's "not_in_network".
 nlohmann::json sections_geojson(const RoadNetwork& net, std::span<const SectionProfileRecord> records,
                                 const IriBands& bands);
