@@ -71,6 +71,9 @@ int main(int argc, char** argv) {
       for (uint32_t k = 0; !bad && k < s->elevations_m._length; ++k)
         if (fabs(s->elevations_m._buffer[k] - interop_elevation(i, k)) > 1e-15) bad = 1;
       if (s->vehicle_ids._length != 2 || strcmp(s->vehicle_ids._buffer[1], "veh-b") != 0) bad = 1;
+      if (fabs(s->iri_low_m_per_km - 0.9 * interop_iri(i)) > 1e-12 ||
+          fabs(s->iri_high_m_per_km - 1.2 * interop_iri(i)) > 1e-12 || strcmp(s->flags, "few_vehicles") != 0)
+        bad = 1;
       if (bad) {
         fprintf(stderr, "section %s: wrong values (iri %.6f, %u elevations)\n", s->section_id, s->iri_m_per_km,
                 s->elevations_m._length);

@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
     s.vehicle_ids({"veh-a", "veh-b"});
     s.revision(3);
     s.updated_unix_ns(1'700'000'000'000'000'000LL + i);
+    s.iri_low_m_per_km(0.9 * interop_iri(i));
+    s.iri_high_m_per_km(1.2 * interop_iri(i));
+    s.flags("few_vehicles");
     if (!pub.write(s)) {
       std::fprintf(stderr, "write %d failed\n", i);
       return 1;

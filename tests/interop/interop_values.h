@@ -5,6 +5,8 @@
  *   elevations_m k = 0 .. len-1: 1e-3 sin(0.05 k + i); len = 400 + i, except the
  *                last section with 12000 values (96 kB, fragmented over UDP)
  *   iri_m_per_km 1 + 0.25 i, n_passes 10 + i, revision 3, vehicle_ids {"veh-a","veh-b"}
+ *   iri_low_m_per_km 0.9 IRI, iri_high_m_per_km 1.2 IRI, flags "few_vehicles" (the fields
+ *   appended after updated_unix_ns)
  */
 #ifndef ROADFLEET_INTEROP_VALUES_H
 #define ROADFLEET_INTEROP_VALUES_H
