@@ -45,7 +45,7 @@ include(roadfleet)
 
 # Libraries in dependency order: each depends only on those above it.
 set(ROADFLEET_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE PATH "Root holding tests/data and config/paper")
-set(ROADFLEET_LIBS signal vehicle road paper simulation inverse roughness optim consensus passfile geo sqlite store export scenario campaign pipeline)
+set(ROADFLEET_LIBS signal yaml_file vehicle road paper simulation inverse roughness optim consensus passfile geo sqlite store export scenario campaign pipeline)
 foreach(lib IN LISTS ROADFLEET_LIBS)
   add_subdirectory(libs/${lib})
 endforeach()

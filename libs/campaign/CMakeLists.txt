@@ -1,3 +1,3 @@
-roadfleet_library(campaign DEPS roadfleet::road roadfleet::simulation roadfleet::vehicle roadfleet::passfile roadfleet::geo
+roadfleet_library(campaign DEPS roadfleet::yaml_file roadfleet::road roadfleet::simulation roadfleet::vehicle roadfleet::passfile roadfleet::geo
                   yaml-cpp ${GeographicLib_LIBRARIES})
 roadfleet_tests(campaign)

@@ -136,7 +136,7 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
       Row row = base;
       row.section_id = r.section.section_id;
       row.direction = std::string(to_string(r.section.direction));
-      row.status = r.status;
+      row.status = to_string(r.status);
       row.expected = is_expected;
       row.section_passes = r.n_passes;
       row.section_vehicles = r.n_vehicles;

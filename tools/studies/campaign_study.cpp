@@ -110,17 +110,17 @@ int main(int argc, char** argv) {
     std::vector<SectionEvaluation> evaluations;
     std::vector<const SectionResult*> solved;  // parallel to evaluations
     for (const auto& r : rep.sections) {
-      if (r.status == kStatusInsufficientVehicles) {  // not published: not an accuracy miss
+      if (r.status == SectionStatus::insufficient_vehicles) {  // not published: not an accuracy miss
         std::printf("%-12s not solved: %s\n", r.section.section_id.c_str(), r.message.c_str());
         continue;
       }
       SectionEvaluation e;
       if (r.has_profile()) {
         e = evaluate(s, r, r.elevation_m);
-        e.status = r.status;
+        e.status = to_string(r.status);
       } else {
         e.section_id = r.section.section_id;
-        e.status = r.status + " " + r.message;
+        e.status = std::string(to_string(r.status)) + " " + r.message;
       }
       evaluations.push_back(std::move(e));
       solved.push_back(&r);

@@ -1,4 +1,5 @@
 #include "roadfleet/campaign/campaign_matrix.h"
+#include "roadfleet/yaml_file/yaml_file.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -124,12 +125,7 @@ double log_uniform(const Interval& r, std::mt19937_64& rng) {
 
 CampaignMatrixSpec load_campaign_matrix(const std::filesystem::path& path) {
   const std::string source = path.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(source);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(source + ": " + e.what());
-  }
+  const YAML::Node root = load_yaml_file(path);
   const YAML::Node node = root["campaign_matrix"];
   if (!node || !node.IsMap()) throw std::runtime_error(source + ": expected a map 'campaign_matrix:'");
   static const std::set<std::string> known{

@@ -1,4 +1,5 @@
 #include "roadfleet/paper/keenahan2019.h"
+#include "roadfleet/yaml_file/yaml_file.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -70,12 +71,7 @@ PaperRange range(const Field& f) {
 }  // namespace
 
 Keenahan2019 load_keenahan2019(const std::filesystem::path& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path.string() + ": not readable as YAML: " + e.what());
-  }
+  const YAML::Node root = load_yaml_file(path);
   const Field y{root, path.string(), ""};
   Keenahan2019 p;
   p.newmark = {y["newmark"]["dt_s"].number(), y["newmark"]["gamma"].number(), y["newmark"]["beta"].number()};

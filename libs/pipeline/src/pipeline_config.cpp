@@ -3,6 +3,7 @@
 #include <set>
 
 #include "roadfleet/vehicle/reference_vehicles.h"
+#include "roadfleet/yaml_file/yaml_file.h"
 #include <stdexcept>
 
 namespace roadfleet {
@@ -272,13 +273,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
 }
 
 PipelineConfig load_pipeline_config(const std::filesystem::path& path) {
-  YAML::Node node;
-  try {
-    node = YAML::LoadFile(path.string());
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path.string() + ": " + e.what());
-  }
-  return parse_pipeline_config(node, path.string());
+  return parse_pipeline_config(load_yaml_file(path), path.string());
 }
 
 double wheelbase_for(const PipelineConfig& c, const std::string& id) {

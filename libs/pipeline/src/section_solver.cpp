@@ -217,7 +217,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
   r.n_passes = segs.size();
   r.n_vehicles = r.vehicle_ids.size();
   if (el.path == SolvePath::not_enough) {
-    r.status = kStatusInsufficientVehicles;
+    r.status = SectionStatus::insufficient_vehicles;
     r.message = el.reason;
     return finish();
   }
@@ -275,7 +275,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     ConsensusResult cr;
     if (el.path == SolvePath::fast_path) {
       cr = profiles_with(prepare_fleet_data(inputs, profile_band), vehicles.current, fco.consensus.objective);
-      r.status = kStatusFastPath;
+      r.status = SectionStatus::fast_path;
     } else {
       if (hc) fco.consensus.anchor_half_car.assign(r.n_vehicles, std::nullopt);
       else fco.consensus.anchor_m_over_k_s2.assign(r.n_vehicles, std::nullopt);
@@ -285,7 +285,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
         else fco.consensus.anchor_m_over_k_s2[v] = m_over_k(vehicles.current[v]);
       }
       cr = solve_fleet_consensus(inputs, fco);
-      r.status = kStatusSolved;
+      r.status = SectionStatus::solved;
       for (std::size_t v = 0; v < r.n_vehicles; ++v) {
         if (el.calibrated[v]) continue;
         VehicleCalibration vc;
@@ -301,7 +301,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     }
     r.objective = cr.objective;
     if (hc && config.max_disagreement > 0 && !(cr.objective <= config.max_disagreement)) {
-      r.status = kStatusInconsistentPasses;
+      r.status = SectionStatus::inconsistent_passes;
       r.message += "passes disagree: J = " + std::to_string(cr.objective) + " > max_disagreement " +
                    std::to_string(config.max_disagreement);
       r.calibrations.clear();
@@ -326,7 +326,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     }
     r.flags = section_flags(r, config);
   } catch (const std::exception& e) {
-    r.status = kStatusError;
+    r.status = SectionStatus::error;
     r.message += e.what();
     r.chainage_m.clear();
     r.elevation_m.clear();

@@ -16,7 +16,7 @@ SectionExport to_section_export(const SectionResult& r) {
   e.n_passes = r.n_passes;
   e.n_vehicles = r.n_vehicles;
   e.vehicle_ids = r.vehicle_ids;
-  e.status = r.status;
+  e.status = to_string(r.status);
   e.objective = r.objective;
   e.solve_seconds = r.solve_seconds;
   for (const auto& a : r.alignments) e.alignment_offsets_m.push_back(a.offset_m);

@@ -21,7 +21,7 @@ EvaluationSummary run(const ScenarioConfig& sc, const PipelineConfig& pc, SolveR
   std::vector<SectionEvaluation> ev;
   std::vector<const SectionResult*> evaluated;  // parallel to ev
   for (const auto& r : rep.sections) {
-    if (r.status == kStatusInsufficientVehicles) {  // not published; not an accuracy miss
+    if (r.status == SectionStatus::insufficient_vehicles) {  // not published; not an accuracy miss
       std::printf("  %-10s not solved: %s\n", r.section.section_id.c_str(), r.message.c_str());
       continue;
     }
@@ -29,13 +29,13 @@ EvaluationSummary run(const ScenarioConfig& sc, const PipelineConfig& pc, SolveR
     if (!r.has_profile()) {
       SectionEvaluation e;
       e.section_id = r.section.section_id;
-      e.status = r.status + " " + r.message;
+      e.status = std::string(to_string(r.status)) + " " + r.message;
       ev.push_back(e);
       continue;
     }
     auto e = evaluate_profile(r.section.section_id, r.chainage_m, r.elevation_m, true_profile(s, r.section.direction),
                               r.section.direction == TravelDirection::reverse);
-    e.status = r.status;
+    e.status = to_string(r.status);
     ev.push_back(e);
   }
   for (const auto& w : rep.warnings) std::printf("  warning: %s\n", w.c_str());

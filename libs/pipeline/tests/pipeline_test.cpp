@@ -189,7 +189,7 @@ TEST(SectionSolver, PassesThatDisagreeAreFlaggedNotAveraged) {
   PipelineConfig strict = pc;
   strict.max_disagreement = 0.5 * r.objective;
   const SectionResult flagged = solve_section(sec, segs, book, strict);
-  EXPECT_EQ(flagged.status, kStatusInconsistentPasses);
+  EXPECT_EQ(flagged.status, SectionStatus::inconsistent_passes);
   EXPECT_FALSE(flagged.has_profile());
   EXPECT_TRUE(flagged.calibrations.empty());
   EXPECT_NE(flagged.message.find("passes disagree"), std::string::npos) << flagged.message;
@@ -203,11 +203,11 @@ TEST(SectionSolver, InsufficientVehiclesAndFastPathCarry) {
   const SolveReport rep = solve_offline(s.network.network, s.passes, pc, book);
   std::size_t solved = 0, fast = 0;
   for (const auto& r : rep.sections) {
-    solved += r.status == std::string(kStatusSolved);
-    fast += r.status == std::string(kStatusFastPath);
+    solved += r.status == SectionStatus::solved;
+    fast += r.status == SectionStatus::fast_path;
     ASSERT_TRUE(r.has_profile()) << r.section.section_id << ": " << r.message;
     const auto e = evaluate_profile(r.section.section_id, r.chainage_m, r.elevation_m, s.true_profile);
-    std::printf("%s %s band err %.3f IRI err %.1f %%\n", r.section.section_id.c_str(), r.status.c_str(), e.band_error,
+    std::printf("%s %s band err %.3f IRI err %.1f %%\n", r.section.section_id.c_str(), to_string(r.status), e.band_error,
                 100 * e.iri_error);
     EXPECT_GT(e.band_correlation, 0.9);
   }
@@ -229,18 +229,18 @@ TEST(SectionSolver, InsufficientVehiclesAndFastPathCarry) {
   CalibrationBook empty = make_calibration_book(pc);
   const SolveReport rep2 = solve_offline(s2.network.network, s2.passes, pc, empty);
   ASSERT_FALSE(rep2.sections.empty());
-  for (const auto& r : rep2.sections) EXPECT_EQ(r.status, kStatusInsufficientVehicles);
+  for (const auto& r : rep2.sections) EXPECT_EQ(r.status, SectionStatus::insufficient_vehicles);
   // Same two vehicles known: too few passes for the fast path (min_fast_path_passes 3) ...
   CalibrationBook known = make_calibration_book(pc);
   for (const auto& v : s2.vehicles) known.add_known(v);
   CalibrationBook known_too = known;
   for (const auto& r : solve_offline(s2.network.network, s2.passes, pc, known).sections)
-    EXPECT_EQ(r.status, kStatusInsufficientVehicles) << r.message;
+    EXPECT_EQ(r.status, SectionStatus::insufficient_vehicles) << r.message;
   // ... unless two are enough.
   PipelineConfig two_passes = pc;
   two_passes.min_fast_path_passes = 2;
   const SolveReport rep3 = solve_offline(s2.network.network, s2.passes, two_passes, known_too);
-  for (const auto& r : rep3.sections) EXPECT_EQ(r.status, kStatusFastPath);
+  for (const auto& r : rep3.sections) EXPECT_EQ(r.status, SectionStatus::fast_path);
 
   // Outputs.
   const fs::path out = fs::temp_directory_path() / ("pipeline_outputs_" + std::to_string(::getpid()));

@@ -8,6 +8,7 @@
 #include "roadfleet/pipeline/section_alignment.h"
 #include "roadfleet/pipeline/section_eligibility.h"
 #include "roadfleet/pipeline/section_report.h"
+#include "roadfleet/pipeline/section_result.h"
 #include "roadfleet/roughness/iri.h"
 #include "roadfleet/vehicle/reference_vehicles.h"
 
@@ -28,6 +29,18 @@ VehicleCalibration half_car_estimate(const std::string& id, double ks1_scale) {
 
 double ks1(const CalibrationBook& b, const std::string& id) {
   return std::get<HalfCarParameters>(b.find(id)->parameters.parameters).Ks1_N_per_m;
+}
+
+TEST(SectionStatus, TextRoundTripsAndOnlySolvedOrFastPathHaveAProfile) {
+  for (const auto s : {SectionStatus::solved, SectionStatus::fast_path, SectionStatus::insufficient_vehicles,
+                       SectionStatus::inconsistent_passes, SectionStatus::no_data, SectionStatus::error}) {
+    EXPECT_EQ(parse_section_status(to_string(s)), s) << to_string(s);
+    SectionResult r;
+    r.status = s;
+    EXPECT_EQ(r.has_profile(), s == SectionStatus::solved || s == SectionStatus::fast_path) << to_string(s);
+  }
+  EXPECT_STREQ(to_string(SectionStatus::fast_path), "calibrated_fast_path");  // sections.csv keeps its values
+  EXPECT_FALSE(parse_section_status("Solved").has_value());
 }
 
 TEST(CalibrationBook, RunningMeanIsGeometricMeanOfTheGroups) {

@@ -30,7 +30,7 @@ RoadNetwork one_road() {
 SectionResult solved_section(const RoadNetwork& net) {
   SectionResult r;
   r.section = *net.find_section("R1/fwd/1");
-  r.status = kStatusSolved;
+  r.status = SectionStatus::solved;
   r.spacing_m = 0.05;
   const std::size_t n = 2001;
   r.pass_profiles_m.assign(3, std::vector<double>(n));
@@ -231,7 +231,7 @@ TEST_F(SolveOutputs, UnsolvedSectionIsARowWithoutProfile) {
   const RoadNetwork net = one_road();
   SectionResult r;
   r.section = *net.find_section("R1/rev/1");
-  r.status = kStatusInsufficientVehicles;
+  r.status = SectionStatus::insufficient_vehicles;
   r.n_passes = 2;
   r.n_vehicles = 1;
   r.iso_class = Iso8608Class::C;  // meaningless without a profile: not written

@@ -18,6 +18,7 @@
 #include "roadfleet/simulation/measurement_noise.h"
 #include "roadfleet/simulation/newmark_forward.h"
 #include "roadfleet/vehicle/vehicle_yaml.h"
+#include "roadfleet/yaml_file/yaml_file.h"
 
 namespace roadfleet {
 namespace {
@@ -147,12 +148,7 @@ void read_field(const YAML::Node& node, const char* key, T& out, const std::stri
 
 ScenarioConfig load_scenario_config(const std::filesystem::path& path) {
   const std::string source = path.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(source);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(source + ": " + e.what());
-  }
+  const YAML::Node root = load_yaml_file(path);
   const YAML::Node node = root["scenario"] ? root["scenario"] : root;
   static const std::vector<std::string> known{
       "road_id", "road_length_m", "turn_deg", "origin_lat_deg", "origin_lon_deg", "heading_deg", "section_length_m",

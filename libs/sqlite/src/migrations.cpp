@@ -70,4 +70,19 @@ void require_latest(Database& db, const std::vector<Migration>& migrations) {
                       std::to_string(latest) + "; open it read-write once");
 }
 
+namespace {
+OpenOptions state_file_options(std::string kind) {
+  OpenOptions o;
+  o.kind = std::move(kind);
+  o.create_parent_directories = true;
+  o.check_integrity = true;  // a damaged state file fails at start, naming the file
+  return o;
+}
+}  // namespace
+
+StateFile::StateFile(const std::filesystem::path& file, std::string kind, const std::vector<Migration>& migrations)
+    : Database(file, state_file_options(std::move(kind))) {
+  migrate(*this, migrations);
+}
+
 }  // namespace roadfleet::sqlite

@@ -247,3 +247,23 @@ TEST(SqliteMigrations, VersionsMustBeNumberedFromOneWithoutGaps) {
   const std::vector<Migration> gap{{1, "0001_a.sql", "SELECT 1;"}, {3, "0003_c.sql", "SELECT 1;"}};
   EXPECT_THROW(latest_version(gap), std::logic_error);
 }
+
+TEST_F(SqliteTest, StateFileCreatesItsDirectoryMigratesAndNamesItsKind) {
+  const auto nested = dir_ / "var" / "state.sqlite";
+  {
+    StateFile db(nested, "fleet-solver state file", kTwoVersions);
+    EXPECT_EQ(user_version(db), 2);
+    db.exec("INSERT INTO passes(pass_id, n) VALUES('p1', 3)");
+  }
+  StateFile again(nested, "fleet-solver state file", kTwoVersions);  // already at 2: nothing re-run
+  Statement st(again, "SELECT n FROM passes WHERE pass_id='p1'");
+  ASSERT_TRUE(st.step());
+  EXPECT_EQ(st.int64(0), 3);
+
+  const auto junk = dir_ / "junk.sqlite";
+  std::ofstream(junk, std::ios::binary) << "definitely not SQLite, but long enough to have a header of 100 bytes ....."
+                                           "..............................................................";
+  const std::string m = message_of([&] { StateFile db(junk, "vehicle-agent spool", kTwoVersions); });
+  EXPECT_NE(m.find("vehicle-agent spool"), std::string::npos) << m;
+  EXPECT_EQ(m.rfind(junk.string(), 0), 0u) << m;
+}

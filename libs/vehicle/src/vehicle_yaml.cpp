@@ -1,4 +1,5 @@
 #include "roadfleet/vehicle/vehicle_yaml.h"
+#include "roadfleet/yaml_file/yaml_file.h"
 
 #include <fstream>
 #include <stdexcept>
@@ -75,12 +76,7 @@ YAML::Node vehicle_to_yaml(const Vehicle& v) {
 }
 
 std::vector<Vehicle> load_vehicles(const std::filesystem::path& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path.string() + ": " + e.what());
-  }
+  const YAML::Node root = load_yaml_file(path);
   std::vector<Vehicle> out;
   if (root["vehicles"]) {
     const YAML::Node list = root["vehicles"];

@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "roadfleet/services/pass_convert.h"
+#include "roadfleet/yaml_file/yaml_file.h"
 
 namespace roadfleet::services {
 namespace fs = std::filesystem;
@@ -82,11 +83,9 @@ ServiceContext load_service_context(const fs::path& config_file, const std::stri
   c.config_path = fs::absolute(config_file);
   c.section_name = section_name;
   try {
-    c.root = YAML::LoadFile(c.config_path.string());
-  } catch (const YAML::BadFile&) {
-    throw ServiceConfigError(c.config_path.string() + ": cannot be read");
-  } catch (const YAML::Exception& e) {
-    throw ServiceConfigError(c.config_path.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    c.root = load_yaml_file(c.config_path);
+  } catch (const std::runtime_error& e) {
+    throw ServiceConfigError(e.what());
   }
   if (!c.root.IsMap()) throw ServiceConfigError(c.config_path.string() + ": must be a YAML mapping");
   for (const auto& kv : c.root) {

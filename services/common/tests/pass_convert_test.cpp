@@ -187,7 +187,7 @@ TEST(SectionResultConvert, ProfileFields) {
   r.section.road_id = "R1";
   r.section.start_m = 200;
   r.section.end_m = 300;
-  r.status = kStatusSolved;
+  r.status = SectionStatus::solved;
   r.spacing_m = 0.05;
   r.chainage_m = {200, 200.05, 200.1};
   r.elevation_m = {1e-3, 2e-3, -1e-3};

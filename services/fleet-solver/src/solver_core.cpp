@@ -409,7 +409,7 @@ void SolverCore::solve_one(const Request& req) {
       std::lock_guard lk(mu_);
       still_dirty = dirty_.count(req.section_id) > 0;
     }
-    state_.record_solve({req.section_id, revision, still_dirty, result.status, result.iri_m_per_km, result.n_passes,
+    state_.record_solve({req.section_id, revision, still_dirty, to_string(result.status), result.iri_m_per_km, result.n_passes,
                          result.n_vehicles, now_ns},
                         stored);
     std::lock_guard lk(mu_);
@@ -417,7 +417,7 @@ void SolverCore::solve_one(const Request& req) {
   }
   if (result.has_profile()) {
     spdlog::info("section {}: {} ({} passes, {} vehicles), IRI {:.2f} m/km, class {}, revision {}, {:.2f} s",
-                 req.section_id, result.status, result.n_passes, result.n_vehicles, result.iri_m_per_km,
+                 req.section_id, to_string(result.status), result.n_passes, result.n_vehicles, result.iri_m_per_km,
                  to_string(result.iso_class), revision, result.solve_seconds);
     const fleet::SectionProfile profile = to_dds(result, revision, now_ns);
     if (out_.profile) out_.profile(profile);
@@ -427,10 +427,10 @@ void SolverCore::solve_one(const Request& req) {
       if (out_.reply) out_.reply(r);
     }
   } else {
-    spdlog::info("section {}: {} {}", req.section_id, result.status, result.message);
+    spdlog::info("section {}: {} {}", req.section_id, to_string(result.status), result.message);
     if (req.query)
       reply_error(*req.query, QueryStatus::kNotFound,
-                  result.status + (result.message.empty() ? "" : ": " + result.message));
+                  std::string(to_string(result.status)) + (result.message.empty() ? "" : ": " + result.message));
   }
   for (const auto& c : cal_out)
     if (out_.calibration) out_.calibration(c);

@@ -9,14 +9,6 @@
 namespace roadfleet::services {
 namespace {
 
-sqlite::OpenOptions state_options() {
-  sqlite::OpenOptions o;
-  o.kind = "fleet-solver state file";
-  o.create_parent_directories = true;
-  o.check_integrity = true;  // a damaged state file fails at start, naming the file
-  return o;
-}
-
 std::string join_doubles(const std::vector<double>& v) {
   std::string s;
   char buf[40];
@@ -37,9 +29,8 @@ std::vector<double> split_doubles(const std::string& s) {
 
 }  // namespace
 
-SolverStateDb::SolverStateDb(const std::filesystem::path& file) : db_(file, state_options()) {
-  sqlite::migrate(db_, solver_state_migrations());
-}
+SolverStateDb::SolverStateDb(const std::filesystem::path& file)
+    : db_(file, "fleet-solver state file", solver_state_migrations()) {}
 
 void SolverStateDb::for_each_pass(const std::function<void(const StoredPass&)>& visit) {
   sqlite::Statement st(db_, "SELECT pass_id, vehicle_id, model, accepted, reason, csv FROM passes");

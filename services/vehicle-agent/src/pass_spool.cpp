@@ -12,19 +12,7 @@
 
 namespace roadfleet::services {
 
-namespace {
-sqlite::OpenOptions spool_options() {
-  sqlite::OpenOptions o;
-  o.kind = "vehicle-agent spool";
-  o.create_parent_directories = true;
-  o.check_integrity = true;  // a damaged spool fails at start, naming the file
-  return o;
-}
-}  // namespace
-
-PassSpool::PassSpool(const std::filesystem::path& file) : db_(file, spool_options()) {
-  sqlite::migrate(db_, spool_migrations());
-}
+PassSpool::PassSpool(const std::filesystem::path& file) : db_(file, "vehicle-agent spool", spool_migrations()) {}
 
 bool PassSpool::add(const Pass& pass) { return add(pass, 0) == AddResult::added; }
 

@@ -85,7 +85,7 @@ void run_solve(const SolveArgs& a) {
         ++n;
       }
     with_profile += r.has_profile();
-    std::printf("%-16s %-22s %6zu %4zu %9s %5s %10s %7.2f\n", r.section.section_id.c_str(), r.status.c_str(),
+    std::printf("%-16s %-22s %6zu %4zu %9s %5s %10s %7.2f\n", r.section.section_id.c_str(), to_string(r.status),
                 r.n_passes, r.n_vehicles, r.has_profile() ? std::to_string(r.iri_m_per_km).substr(0, 6).c_str() : "-",
                 r.has_profile() ? to_string(r.iso_class).c_str() : "-",
                 n ? std::to_string(1000 * spread / static_cast<double>(n)).substr(0, 6).c_str() : "-", r.solve_seconds);

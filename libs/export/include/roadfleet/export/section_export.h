@@ -34,7 +34,7 @@ struct SectionExport {
   double iri_high_m_per_km = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> flags;  ///< e.g. few_vehicles, wide_interval (pipeline/section_result.h)
   std::string iso8608_class;  ///< "A".."H"; empty: not classified
-  /// Pipeline status (kStatus* of pipeline/section_solver.h); empty where the source does
+  /// Pipeline status (to_string(SectionStatus) of pipeline/section_result.h); empty where the source does
   /// not record it (the store keeps published profiles only, not how they were solved).
   std::string status;
 

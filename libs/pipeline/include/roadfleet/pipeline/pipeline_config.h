@@ -106,7 +106,7 @@ struct PipelineConfig {
   std::size_t min_fast_path_passes = 3;
   /// A half-car section whose consensus J (fleet_objective.h: the passes' disagreement
   /// as a fraction of the consensus profile's power) exceeds this is flagged
-  /// (kStatusInconsistentPasses), not published. For P passes whose independent errors
+  /// (SectionStatus::inconsistent_passes), not published. For P passes whose independent errors
   /// have q times the road's power, J ~ q (1 - 1/P) / (1 + q / P): 0.3 is passes whose own
   /// error is a third of the road they share; consistent half-car sections measure
   /// J = 0.01-0.1, runaway consensus solves (few noisy vehicles of a mixed fleet)

@@ -5,7 +5,9 @@
 // CalibrationBook, merge_calibrations).
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "roadfleet/geo/road_network.h"
@@ -16,14 +18,23 @@
 
 namespace roadfleet {
 
-inline constexpr const char* kStatusSolved = "solved";
-inline constexpr const char* kStatusFastPath = "calibrated_fast_path";
-inline constexpr const char* kStatusInsufficientVehicles = "insufficient_vehicles";
-/// The passes disagree by more than PipelineConfig::max_disagreement: no profile (flagged,
-/// not averaged), no calibration taken from it.
-inline constexpr const char* kStatusInconsistentPasses = "inconsistent_passes";
-inline constexpr const char* kStatusNoData = "no_data";
-inline constexpr const char* kStatusError = "error";
+/// What became of a section. The names of to_string() are the `status` column of
+/// sections.csv and the solver's state database (docs/formats.md).
+enum class SectionStatus {
+  solved,                 ///< consensus over the section's vehicles ("solved")
+  fast_path,              ///< every vehicle calibrated: profiles inverted and averaged ("calibrated_fast_path")
+  insufficient_vehicles,  ///< fewer distinct vehicles than the consensus needs; not published
+  /// The passes disagree by more than PipelineConfig::max_disagreement: no profile (flagged,
+  /// not averaged), no calibration taken from it.
+  inconsistent_passes,
+  no_data,                ///< no pass covers the section
+  error,                  ///< the solve failed; SectionResult::message says why
+};
+
+/// Stable text of a status ("solved", "calibrated_fast_path", ...).
+const char* to_string(SectionStatus status);
+/// Inverse of to_string; std::nullopt for any other text.
+std::optional<SectionStatus> parse_section_status(std::string_view text);
 
 /// Flags on a published section (SectionResult::flags): its figures stand, with a caveat.
 /// Fewer distinct vehicles than PipelineConfig::interval_min_vehicles: the bootstrap over
@@ -39,7 +50,7 @@ std::vector<std::string> section_flags(const SectionResult& result, const Pipeli
 
 struct SectionResult {
   Section section;
-  std::string status = kStatusNoData;  ///< one of kStatus*
+  SectionStatus status = SectionStatus::no_data;
   std::string message;                 ///< detail for errors / insufficient data
   double spacing_m = 0.0;
   /// Consensus profile on the grid covering the section [start_m, end_m] (at a road end:
@@ -65,7 +76,7 @@ struct SectionResult {
   double objective = std::numeric_limits<double>::quiet_NaN();  ///< consensus J (fast path: J of the profiles)
   double solve_seconds = 0.0;
 
-  bool has_profile() const { return status == kStatusSolved || status == kStatusFastPath; }
+  bool has_profile() const { return status == SectionStatus::solved || status == SectionStatus::fast_path; }
   /// The stretch the profile (and IRI) covers: the section's unless clipped at a road end.
   double reported_start_m() const { return chainage_m.empty() ? section.start_m : chainage_m.front(); }
   double reported_end_m() const { return chainage_m.empty() ? section.end_m : chainage_m.back(); }

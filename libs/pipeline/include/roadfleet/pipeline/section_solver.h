@@ -62,7 +62,7 @@ std::vector<PassSegment> segment_pass(const NetworkProjector& projector, const P
 /// ignored): eligibility (section_eligibility.h), alignment (section_alignment.h),
 /// consensus (solve_fleet_consensus) or fast path, report (section_report.h). The book is
 /// only read; the new estimates are in SectionResult::calibrations for the caller to
-/// merge (merge_calibrations). Never throws for data problems: status kStatusError and
+/// merge (merge_calibrations). Never throws for data problems: status SectionStatus::error and
 /// message instead.
 SectionResult solve_section(const Section& section, std::span<const PassSegment> segments,
                             const CalibrationBook& book, const PipelineConfig& config);

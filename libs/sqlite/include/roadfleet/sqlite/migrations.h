@@ -43,4 +43,12 @@ int migrate(Database& db, const std::vector<Migration>& migrations, int target_v
 /// For read-only opening: throws SchemaError unless the file is at latest_version().
 void require_latest(Database& db, const std::vector<Migration>& migrations);
 
+/// A service's own state file (the fleet-solver's state, a vehicle-agent's spool): opened
+/// read-write with its directory created, its integrity checked (OpenOptions::check_integrity), and migrated to the latest schema. `kind` names
+/// the file in errors ("<path>: not a vehicle-agent spool").
+class StateFile : public Database {
+ public:
+  StateFile(const std::filesystem::path& file, std::string kind, const std::vector<Migration>& migrations);
+};
+
 }  // namespace roadfleet::sqlite

@@ -67,7 +67,7 @@ class SolverStateDb {
   void raise_revision(const std::string& section_id, std::uint32_t revision);
 
  private:
-  sqlite::Database db_;
+  sqlite::StateFile db_;
 };
 
 }  // namespace roadfleet::services

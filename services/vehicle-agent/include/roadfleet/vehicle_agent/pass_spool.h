@@ -47,7 +47,7 @@ class PassSpool {
 
  private:
   mutable std::mutex mu_;
-  mutable sqlite::Database db_;
+  mutable sqlite::StateFile db_;
 };
 
 /// Passes of a source for one vehicle: a fleet-pass/1 file, a directory of them, or
