@@ -114,7 +114,7 @@ TEST(Junction, Slow_SectionsOnBothSidesGetProfilesUndrivenRoadNone) {
     const auto it = by_id.find(id);
     ASSERT_NE(it, by_id.end()) << id << " not attempted";
     const SectionResult& r = *it->second;
-    ASSERT_TRUE(r.has_profile()) << id << ": " << r.status << " " << r.message;
+    ASSERT_TRUE(r.has_profile()) << id << ": " << to_string(r.status) << " " << r.message;
     ++covered;
     // Reported on the whole section: the junction is no road end for a through pass.
     EXPECT_NEAR(r.reported_start_m(), r.section.start_m, 0.06) << id;
