@@ -9,6 +9,57 @@
 #include "roadfleet/signal/statistics.h"
 
 namespace roadfleet {
+namespace {
+
+using cd = std::complex<double>;
+
+bool smooth_size(std::size_t n) {  // only factors 2, 3, 5: Eigen's kissfft has butterflies for them
+  for (std::size_t f : {2u, 3u, 5u})
+    while (n % f == 0) n /= f;
+  return n == 1;
+}
+
+// DFT of any size. Eigen's kissfft falls back to an O(n p) DFT for a prime factor p, so a
+// profile of 3001 samples (even extension 6002 = 2 x 3001) cost ~100x a power of two:
+// the fleet-solver's fast path spent 97 % of its time there (perf, tools/bench). Sizes
+// with a large prime factor go through Bluestein's chirp-z identity instead, exact up to
+// round-off, on power-of-two FFTs: X_k = w*_k sum_j (x_j w*_j) w_(k-j), w_t = e^(i pi t^2 / n).
+std::vector<cd> dft(const std::vector<cd>& x, bool inverse) {
+  const std::size_t n = x.size();
+  Eigen::FFT<double> fft;
+  std::vector<cd> out;
+  if (n < 64 || smooth_size(n)) {
+    if (inverse) {
+      fft.inv(out, x);
+    } else {
+      fft.fwd(out, x);
+    }
+    return out;
+  }
+  std::size_t len = 1;
+  while (len < 2 * n - 1) len <<= 1;
+  const double sign = inverse ? 1.0 : -1.0;
+  std::vector<cd> w(n);  // e^(sign i pi t^2 / n), t^2 reduced mod 2n in integers for precision
+  for (std::size_t t = 0; t < n; ++t) {
+    const auto t2 = static_cast<unsigned long long>(t) * t % (2ull * n);
+    const double a = sign * M_PI * static_cast<double>(t2) / static_cast<double>(n);
+    w[t] = cd(std::cos(a), std::sin(a));
+  }
+  std::vector<cd> a(len, 0.0), b(len, 0.0);
+  for (std::size_t j = 0; j < n; ++j) a[j] = x[j] * w[j];
+  b[0] = std::conj(w[0]);
+  for (std::size_t t = 1; t < n; ++t) b[t] = b[len - t] = std::conj(w[t]);
+  std::vector<cd> fa, fb, conv;
+  fft.fwd(fa, a);
+  fft.fwd(fb, b);
+  for (std::size_t k = 0; k < len; ++k) fa[k] *= fb[k];
+  fft.inv(conv, fa);  // Eigen scales the inverse by 1/len
+  out.resize(n);
+  for (std::size_t k = 0; k < n; ++k) out[k] = conv[k] * w[k] / (inverse ? static_cast<double>(n) : 1.0);
+  return out;
+}
+
+}  // namespace
 
 std::vector<double> band_pass_wavelength(std::span<const double> profile_m, double spacing_m,
                                          double min_wavelength_m, double max_wavelength_m) {
@@ -22,19 +73,17 @@ std::vector<double> band_pass_wavelength(std::span<const double> profile_m, doub
   const std::size_t m = 2 * n;
   std::vector<double> ext(m);
   for (std::size_t i = 0; i < n; ++i) ext[i] = ext[m - 1 - i] = d[i];
-  Eigen::FFT<double> fft;
-  std::vector<std::complex<double>> spec;
-  fft.fwd(spec, ext);
+  std::vector<cd> spec = dft(std::vector<cd>(ext.begin(), ext.end()), false);
   const double length_m = static_cast<double>(m) * spacing_m;
   for (std::size_t k = 0; k < spec.size(); ++k) {
     const std::size_t kk = k <= m / 2 ? k : m - k;
     const double wavelength = kk == 0 ? INFINITY : length_m / static_cast<double>(kk);
     if (wavelength < min_wavelength_m || wavelength > max_wavelength_m) spec[k] = 0.0;
   }
-  std::vector<double> back;
-  fft.inv(back, spec);
-  back.resize(n);
-  return back;
+  const std::vector<cd> back = dft(spec, true);
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = back[i].real();
+  return out;
 }
 
 double band_error(std::span<const double> estimate_m, std::span<const double> truth_m, double spacing_m,

@@ -4,6 +4,8 @@
 #include <numbers>
 #include <random>
 
+#include <unsupported/Eigen/FFT>
+
 #include "roadfleet/signal/band_pass.h"
 #include "roadfleet/signal/butterworth.h"
 #include "roadfleet/signal/detrend.h"
@@ -68,6 +70,40 @@ TEST(BandPass, KeepsInBandDropsOutOfBand) {
   for (std::size_t i = 0; i < n; ++i) sum[i] = in_band[i] + out_band[i];
   EXPECT_LT(band_error(sum, in_band, dx), 0.05);
   EXPECT_GT(band_correlation(sum, in_band, dx), 0.99);
+}
+
+TEST(BandPass, AnyLengthMatchesTheDirectTransform) {
+  // Lengths with a large prime factor (3001, 2 x 1499 + 1) take the chirp-z path; the
+  // result must equal the plain transform of the even extension (Eigen's kissfft, slow
+  // for these sizes) up to round-off; a power of two takes the plain path.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, 1e-3);
+  for (std::size_t n : {3001u, 2999u, 1024u, 701u}) {
+    std::vector<double> x(n);
+    for (auto& v : x) v = g(rng);
+    const auto got = band_pass_wavelength(x, 0.05, 1.0, 30.0);
+    const auto d = detrend_polynomial(x, 1);
+    std::vector<double> ext(2 * n);
+    for (std::size_t i = 0; i < n; ++i) ext[i] = ext[2 * n - 1 - i] = d[i];
+    Eigen::FFT<double> fft;
+    std::vector<std::complex<double>> spec;
+    fft.fwd(spec, ext);
+    const double length_m = 0.05 * static_cast<double>(2 * n);
+    for (std::size_t k = 0; k < spec.size(); ++k) {
+      const std::size_t kk = k <= n ? k : 2 * n - k;
+      const double wl = kk == 0 ? INFINITY : length_m / static_cast<double>(kk);
+      if (wl < 1.0 || wl > 30.0) spec[k] = 0.0;
+    }
+    std::vector<double> want;
+    fft.inv(want, spec);
+    double max_err = 0, max_val = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      max_err = std::max(max_err, std::abs(got[i] - want[i]));
+      max_val = std::max(max_val, std::abs(want[i]));
+    }
+    EXPECT_GT(max_val, 1e-4) << n;
+    EXPECT_LT(max_err, 1e-10 * max_val) << n;
+  }
 }
 
 TEST(Resample, LinearAndNanOutside) {
