@@ -16,15 +16,23 @@
 # signed governance and permissions per role made by tools/security/make_certs.sh into
 # OUT/security (unless ROADFLEET_DDS_SECURITY_DIR names one), every participant
 # authenticated (PKI-DH), encrypted (AES-GCM) and limited to its role's topics.
+# tools/demo.sh --twice: instead, the campaign twice, the second on a deteriorated road, and
+# how each section's IRI moved (tools/campaign_twice.sh; outputs in out/twice).
 set -euo pipefail
+if [[ ${1:-} == --twice ]]; then
+  root=$(cd "$(dirname "$0")/.." && pwd)
+  "$root/tools/setup.sh"
+  "$root/tools/build.sh"
+  exec "$root/tools/campaign_twice.sh" "${@:2}"
+fi
 keep=0 secure=0
 case ${ROADFLEET_DDS_SECURITY:-0} in 1|true|on|yes) secure=1 ;; esac
 for a in "$@"; do
   case $a in
     --keep) keep=1 ;;
     --secure) secure=1 ;;
-    *) echo "usage: tools/demo.sh [--keep] [--secure]   (--keep: services and the web page stay up until Ctrl-C;"
-       echo "       --secure: DDS Security on)"; exit 2 ;;
+    *) echo "usage: tools/demo.sh [--keep] [--secure] | --twice   (--keep: services and the web page stay up until Ctrl-C;"
+       echo "       --secure: DDS Security on; --twice: the campaign twice, the second on a deteriorated road)"; exit 2 ;;
   esac
 done
 root=$(cd "$(dirname "$0")/.." && pwd)

@@ -9,6 +9,8 @@ fleet_solver:
   vehicles: ""                   # operator-known vehicles YAML (optional; fixed calibrations)
   state_db: ../../var/fleet-solver.sqlite   # accepted passes, sections, calibrations (WAL); --state overrides
   debounce_s: 1.0                # a section is solved this long after its last new pass
+  pass_window_days: 30           # solve from the passes of the 30 days before a section's newest (0: all);
+                                 # older campaigns stay in the store's earlier revisions
   chunk_timeout_s: 600           # partial (chunked) passes dropped after this; the agent resends
   min_rate_hz: 100               # accepted sample rates (fleet-pass/1: 100 Hz - 5 kHz)
   max_rate_hz: 5000

@@ -1,2 +1,2 @@
 roadfleet_library(scenario DEPS roadfleet::simulation roadfleet::road roadfleet::geo roadfleet::passfile roadfleet::vehicle yaml-cpp ${GeographicLib_LIBRARIES})
-roadfleet_tests(scenario DEPS roadfleet::inverse)
+roadfleet_tests(scenario DEPS roadfleet::inverse roadfleet::roughness)

@@ -7,6 +7,10 @@
 #include <map>
 #include <stdexcept>
 
+#include "roadfleet/export/erd.h"
+#include "roadfleet/export/iri_report.h"
+#include "roadfleet/export/profile_points.h"
+#include "roadfleet/export/profile_run.h"
 #include "roadfleet/export/section_plot.h"
 #include "roadfleet/vehicle/vehicle_parameters.h"
 
@@ -17,6 +21,10 @@ std::string section_file_stem(std::string_view section_id) {
   for (char& c : s)
     if (c == '/' || c == '\\') c = '_';
   return s;
+}
+
+std::string road_file_stem(std::string_view road_id, std::string_view direction) {
+  return section_file_stem(std::string(road_id) + "/" + std::string(direction));
 }
 
 namespace {
@@ -177,6 +185,9 @@ ExportSummary write_export(const std::filesystem::path& out, std::span<const Sec
   namespace fs = std::filesystem;
   fs::create_directories(out / "profiles");
   fs::create_directories(out / "plots");
+  fs::create_directories(out / "erd" / "sections");
+  fs::create_directories(out / "erd" / "roads");
+  fs::create_directories(out / "iri");
   ExportSummary summary;
   write_file(out / "sections.csv", sections_csv(sections));
   summary.sections = sections.size();
@@ -186,6 +197,26 @@ ExportSummary write_export(const std::filesystem::path& out, std::span<const Sec
     write_file(out / "profiles" / (stem + ".csv"), profile_csv(s));
     write_file(out / "plots" / (stem + ".svg"), section_plot_svg(s));
     ++summary.profiles;
+    if (s.elevation_m.size() >= 2) {
+      const ProfileRun run = section_run(s);
+      write_file(out / "erd" / "sections" / (stem + ".erd"),
+                 erd_text(run, erd_section_title(run, s.section_id), s.updated_unix_ns));
+      ++summary.erd_sections;
+    }
+  }
+  const std::vector<ProfileRun> runs = road_profile_runs(sections);
+  // Runs per lane, to name a lane's files (one run: no part number).
+  std::map<std::string, std::size_t> runs_per_lane, part;
+  for (const auto& r : runs) ++runs_per_lane[road_file_stem(r.road_id, r.direction)];
+  for (const auto& r : runs) {
+    const std::string lane = road_file_stem(r.road_id, r.direction);
+    const std::string name = runs_per_lane[lane] == 1 ? lane : lane + "_part" + std::to_string(++part[lane]);
+    write_file(out / "erd" / "roads" / (name + ".erd"), erd_text(r, erd_road_title(r)));
+    ++summary.erd_roads;
+  }
+  for (const auto& interval : kIriReportIntervals) {
+    write_file(out / "iri" / ("iri_" + std::string(interval.name) + ".csv"), iri_report_csv(runs, interval.length_m));
+    for (const auto& r : runs) summary.iri_intervals += iri_intervals(r, interval.length_m).size();
   }
   write_file(out / "vehicles.csv", vehicles_csv(vehicles));
   summary.vehicles = vehicles.size();
@@ -193,6 +224,15 @@ ExportSummary write_export(const std::filesystem::path& out, std::span<const Sec
     const nlohmann::json geo = sections_geojson(*net, sections, &summary.not_in_network);
     summary.geojson_features = geo["features"].size();
     write_file(out / "sections.geojson", geo.dump(1) + "\n");
+    // Point files per lane, of the roads in the network.
+    std::map<std::string, std::vector<ProfileRun>> lanes;
+    for (const auto& r : runs)
+      if (net->find(r.road_id)) lanes[road_file_stem(r.road_id, r.direction)].push_back(r);
+    if (!lanes.empty()) fs::create_directories(out / "points");
+    for (const auto& [lane, lane_runs] : lanes) {
+      write_file(out / "points" / (lane + ".csv"), profile_points_csv(*net->find(lane_runs.front().road_id), lane_runs));
+      ++summary.point_files;
+    }
   }
   return summary;
 }

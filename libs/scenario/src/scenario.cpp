@@ -145,6 +145,38 @@ void read_field(const YAML::Node& node, const char* key, T& out, const std::stri
 
 }  // namespace
 
+RoadProfile deteriorate_profile(const RoadProfile& raw, const ScenarioConfig& c, std::uint64_t salt) {
+  if (c.deteriorated_sections.empty()) return raw;
+  constexpr double kRamp_m = 5.0;
+  RoadProfile p = raw;
+  const double L = c.section_length_m;
+  // Scale: weight 1 inside each deteriorated section, cosine ramps over its first and last 5 m.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double x = p.chainage_m(i);
+    double w = 0;
+    for (std::size_t k : c.deteriorated_sections) {
+      const double a = static_cast<double>(k) * L, b = a + L;
+      if (x < a || x > b) continue;
+      const double edge = std::min(x - a, b - x);
+      w = std::max(w, edge >= kRamp_m ? 1.0 : 0.5 - 0.5 * std::cos(std::numbers::pi * edge / kRamp_m));
+    }
+    p.elevation_m[i] *= 1.0 + (c.deterioration_factor - 1.0) * w;
+  }
+  // Potholes, their own random stream so the rest of the scenario does not change.
+  std::mt19937_64 rng(c.seed + 7919 + salt);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (std::size_t k : c.deteriorated_sections)
+    for (std::size_t n = 0; n < c.potholes_per_section; ++n) {
+      const double len = 0.6 + 0.6 * u01(rng), depth = c.pothole_depth_m * (0.5 + 0.5 * u01(rng));
+      const double at = static_cast<double>(k) * L + kRamp_m + (L - 2 * kRamp_m - len) * u01(rng);
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const double u = (p.chainage_m(i) - at) / len;
+        if (u > 0 && u < 1) p.elevation_m[i] -= depth * (0.5 - 0.5 * std::cos(2 * std::numbers::pi * u));
+      }
+    }
+  return p;
+}
+
 ScenarioConfig load_scenario_config(const std::filesystem::path& path) {
   const std::string source = path.string();
   YAML::Node root;
@@ -158,7 +190,8 @@ ScenarioConfig load_scenario_config(const std::filesystem::path& path) {
       "road_id", "road_length_m", "turn_deg", "origin_lat_deg", "origin_lon_deg", "heading_deg", "section_length_m",
       "road_class", "model", "vehicles", "passes_per_vehicle", "reverse_passes_per_vehicle", "parameter_spread", "wheelbase_m", "speed_min_mps", "speed_max_mps",
       "sample_rate_hz", "gps_rate_hz", "gps_error_m", "gps_speed_error_mps", "snr_power_ratio", "max_start_offset_m",
-      "start_utc_date", "seed"};
+      "start_utc_date", "seed", "drive_seed", "deteriorated_sections", "deterioration_factor", "potholes_per_section",
+      "pothole_depth_m"};
   for (const auto& kv : node) {
     const auto key = kv.first.as<std::string>();
     if (std::find(known.begin(), known.end(), key) == known.end())
@@ -190,6 +223,17 @@ ScenarioConfig load_scenario_config(const std::filesystem::path& path) {
   read_field(node, "max_start_offset_m", c.max_start_offset_m, source);
   read_field(node, "start_utc_date", c.start_utc_date, source);
   read_field(node, "seed", c.seed, source);
+  read_field(node, "drive_seed", c.drive_seed, source);
+  read_field(node, "deterioration_factor", c.deterioration_factor, source);
+  read_field(node, "potholes_per_section", c.potholes_per_section, source);
+  read_field(node, "pothole_depth_m", c.pothole_depth_m, source);
+  if (node["deteriorated_sections"]) {
+    try {
+      c.deteriorated_sections = node["deteriorated_sections"].as<std::vector<std::size_t>>();
+    } catch (const YAML::Exception&) {
+      throw std::runtime_error(source + ": deteriorated_sections: expected a list of section indices, e.g. [3, 4]");
+    }
+  }
   try {
     c.road_class = parse_iso8608_class(road_class);
   } catch (const std::exception&) {
@@ -204,6 +248,13 @@ ScenarioConfig load_scenario_config(const std::filesystem::path& path) {
   if (c.wheelbase_m < 0) throw std::runtime_error(source + ": wheelbase_m: must be > 0 (or 0 for Table 1's)");
   if (c.vehicles == 0 || c.passes_per_vehicle == 0) throw std::runtime_error(source + ": vehicles and passes_per_vehicle must be >= 1");
   if (!(c.road_length_m > c.max_start_offset_m + 50)) throw std::runtime_error(source + ": road_length_m too short for max_start_offset_m");
+  if (!(c.deterioration_factor > 0)) throw std::runtime_error(source + ": deterioration_factor: must be > 0");
+  if (!(c.pothole_depth_m >= 0)) throw std::runtime_error(source + ": pothole_depth_m: must be >= 0");
+  const auto n_sections = static_cast<std::size_t>(std::ceil(c.road_length_m / c.section_length_m - 1e-6));
+  for (std::size_t k : c.deteriorated_sections)
+    if (k >= n_sections)
+      throw std::runtime_error(source + ": deteriorated_sections: " + std::to_string(k) + " is not a section of the road (0.." +
+                               std::to_string(n_sections - 1) + ")");
   return c;
 }
 
@@ -221,12 +272,14 @@ Scenario simulate_scenario(const ScenarioConfig& c) {
   road_options.max_frequency_cycles_per_m = 10.0;  // 0.1 m: below that the tyre patch averages it out
   const RoadProfile raw = generate_iso8608_profile(c.road_class, road.length_m() + 2 * kProfileMargin_m, 0.02,
                                                    c.seed, road_options);
-  s.true_profile = tyre_patch_filter(raw);
+  s.true_profile = tyre_patch_filter(deteriorate_profile(raw, c, 0));
   if (c.reverse_passes_per_vehicle > 0)
-    s.true_profile_reverse = tyre_patch_filter(generate_iso8608_profile(
-        c.road_class, road.length_m() + 2 * kProfileMargin_m, 0.02, c.seed + 1, road_options));
+    s.true_profile_reverse = tyre_patch_filter(deteriorate_profile(
+        generate_iso8608_profile(c.road_class, road.length_m() + 2 * kProfileMargin_m, 0.02, c.seed + 1, road_options),
+        c, 1));
 
   for (std::size_t v = 0; v < c.vehicles; ++v) s.vehicles.push_back(perturbed_vehicle(c, v, rng));
+  if (c.drive_seed != 0) rng.seed(c.drive_seed);  // same road and fleet, other drives
   std::size_t pass_index = 0;
   for (std::size_t k = 0; k < c.passes_per_vehicle; ++k)
     for (const Vehicle& vehicle : s.vehicles) {

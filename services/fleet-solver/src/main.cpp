@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
     const ServiceContext ctx = load_service_context(config_file, "fleet_solver");
     keep_freed_memory_for_reuse();
     ctx.check_keys({"service_id", "roads", "pipeline_config", "vehicles", "state_db", "debounce_s",
-                    "chunk_timeout_s", "min_rate_hz", "max_rate_hz", "max_samples", "revision_sync_s"});
+                    "pass_window_days", "chunk_timeout_s", "min_rate_hz", "max_rate_hz", "max_samples",
+                    "revision_sync_s"});
     if (roads.empty()) roads = ctx.get_path("roads");
     if (roads.empty()) throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.roads: missing (or --roads)");
     net = load_road_network(roads);
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
     settings.state_db = state.empty() ? ctx.get_path("state_db", "fleet-solver.sqlite") : state;
     settings.solver_id = ctx.get_string("service_id", ctx.dds.service_id("fleet_solver", "fleet-solver-1"));
     settings.debounce_s = ctx.get_double("debounce_s", 1.0);
+    settings.pass_window_days = ctx.get_double("pass_window_days", 0.0);
     settings.chunk_timeout = std::chrono::seconds(ctx.get_int("chunk_timeout_s", 600));
     settings.limits.min_rate_hz = ctx.get_double("min_rate_hz", 100.0);
     settings.limits.max_rate_hz = ctx.get_double("max_rate_hz", 5000.0);

@@ -15,6 +15,33 @@ namespace roadfleet::services {
 namespace {
 using Clock = std::chrono::steady_clock;
 
+/// Start of a pass from its id `<vehicle_id>@<start_utc>`; nullopt if it does not parse.
+std::optional<std::int64_t> pass_start_ns(const std::string& pass_id) {
+  const auto at = pass_id.rfind('@');
+  if (at == std::string::npos) return std::nullopt;
+  try {
+    return utc_to_unix_ns(pass_id.substr(at + 1));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+/// The segments of passes that started within window_days before the newest one (all when
+/// window_days <= 0; a pass whose start does not parse is kept).
+std::vector<PassSegment> recent_segments(std::vector<PassSegment> segs, double window_days) {
+  if (!(window_days > 0)) return segs;
+  std::optional<std::int64_t> newest;
+  for (const auto& s : segs)
+    if (const auto t = pass_start_ns(s.pass_id)) newest = std::max(newest.value_or(*t), *t);
+  if (!newest) return segs;
+  const auto oldest = *newest - static_cast<std::int64_t>(window_days * 86400.0 * 1e9);
+  std::erase_if(segs, [&](const PassSegment& s) {
+    const auto t = pass_start_ns(s.pass_id);
+    return t && *t < oldest;
+  });
+  return segs;
+}
+
 }  // namespace
 
 SolverCore::SolverCore(RoadNetwork network, PipelineConfig config, std::vector<Vehicle> known_vehicles,
@@ -365,6 +392,7 @@ void SolverCore::solve_one(const Request& req) {
     std::lock_guard lk(mu_);
     if (auto it = segments_.find(req.section_id); it != segments_.end()) segs = it->second;
   }
+  segs = recent_segments(std::move(segs), settings_.pass_window_days);
   if (segs.empty()) {
     if (req.query) reply_error(*req.query, QueryStatus::kNotFound, "section " + req.section_id + ": no passes");
     return;

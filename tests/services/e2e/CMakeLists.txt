@@ -9,3 +9,7 @@ add_test(NAME services.e2e_store_solver_agents
                  --cyclone $<TARGET_FILE:e2e_cyclone_profile_dump>
                  --source-dir ${PROJECT_SOURCE_DIR})
 set_tests_properties(services.e2e_store_solver_agents PROPERTIES LABELS "services;e2e" TIMEOUT 120)
+# Trends: the small campaign twice, the second on a deteriorated road (tools/campaign_twice.sh).
+add_test(NAME services.e2e_campaign_twice COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_twice.sh)
+set_tests_properties(services.e2e_campaign_twice PROPERTIES LABELS "services;e2e" TIMEOUT 300
+                     ENVIRONMENT "ROADFLEET_BUILD_DIR=${PROJECT_BINARY_DIR}")

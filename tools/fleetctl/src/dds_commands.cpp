@@ -14,6 +14,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -248,6 +249,38 @@ void print_sections(const std::vector<fleet::SectionProfile>& v) {
   std::cout << v.size() << " section(s)\n";
 }
 
+/// Unix ns -> `YYYY-MM-DDTHH:MM:SSZ`.
+std::string utc_of(std::int64_t unix_ns) {
+  const std::time_t t = static_cast<std::time_t>(unix_ns / 1000000000);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char b[32];
+  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return b;
+}
+
+/// How a section's IRI moved over its stored revisions (oldest first, as the store replies):
+/// revision, when it was solved, IRI, the change from the previous revision, class, vehicles
+/// and passes. A new campaign shows as a jump in time and, where the road changed, in IRI.
+void print_history(const std::string& section_id, const std::vector<fleet::SectionProfile>& v) {
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const auto& s = v[i];
+    std::string change = "-";
+    if (i > 0 && v[i - 1].iri_m_per_km() > 0)
+      change = fmt("%+.1f%%", 100.0 * (s.iri_m_per_km() / v[i - 1].iri_m_per_km() - 1.0));
+    rows.push_back({std::to_string(s.revision()), utc_of(s.updated_unix_ns()), fmt("%.3f", s.iri_m_per_km()), change,
+                    s.iso8608_class(), std::to_string(s.n_vehicles()), std::to_string(s.n_passes()),
+                    fmt("%.1f", s.start_m()) + "-" + fmt("%.1f", s.end_m())});
+  }
+  std::cout << section_id << ": " << v.size() << " revision(s)\n";
+  print_table({"revision", "updated_utc", "iri_m_per_km", "change", "class", "vehicles", "passes", "chainage_m"}, rows);
+  if (v.size() >= 2 && v.front().iri_m_per_km() > 0)
+    std::cout << "IRI " << fmt("%.3f", v.front().iri_m_per_km()) << " -> " << fmt("%.3f", v.back().iri_m_per_km())
+              << " m/km (" << fmt("%+.1f%%", 100.0 * (v.back().iri_m_per_km() / v.front().iri_m_per_km() - 1.0))
+              << ") from revision " << v.front().revision() << " to " << v.back().revision() << "\n";
+}
+
 // "a,b,c,d" -> four numbers.
 std::vector<std::string> parse_bbox(const std::string& text) {
   std::vector<std::string> parts;
@@ -378,7 +411,7 @@ void run_show(const ShowOptions& o) {
     return;
   }
   if (o.history) {
-    print_sections(reply.profiles());
+    print_history(o.section_id, reply.profiles());
     return;
   }
   const auto& s = reply.profiles().at(0);
@@ -457,12 +490,18 @@ void run_export(const ExportOptions& o) {
                       {"sections", written.sections},
                       {"vehicles", written.vehicles},
                       {"geojson_sections", written.geojson_features},
-                      {"plots", written.profiles}}
+                      {"plots", written.profiles},
+                      {"erd_sections", written.erd_sections},
+                      {"erd_roads", written.erd_roads},
+                      {"iri_intervals", written.iri_intervals},
+                      {"point_files", written.point_files}}
                      .dump(2)
               << "\n";
   } else {
     std::cout << "wrote " << written.sections << " sections, " << written.vehicles << " vehicles, "
-              << written.profiles << " plots" << (net ? ", sections.geojson" : "") << " to " << out.string() << "\n";
+              << written.profiles << " plots, " << written.erd_sections + written.erd_roads << " ERD files, "
+              << written.iri_intervals << " IRI intervals" << (net ? ", sections.geojson, points/" : "") << " to "
+              << out.string() << "\n";
   }
 }
 
@@ -527,7 +566,7 @@ void add_dds_commands(CLI::App& app) {
   }
   {
     auto o = std::make_shared<ExportOptions>();
-    auto* cmd = app.add_subcommand("export", "write sections.csv, profiles/, vehicles.csv, sections.geojson, plots/");
+    auto* cmd = app.add_subcommand("export", "write sections.csv, profiles/, vehicles.csv, sections.geojson, plots/, erd/, iri/, points/");
     add_dds_options(cmd, o->dds, 10.0);
     cmd->add_option("--out", o->out, "output directory")->required();
     cmd->add_option("--roads", o->roads, "road network GeoJSON (for sections.geojson)")->check(CLI::ExistingFile);

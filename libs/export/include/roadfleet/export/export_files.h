@@ -20,6 +20,14 @@
 //   OUT/sections.geojson (given a road network)   each section as a LineString
 //       (geo sections_to_geojson) with iri_m_per_km, iso8608_class, n_passes,
 //       n_vehicles, status, revision.
+//   OUT/erd/sections/<section_file_stem>.erd   each section's profile as an ERD file (erd.h).
+//   OUT/erd/roads/<road_file_stem>.erd   each road lane's sections joined by chainage
+//       (profile_run.h: datums matched, a run per stretch without gaps); a lane with gaps
+//       has several runs, <road_file_stem>_part<k>.erd, k = 1, 2, ... in chainage order.
+//   OUT/iri/iri_<10m|100m|0.1mi>.csv   IRI of the joined runs per report interval, in m/km
+//       and in/mi (iri_report.h).
+//   OUT/points/<road_file_stem>.csv (given a road network)   every profile sample of the
+//       joined runs with its lat/lon on the road (profile_points.h).
 //
 // Absent values (NaN, empty, nullopt; see section_export.h) are empty cells in CSV and
 // null in GeoJSON: every column and key is there whatever the source. Numbers are
@@ -42,6 +50,8 @@ namespace roadfleet {
 
 /// File stem of a section's profile and plot: `R1/fwd/3` -> `R1_fwd_3` (`/` and `\` -> `_`).
 std::string section_file_stem(std::string_view section_id);
+/// File stem of a road lane's files: ("R1", "fwd") -> `R1_fwd`.
+std::string road_file_stem(std::string_view road_id, std::string_view direction);
 
 inline constexpr std::array<std::string_view, 21> kSectionsCsvColumns{
     "section_id",  "road_id",         "direction",   "start_m",       "end_m",
@@ -72,10 +82,14 @@ struct ExportSummary {
   std::size_t vehicles = 0;          ///< rows of vehicles.csv
   std::size_t geojson_features = 0;  ///< 0 without a road network
   std::vector<std::string> not_in_network;  ///< sections left out of sections.geojson
+  std::size_t erd_sections = 0;      ///< files in erd/sections
+  std::size_t erd_roads = 0;         ///< files in erd/roads (joined runs)
+  std::size_t iri_intervals = 0;     ///< rows of the three iri/ files together
+  std::size_t point_files = 0;       ///< files in points/ (0 without a road network)
 };
 
-/// Writes every file above into `out` (created with profiles/ and plots/; existing files
-/// are replaced). No sections.geojson if `net` is null. Throws std::runtime_error naming
+/// Writes every file above into `out` (created with profiles/, plots/, erd/, iri/ and
+/// points/; existing files are replaced). No sections.geojson if `net` is null. Throws std::runtime_error naming
 /// the file if one cannot be written.
 ExportSummary write_export(const std::filesystem::path& out, std::span<const SectionExport> sections,
                            std::span<const VehicleExport> vehicles, const RoadNetwork* net);

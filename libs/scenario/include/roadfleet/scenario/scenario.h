@@ -53,10 +53,25 @@ struct ScenarioConfig {
   double max_start_offset_m = 150.0;
   std::string start_utc_date = "2026-12-01";
   std::uint64_t seed = 2026;
+  /// 0: the drives (speeds, recording starts, noise, GPS) follow from `seed`; otherwise from
+  /// this, with the same road and vehicles: a later campaign of the same fleet on the same
+  /// road (with a later start_utc_date, and deterioration below).
+  std::uint64_t drive_seed = 0;
+  // Deterioration: the same road later, rougher on some sections (both lanes).
+  /// Section indices (of section_length_m from chainage 0) that deteriorated.
+  std::vector<std::size_t> deteriorated_sections;
+  /// The road's elevation is scaled by this on the deteriorated sections (IRI grows by about
+  /// the factor), with 5 m cosine ramps inside each stretch so no step is made.
+  double deterioration_factor = 1.0;
+  /// Added distress: this many potholes per deteriorated section, raised-cosine dips
+  /// 0.6-1.2 m long, pothole_depth_m x U(0.5, 1) deep, at random places (from `seed`).
+  std::size_t potholes_per_section = 0;
+  double pothole_depth_m = 0.015;
 };
 
 /// Loads a scenario YAML (keys as the fields above); unknown keys are an error naming
-/// the file and key.
+/// the file and key. deteriorated_sections is a list of indices below the road's section
+/// count; deterioration_factor > 0, pothole_depth_m >= 0.
 ScenarioConfig load_scenario_config(const std::filesystem::path& path);
 
 struct Scenario {
@@ -72,6 +87,11 @@ struct Scenario {
 };
 
 Scenario simulate_scenario(const ScenarioConfig& config);
+
+/// The deterioration of `config` applied to a raw (unfiltered) profile on road chainage:
+/// scaled elevation on the deteriorated sections, then the potholes (seeded by
+/// config.seed + salt). Unchanged without deteriorated sections.
+RoadProfile deteriorate_profile(const RoadProfile& raw, const ScenarioConfig& config, std::uint64_t salt = 0);
 
 /// The true profile of the lane driven in `direction`.
 const RoadProfile& true_profile(const Scenario& scenario, TravelDirection direction);

@@ -7,7 +7,8 @@
 //    with the reason). Every pass is acked; a pass id seen before is acked again with
 //    the stored verdict (agents resend after reconnects).
 //  solve thread: a section becomes due `debounce_s` after its last new pass; it is
-//    solved (solve_section, same code as `fleetctl solve`) when it has at least
+//    solved (solve_section, same code as `fleetctl solve`; from the passes of the last
+//    pass_window_days when set) when it has at least
 //    min_distinct_vehicles distinct vehicles, or all its vehicles are calibrated and
 //    fast_path is on. Due sections are taken most-distinct-vehicles first so the
 //    CalibrationBook fills on the best covered sections. A solved section gets revision+1
@@ -60,6 +61,10 @@ struct SolverSettings {
   std::filesystem::path state_db;
   std::string solver_id = "fleet-solver-1";
   double debounce_s = 1.0;
+  /// > 0: a section is solved from its passes that started within this many days before
+  /// its newest pass (start time from the pass id); older passes saw the road as it was and
+  /// are kept in the store's earlier revisions, not mixed into today's profile. 0: all.
+  double pass_window_days = 0.0;
   std::chrono::seconds chunk_timeout{600};
   PassLimits limits{};
   /// Seconds after start before the first section is published, so that the store's
