@@ -75,7 +75,7 @@ counter() {  # counter JSON NAME: the first value of "NAME" in fleetctl status -
   grep -o "\"$2\": *[0-9.]*" <<< "$1" | head -n 1 | sed 's/.*: *//; s/\..*//'
 }
 # campaign NAME SCENARIO DIR: every agent of the scenario publishes its passes (exit when
-# acked), then waits until the solver has accepted them all and is idle, and the store's
+# acked), then waits until the solver has received them all and is idle, and the store's
 # section count is stable.
 accepted_before=0
 campaign() {
@@ -98,7 +98,7 @@ campaign() {
     (( SECONDS - t0 > timeout_s )) && { echo; fail "$name campaign: not solved within $timeout_s s"; }
     sleep 2; printf "."
     status=$("$fleetctl" status --json --timeout 3 2>/dev/null) || continue
-    queue=$(counter "$status" queue_length); accepted=$(counter "$status" passes_accepted)
+    queue=$(counter "$status" queue_length); accepted=$(counter "$status" passes_received)
     stored=$("$fleetctl" sections --json --timeout 3 2>/dev/null | grep -c '"section_id"') || continue
     if [[ ${queue:--1} == 0 && ${accepted:-0} -ge $want && $stored -ge 1 && $stored == "$last" ]]; then
       stable=$((stable + 1)); else stable=0; fi
