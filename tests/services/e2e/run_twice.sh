@@ -3,7 +3,7 @@
 # small_deteriorated.yaml (same road and fleet, section 2 elevation x 1.8, other drives, three
 # months later) through profile-store, fleet-solver and the vehicle agents. Checks that
 #  - the deteriorated section's history holds revisions of both campaigns, and its IRI grew
-#    by at least 40 % (the road's true IRI there grew by 80 %);
+#    by at least 40 % (the road's elevation there x 1.8; IRI is linear in elevation);
 #  - the unchanged fully covered sections 1 and 3 moved by less than 20 % (two campaigns'
 #    estimation errors; each is within 15 % of the truth, run_e2e.sh);
 #  - the later campaign's export has an ERD file per section and the IRI intervals.
