@@ -260,7 +260,8 @@ std::string utc_of(std::int64_t unix_ns) {
 }
 
 /// How a section's IRI moved over its stored revisions (oldest first, as the store replies):
-/// revision, when it was solved, IRI, the change from the previous revision, class, vehicles
+/// revision, when it was solved, IRI with its interval (when the profile carries one), the change
+/// from the previous revision, class, vehicles
 /// and passes. A new campaign shows as a jump in time and, where the road changed, in IRI.
 void print_history(const std::string& section_id, const std::vector<fleet::SectionProfile>& v) {
   std::vector<std::vector<std::string>> rows;
@@ -269,12 +270,14 @@ void print_history(const std::string& section_id, const std::vector<fleet::Secti
     std::string change = "-";
     if (i > 0 && v[i - 1].iri_m_per_km() > 0)
       change = fmt("%+.1f%%", 100.0 * (s.iri_m_per_km() / v[i - 1].iri_m_per_km() - 1.0));
-    rows.push_back({std::to_string(s.revision()), utc_of(s.updated_unix_ns()), fmt("%.3f", s.iri_m_per_km()), change,
-                    s.iso8608_class(), std::to_string(s.n_vehicles()), std::to_string(s.n_passes()),
+    rows.push_back({std::to_string(s.revision()), utc_of(s.updated_unix_ns()), fmt("%.3f", s.iri_m_per_km()),
+                    interval_text(s), change, s.iso8608_class(), std::to_string(s.n_vehicles()), std::to_string(s.n_passes()),
                     fmt("%.1f", s.start_m()) + "-" + fmt("%.1f", s.end_m())});
   }
   std::cout << section_id << ": " << v.size() << " revision(s)\n";
-  print_table({"revision", "updated_utc", "iri_m_per_km", "change", "class", "vehicles", "passes", "chainage_m"}, rows);
+  print_table({"revision", "updated_utc", "iri_m_per_km", "iri_90pct_m_per_km", "change", "class", "vehicles", "passes",
+               "chainage_m"},
+              rows);
   if (v.size() >= 2 && v.front().iri_m_per_km() > 0)
     std::cout << "IRI " << fmt("%.3f", v.front().iri_m_per_km()) << " -> " << fmt("%.3f", v.back().iri_m_per_km())
               << " m/km (" << fmt("%+.1f%%", 100.0 * (v.back().iri_m_per_km() / v.front().iri_m_per_km() - 1.0))
