@@ -13,3 +13,10 @@ fleet_solver:
   min_rate_hz: 100               # accepted sample rates (fleet-pass/1: 100 Hz - 5 kHz)
   max_rate_hz: 5000
   max_samples: 10000000          # largest pass accepted
+  # Bounds on what a broken or hostile sender can make the solver hold (README "Hostile input and load")
+  max_chunk_samples: 1000000     # largest fleet/passes sample (values per array); agents send <= 60000
+  max_partial_passes: 64         # chunked passes being reassembled at once; more are refused (not acked, resent)
+  max_partial_passes_per_vehicle: 4
+  max_partial_bytes: 268435456   # 256 MiB of chunk payload held for reassembly
+  max_queued_bytes: 268435456    # chunk payload waiting for the ingest thread; beyond, DDS flow control holds the agents
+  max_pending_resolves: 16       # resolve queries waiting; more are answered "busy"

@@ -1,4 +1,4 @@
 # Service tests (label "services").
-foreach(_dir store solver agent e2e)
+foreach(_dir store solver agent e2e hostile load)
   add_subdirectory(${_dir})
 endforeach()

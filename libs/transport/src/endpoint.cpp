@@ -191,8 +191,15 @@ struct ReaderCore::Impl : fdds::DataReaderListener {
       } catch (...) {
         spdlog::error("DDS callback on topic '{}' threw", topic_name);
       }
+      // The reused sample keeps the capacity of the largest one ever received: after an
+      // oversized (possibly hostile) sample, start again from an empty one.
+      if (type->getSerializedSizeProvider(buffer)() > kReusedSampleBytes) {
+        type.delete_data(buffer);
+        buffer = type.create_data();
+      }
     }
   }
+  static constexpr std::uint32_t kReusedSampleBytes = 16u << 20;
 };
 
 ReaderCore::ReaderCore(const Participant& participant, std::string_view topic, std::string_view profile,

@@ -126,6 +126,17 @@ bool same_header(const fleet::Pass& a, const fleet::Pass& b) {
 }
 }  // namespace
 
+std::size_t chunk_payload_bytes(const fleet::Pass& c) {
+  return 8 * (c.accel_z_mps2().size() + c.pitch_rate_radps().size()) + 32 * c.fixes().size();
+}
+
+void PassReassembler::drop(PartialMap::iterator it) {
+  bytes_ -= it->second.bytes;
+  if (auto v = per_vehicle_.find(it->second.vehicle_id); v != per_vehicle_.end() && --v->second == 0)
+    per_vehicle_.erase(v);
+  partial_.erase(it);
+}
+
 std::optional<PassReassembler::Complete> PassReassembler::add(const fleet::Pass& chunk) {
   const std::string& id = chunk.pass_id();
   if (id.empty()) throw PassConvertError("pass_id is empty");
@@ -137,26 +148,47 @@ std::optional<PassReassembler::Complete> PassReassembler::add(const fleet::Pass&
     throw PassConvertError("chunk_index " + std::to_string(chunk.chunk_index()) + " >= chunk_count " +
                            std::to_string(count));
   if (count == 1) {
-    partial_.erase(id);
+    if (auto it = partial_.find(id); it != partial_.end()) drop(it);
     return Complete{id, chunk};
   }
-  auto [it, fresh] = partial_.try_emplace(id);
+  const std::size_t chunk_bytes = chunk_payload_bytes(chunk);
+  auto it = partial_.find(id);
+  if (it == partial_.end()) {
+    if (partial_.size() >= limits_.max_partial_passes)
+      throw PartialPassesFull(std::to_string(partial_.size()) + " partial passes held (max_partial_passes " +
+                              std::to_string(limits_.max_partial_passes) + ")");
+    if (auto v = per_vehicle_.find(chunk.vehicle_id());
+        v != per_vehicle_.end() && v->second >= limits_.max_partial_per_vehicle)
+      throw PartialPassesFull(std::to_string(v->second) + " partial passes of vehicle '" + chunk.vehicle_id() +
+                              "' held (max_partial_passes_per_vehicle " +
+                              std::to_string(limits_.max_partial_per_vehicle) + ")");
+    it = partial_.try_emplace(id).first;
+    it->second.chunks.resize(count);
+    it->second.vehicle_id = chunk.vehicle_id();
+    it->second.first_seen = std::chrono::steady_clock::now();
+    ++per_vehicle_[chunk.vehicle_id()];
+  }
   Partial& part = it->second;
-  if (fresh) {
-    part.chunks.resize(count);
-    part.first_seen = std::chrono::steady_clock::now();
-  } else {
+  {
     const fleet::Pass* ref = nullptr;
     for (const auto& c : part.chunks)
       if (c) ref = &*c;
     if (part.chunks.size() != count || (ref && !same_header(*ref, chunk))) {
-      partial_.erase(it);
+      drop(it);
       throw PassConvertError("chunk " + std::to_string(chunk.chunk_index()) + " contradicts earlier chunks of " + id);
     }
   }
   auto& slot = part.chunks[chunk.chunk_index()];
   if (slot) return std::nullopt;  // duplicate
+  if (bytes_ + chunk_bytes > limits_.max_partial_bytes) {
+    const std::string held = std::to_string(bytes_);
+    drop(it);
+    throw PartialPassesFull(held + " bytes held in partial passes, chunk of " + std::to_string(chunk_bytes) +
+                            " bytes would exceed max_partial_bytes " + std::to_string(limits_.max_partial_bytes));
+  }
   slot = chunk;
+  part.bytes += chunk_bytes;
+  bytes_ += chunk_bytes;
   if (++part.received < count) return std::nullopt;
 
   Complete done{id, *part.chunks[0]};
@@ -177,7 +209,7 @@ std::optional<PassReassembler::Complete> PassReassembler::add(const fleet::Pass&
   p.fixes(std::move(fixes));
   p.chunk_index(0);
   p.chunk_count(1);
-  partial_.erase(it);
+  drop(it);
   return done;
 }
 
@@ -187,7 +219,7 @@ std::vector<std::string> PassReassembler::expire(std::chrono::steady_clock::time
   for (auto it = partial_.begin(); it != partial_.end();) {
     if (now - it->second.first_seen > max_age) {
       out.push_back(it->first);
-      it = partial_.erase(it);
+      drop(it++);
     } else {
       ++it;
     }

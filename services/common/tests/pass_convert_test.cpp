@@ -162,6 +162,58 @@ TEST(PassConvert, BadChunksRejected) {
   EXPECT_THROW(from_dds(single), PassConvertError);
 }
 
+// Hostile senders: partial passes are bounded in number (in total and per vehicle) and in
+// bytes; a refused chunk is not a verdict (PartialPassesFull), and what was held is freed.
+TEST(PassConvert, PartialPassesAreBounded) {
+  ReassemblyLimits lim;
+  lim.max_partial_passes = 3;
+  lim.max_partial_per_vehicle = 2;
+  lim.max_partial_bytes = 1u << 20;
+  PassReassembler r(lim);
+  const auto chunks = to_dds_chunks(make_pass(3000), "agent", 1000);  // 3 chunks of 1000 samples
+  const std::size_t chunk_bytes = chunk_payload_bytes(chunks[0]);
+  EXPECT_EQ(chunk_bytes, 8u * 2000u + 32u * chunks[0].fixes().size());
+  auto first = [&](const std::string& id, const std::string& vehicle) {
+    fleet::Pass c = chunks[0];
+    c.pass_id(id);
+    c.vehicle_id(vehicle);
+    return c;
+  };
+  EXPECT_FALSE(r.add(first("a", "v1")));
+  EXPECT_FALSE(r.add(first("b", "v1")));
+  EXPECT_THROW(r.add(first("c", "v1")), PartialPassesFull);  // v1 holds 2
+  EXPECT_FALSE(r.add(first("d", "v2")));
+  EXPECT_THROW(r.add(first("e", "v3")), PartialPassesFull);  // 3 held in total
+  EXPECT_EQ(r.pending(), 3u);
+  EXPECT_EQ(r.pending_bytes(), 3 * chunk_bytes);
+  // A later chunk of a held pass still goes in; its completion frees its slot and bytes.
+  fleet::Pass c1 = chunks[1], c2 = chunks[2];
+  c1.pass_id("a");
+  c2.pass_id("a");
+  c1.vehicle_id("v1");
+  c2.vehicle_id("v1");
+  EXPECT_FALSE(r.add(c1));
+  EXPECT_TRUE(r.add(c2));
+  EXPECT_EQ(r.pending(), 2u);
+  EXPECT_EQ(r.pending_bytes(), 2 * chunk_bytes);
+  EXPECT_FALSE(r.add(first("c", "v1")));  // v1 has room again
+  // Bytes: a chunk that would exceed max_partial_bytes drops its partial pass.
+  ReassemblyLimits small = lim;
+  small.max_partial_bytes = chunk_bytes + 10;
+  PassReassembler rb(small);
+  EXPECT_FALSE(rb.add(first("x", "v1")));
+  fleet::Pass x1 = chunks[1];
+  x1.pass_id("x");
+  x1.vehicle_id("v1");
+  EXPECT_THROW(rb.add(x1), PartialPassesFull);
+  EXPECT_EQ(rb.pending(), 0u);
+  EXPECT_EQ(rb.pending_bytes(), 0u);
+  // Expiry frees too.
+  EXPECT_EQ(r.expire(std::chrono::steady_clock::now() + std::chrono::hours(1), std::chrono::seconds(1)).size(), 3u);
+  EXPECT_EQ(r.pending_bytes(), 0u);
+  EXPECT_FALSE(r.add(first("f", "v1")));
+}
+
 TEST(SectionResultConvert, CalibrationRoundTrip) {
   VehicleCalibration c;
   c.vehicle_id = "veh-02";

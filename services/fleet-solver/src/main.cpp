@@ -34,7 +34,9 @@ int main(int argc, char** argv) {
     const ServiceContext ctx = load_service_context(config_file, "fleet_solver");
     keep_freed_memory_for_reuse();
     ctx.check_keys({"service_id", "roads", "pipeline_config", "vehicles", "state_db", "debounce_s",
-                    "chunk_timeout_s", "min_rate_hz", "max_rate_hz", "max_samples"});
+                    "chunk_timeout_s", "min_rate_hz", "max_rate_hz", "max_samples", "max_chunk_samples",
+                    "max_partial_passes", "max_partial_passes_per_vehicle", "max_partial_bytes", "max_queued_bytes",
+                    "max_pending_resolves"});
     if (roads.empty()) roads = ctx.get_path("roads");
     if (roads.empty()) throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.roads: missing (or --roads)");
     net = load_road_network(roads);
@@ -49,6 +51,18 @@ int main(int argc, char** argv) {
     settings.limits.min_rate_hz = ctx.get_double("min_rate_hz", 100.0);
     settings.limits.max_rate_hz = ctx.get_double("max_rate_hz", 5000.0);
     settings.limits.max_samples = static_cast<std::size_t>(ctx.get_int("max_samples", 10'000'000));
+    // Bounds on what hostile or broken senders can make the solver hold (README "Hostile input and load").
+    const auto positive = [&](const char* key, long long fallback) {
+      const long long v = ctx.get_int(key, fallback);
+      if (v <= 0) throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver." + key + ": must be > 0");
+      return static_cast<std::size_t>(v);
+    };
+    settings.limits.max_chunk_samples = positive("max_chunk_samples", 1'000'000);
+    settings.partial_limits.max_partial_passes = positive("max_partial_passes", 64);
+    settings.partial_limits.max_partial_per_vehicle = positive("max_partial_passes_per_vehicle", 4);
+    settings.partial_limits.max_partial_bytes = positive("max_partial_bytes", 256LL << 20);
+    settings.max_queued_bytes = positive("max_queued_bytes", 256LL << 20);
+    settings.max_pending_resolves = positive("max_pending_resolves", 16);
     return ServiceIdentity{settings.solver_id, "fleet-solver", ctx.dds, ctx.health_period};
   };
 

@@ -2,8 +2,29 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace roadfleet::services {
+
+std::string validate_chunk_size(const fleet::Pass& c, const PassLimits& lim) {
+  const auto check = [&](const char* field, std::size_t n) -> std::string {
+    if (n <= lim.max_chunk_samples) return {};
+    return std::string(field) + ": " + std::to_string(n) + " values in one chunk, at most " +
+           std::to_string(lim.max_chunk_samples) + " (fleet_solver.max_chunk_samples)";
+  };
+  if (auto r = check("accel_z_mps2", c.accel_z_mps2().size()); !r.empty()) return r;
+  if (auto r = check("pitch_rate_radps", c.pitch_rate_radps().size()); !r.empty()) return r;
+  if (auto r = check("fixes", c.fixes().size()); !r.empty()) return r;
+  // Ids, model and start_utc are short; a PassAck's key (pass_id) cannot exceed 255 bytes
+  // in Fast DDS 2.9 (keys are serialized into a fixed buffer), so longer ids are refused here.
+  constexpr std::size_t kMaxTextBytes = 200;
+  for (const auto& [field, text] : {std::pair<const char*, const std::string*>{"pass_id", &c.pass_id()},
+                                    {"vehicle_id", &c.vehicle_id()}, {"agent_id", &c.agent_id()},
+                                    {"model", &c.model()}, {"start_utc", &c.start_utc()}})
+    if (text->size() > kMaxTextBytes)
+      return std::string(field) + ": " + std::to_string(text->size()) + " bytes, at most " + std::to_string(kMaxTextBytes);
+  return {};
+}
 
 std::string validate_pass(const Pass& p, const PassLimits& lim,
                           const std::map<std::string, VehicleModel, std::less<>>& known_models) {

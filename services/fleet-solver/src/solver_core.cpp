@@ -24,6 +24,7 @@ SolverCore::SolverCore(RoadNetwork network, PipelineConfig config, std::vector<V
       settings_(std::move(settings)),
       out_(std::move(outputs)),
       state_(settings_.state_db),
+      reassembler_(settings_.partial_limits),
       book_(make_calibration_book(config_)) {
   settings_.limits.min_fixes = std::max(settings_.limits.min_fixes, config_.map_matching.min_fixes);
   add_known_vehicles(known_vehicles, book_, config_);  // calibrations and wheelbases, as fleetctl solve
@@ -63,6 +64,7 @@ void SolverCore::restore() {
       }
       models_[pass.vehicle_id] = pass.model;
       verdicts_[id] = true;
+      digests_[id] = std::hash<std::string>{}(stored.csv);
       ++n_pass;
     } catch (const std::exception& e) {
       spdlog::error("state: stored pass {} cannot be restored: {}", id, e.what());
@@ -98,9 +100,27 @@ void SolverCore::restore() {
 }
 
 void SolverCore::on_chunk(const fleet::Pass& chunk) {
+  if (const std::string reason = validate_chunk_size(chunk, settings_.limits); !reason.empty()) {
+    // Rejected before it is copied or queued; not stored (a resend is judged again the same way).
+    spdlog::warn("pass {}: chunk {} rejected: {}", chunk.pass_id().substr(0, 256), chunk.chunk_index(), reason);
+    {
+      std::lock_guard lk(mu_);
+      ++stats_.chunks_received;
+      ++stats_.chunks_oversized;
+      ++stats_.passes_rejected;
+    }
+    ack(chunk.pass_id(), chunk.vehicle_id(), false, reason);
+    return;
+  }
+  const std::size_t bytes = chunk_payload_bytes(chunk);
   {
-    std::lock_guard lk(mu_);
+    // Back-pressure instead of an unbounded queue: this listener waits, the reader's
+    // keep-all history fills and reliable flow control holds the agents' writers.
+    std::unique_lock lk(mu_);
+    cv_.wait(lk, [&] { return stop_ || chunks_.empty() || queued_bytes_ + bytes <= settings_.max_queued_bytes; });
+    if (stop_) return;
     chunks_.push_back(chunk);
+    queued_bytes_ += bytes;
     ++stats_.chunks_received;
   }
   cv_.notify_all();
@@ -116,9 +136,17 @@ void SolverCore::on_query(const fleet::Query& q) {
   if (section_id.empty()) return reply_error(q, QueryStatus::kBadRequest, "resolve: argument section_id missing");
   if (!net_.find_section(section_id))
     return reply_error(q, QueryStatus::kNotFound, "resolve: unknown section " + section_id);
+  std::size_t pending = 0;
   {
     std::lock_guard lk(mu_);
-    requests_.push_back({section_id, q});
+    pending = requests_.size();
+    if (pending < settings_.max_pending_resolves) requests_.push_back({section_id, q});
+    else ++stats_.resolves_refused;
+  }
+  if (pending >= settings_.max_pending_resolves) {
+    spdlog::warn("resolve {} from {}: refused, {} resolves pending", section_id, q.client_id().substr(0, 256), pending);
+    return reply_error(q, QueryStatus::kInternalError,
+                       "resolve: busy, " + std::to_string(pending) + " resolves pending (max_pending_resolves); ask later");
   }
   cv_.notify_all();
 }
@@ -131,7 +159,11 @@ void SolverCore::ack(const std::string& pass_id, const std::string& vehicle_id, 
   a.accepted(accepted);
   a.reason(reason);
   a.solver_id(settings_.solver_id);
-  if (out_.ack) out_.ack(a);
+  try {
+    if (out_.ack) out_.ack(a);
+  } catch (const std::exception& e) {  // e.g. a key Fast DDS cannot serialize: never take the thread down
+    spdlog::error("ack of pass {}: {}", pass_id.substr(0, 256), e.what());
+  }
 }
 
 void SolverCore::ingest_loop() {
@@ -139,12 +171,18 @@ void SolverCore::ingest_loop() {
   while (true) {
     cv_.wait_for(lk, std::chrono::seconds(5), [this] { return stop_ || !chunks_.empty(); });
     if (stop_) return;
-    for (const auto& id : reassembler_.expire(Clock::now(), settings_.chunk_timeout))
-      spdlog::warn("pass {}: incomplete after {} s, dropped (the agent resends it)", id,
+    for (const auto& id : reassembler_.expire(Clock::now(), settings_.chunk_timeout)) {
+      spdlog::warn("pass {}: incomplete after {} s, dropped (the agent resends it)", id.substr(0, 256),
                    settings_.chunk_timeout.count());
+      ++stats_.partial_passes_expired;
+    }
+    stats_.partial_passes = reassembler_.pending();
+    stats_.partial_bytes = reassembler_.pending_bytes();
     if (chunks_.empty()) continue;
     fleet::Pass chunk = std::move(chunks_.front());
     chunks_.pop_front();
+    queued_bytes_ -= std::min(queued_bytes_, chunk_payload_bytes(chunk));
+    cv_.notify_all();  // a listener may wait for queue space
     ingest_busy_ = true;
     lk.unlock();
     try {
@@ -155,6 +193,7 @@ void SolverCore::ingest_loop() {
     }
     lk.lock();
     stats_.partial_passes = reassembler_.pending();
+    stats_.partial_bytes = reassembler_.pending_bytes();
     ingest_busy_ = false;
     cv_.notify_all();
   }
@@ -162,25 +201,58 @@ void SolverCore::ingest_loop() {
 
 void SolverCore::handle_chunk(const fleet::Pass& chunk) {
   const std::string& id = chunk.pass_id();
-  {
-    std::lock_guard lk(mu_);
-    if (auto it = verdicts_.find(id); it != verdicts_.end()) {
-      ++stats_.passes_duplicate;
-      const bool accepted = it->second;
-      const std::string reason = accepted ? "" : reasons_[id];
-      if (chunk.chunk_index() + 1 == chunk.chunk_count() || chunk.chunk_count() <= 1)
-        ack(id, chunk.vehicle_id(), accepted, reason);
-      return;
-    }
-  }
   std::optional<PassReassembler::Complete> done;
   std::string reason;
   try {
     done = reassembler_.add(chunk);
+  } catch (const PartialPassesFull& e) {  // a limit, not a verdict: no ack, the agent resends later
+    spdlog::warn("pass {}: chunk {} refused: {}", id.substr(0, 256), chunk.chunk_index(), e.what());
+    std::lock_guard lk(mu_);
+    ++stats_.chunks_refused;
+    return;
   } catch (const PassConvertError& e) {
     reason = std::string("chunk: ") + e.what();
   }
   if (!done && reason.empty()) return;  // waiting for more chunks
+
+  {
+    // Seen before: the same content is acked again with the stored verdict; other content
+    // under a known id is rejected and changes nothing (the stored pass stays as it is).
+    std::unique_lock lk(mu_);
+    if (auto it = verdicts_.find(id); it != verdicts_.end()) {
+      const bool accepted = it->second;
+      lk.unlock();
+      std::string conflict;  // a rejected id is answered with its stored reason whatever comes
+      if (accepted && !reason.empty()) {
+        conflict = reason;
+      } else if (accepted) {
+        try {
+          std::ostringstream os;
+          write_pass_csv(os, from_dds(done->pass));
+          lk.lock();
+          if (std::hash<std::string>{}(os.str()) != digests_[id]) conflict = "content differs from the accepted pass";
+          lk.unlock();
+        } catch (const std::exception& e) {
+          conflict = e.what();
+        }
+      }
+      lk.lock();
+      if (conflict.empty()) {
+        ++stats_.passes_duplicate;
+        const std::string stored_reason = accepted ? "" : reasons_[id];
+        lk.unlock();
+        ack(id, chunk.vehicle_id(), accepted, stored_reason);
+        return;
+      }
+      ++stats_.passes_conflicting;
+      ++stats_.passes_rejected;
+      lk.unlock();
+      const std::string why = "pass_id: reused (already accepted) with other content: " + conflict;
+      spdlog::warn("pass {} rejected: {}", id.substr(0, 256), why);
+      ack(id, chunk.vehicle_id(), false, why);
+      return;
+    }
+  }
 
   Pass pass;
   std::vector<PassSegment> segs;
@@ -206,6 +278,7 @@ void SolverCore::handle_chunk(const fleet::Pass& chunk) {
     }
   }
   const bool accepted = reason.empty();
+  std::string csv_text;  // what is stored, hashed to recognise a resend
   // Persist first, ack after commit: an acked pass survives a crash.
   {
     SolverStateDb::StoredPass stored{id, chunk.vehicle_id(), chunk.model(), accepted, reason, {}};
@@ -213,6 +286,7 @@ void SolverCore::handle_chunk(const fleet::Pass& chunk) {
       std::ostringstream os;
       write_pass_csv(os, pass);
       stored.csv = os.str();
+      csv_text = stored.csv;
     }
     std::vector<std::string> section_ids;
     for (const auto& s : segs) section_ids.push_back(s.section_id);
@@ -227,6 +301,7 @@ void SolverCore::handle_chunk(const fleet::Pass& chunk) {
       ++stats_.passes_accepted;
       ++stats_.stored_passes;
       models_[pass.vehicle_id] = pass.model;
+      digests_[id] = std::hash<std::string>{}(csv_text);
       for (auto& s : segs) {
         s.pass_id = id;
         const std::string sid = s.section_id;
@@ -244,7 +319,7 @@ void SolverCore::handle_chunk(const fleet::Pass& chunk) {
   if (accepted)
     spdlog::info("pass {} accepted ({} samples, {} sections)", id, pass.size(), segs.size());
   else
-    spdlog::warn("pass {} rejected: {}", id, reason);
+    spdlog::warn("pass {} rejected: {}", id.substr(0, 256), reason);
   ack(id, chunk.vehicle_id(), accepted, reason);
 }
 
@@ -422,6 +497,7 @@ bool SolverCore::wait_idle(std::chrono::milliseconds timeout) {
 SolverStats SolverCore::stats() const {
   std::lock_guard lk(mu_);
   SolverStats s = stats_;
+  s.queued_bytes = queued_bytes_;
   s.queue_length = chunks_.size() + dirty_.size() + requests_.size() + (ingest_busy_ ? 1 : 0) + (solve_busy_ ? 1 : 0);
   return s;
 }
@@ -432,7 +508,11 @@ std::vector<std::pair<std::string, double>> SolverStats::health_counters() const
           {"passes_rejected", d(passes_rejected)},       {"passes_duplicate", d(passes_duplicate)},
           {"chunks_received", d(chunks_received)},       {"sections_solved", d(sections_solved)},
           {"sections_with_data", d(sections_with_data)}, {"solve_seconds_total", solve_seconds_total},
-          {"queue_length", d(queue_length)},             {"partial_passes", d(partial_passes)}};
+          {"queue_length", d(queue_length)},             {"partial_passes", d(partial_passes)},
+          {"chunks_oversized", d(chunks_oversized)},     {"chunks_refused", d(chunks_refused)},
+          {"partial_passes_expired", d(partial_passes_expired)}, {"passes_conflicting", d(passes_conflicting)},
+          {"resolves_refused", d(resolves_refused)},     {"partial_bytes", d(partial_bytes)},
+          {"queued_bytes", d(queued_bytes)}};
 }
 
 }  // namespace roadfleet::services

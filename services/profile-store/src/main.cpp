@@ -14,6 +14,8 @@
 //     db_path: ../../var/profile-store.sqlite     # required
 //     roads: ""                     # GeoJSON road network: section bounding boxes for bbox queries
 //     republish_on_start: true
+//     max_profile_samples, max_vehicle_ids, max_parameters, max_id_bytes, max_reply_bytes,
+//     max_queued: what the store accepts from the network (store_core.h StoreLimits)
 // Exit codes (service_main.h): 0 clean shutdown, 1 runtime failure (also a store file
 // that cannot be opened), 2 bad command line, 3 bad configuration.
 #include <CLI/CLI.hpp>
@@ -40,9 +42,22 @@ int main(int argc, char** argv) {
 
   std::optional<RoadNetwork> network;
   bool republish_on_start = true;
+  profile_store::StoreLimits limits;
   auto configure = [&] {
     ServiceContext ctx = load_service_context(config_file, "profile_store");
-    ctx.check_keys({"service_id", "db_path", "roads", "republish_on_start"});
+    ctx.check_keys({"service_id", "db_path", "roads", "republish_on_start", "max_profile_samples", "max_vehicle_ids",
+                    "max_parameters", "max_id_bytes", "max_reply_bytes", "max_queued"});
+    const auto positive = [&](const char* key, std::size_t fallback) {
+      const long long v = ctx.get_int(key, static_cast<long long>(fallback));
+      if (v <= 0) throw ServiceConfigError(ctx.config_path.string() + ": profile_store." + key + ": must be > 0");
+      return static_cast<std::size_t>(v);
+    };
+    limits.max_profile_samples = positive("max_profile_samples", limits.max_profile_samples);
+    limits.max_vehicle_ids = positive("max_vehicle_ids", limits.max_vehicle_ids);
+    limits.max_parameters = positive("max_parameters", limits.max_parameters);
+    limits.max_id_bytes = positive("max_id_bytes", limits.max_id_bytes);
+    limits.max_reply_bytes = positive("max_reply_bytes", limits.max_reply_bytes);
+    limits.max_queued = positive("max_queued", limits.max_queued);
     if (!log_level.empty()) set_log_level(log_level);
     if (!dds_file.empty()) {
       ctx.dds = transport::DdsConfig::load(dds_file);
@@ -79,7 +94,8 @@ int main(int argc, char** argv) {
     profile_store::StoreCore core(store, std::move(network), service_id,
                                   {[&](const fleet::SectionProfile& s) { return profiles_out.write(s); },
                                    [&](const fleet::VehicleCalibration& c) { return calibrations_out.write(c); },
-                                   [&](const fleet::QueryReply& r) { return replies_out.write(r); }});
+                                   [&](const fleet::QueryReply& r) { return replies_out.write(r); }},
+                                  limits);
     core.fill_missing_bboxes();
     if (republish_on_start) spdlog::info("{}: republished {} stored samples", service_id, core.republish());
     auto& health = rt.health();

@@ -16,6 +16,11 @@ struct BadRequest {
   std::string message;
 };
 
+// A client's text as echoed in an error: at most 64 characters (it may be megabytes).
+std::string shown(std::string_view text) {
+  return text.size() <= 64 ? std::string(text) : std::string(text.substr(0, 64)) + "...";
+}
+
 // Arguments by name; rejects duplicates and names the kind does not take.
 std::map<std::string, std::string, std::less<>> arguments(const fleet::Query& q,
                                                          std::initializer_list<std::string_view> allowed) {
@@ -25,10 +30,10 @@ std::map<std::string, std::string, std::less<>> arguments(const fleet::Query& q,
     if (!ok.count(a.name())) {
       std::string list;
       for (const auto n : allowed) list += (list.empty() ? "" : ", ") + std::string(n);
-      throw BadRequest{"argument '" + a.name() + "': unknown for kind '" + q.kind() + "' (expected " +
+      throw BadRequest{"argument '" + shown(a.name()) + "': unknown for kind '" + shown(q.kind()) + "' (expected " +
                        (list.empty() ? std::string("none") : list) + ")"};
     }
-    if (!out.emplace(a.name(), a.value()).second) throw BadRequest{"argument '" + a.name() + "': given twice"};
+    if (!out.emplace(a.name(), a.value()).second) throw BadRequest{"argument '" + shown(a.name()) + "': given twice"};
   }
   return out;
 }
@@ -52,7 +57,7 @@ double number(const Arguments& args, std::string_view name) {
     used = 0;
   }
   if (used != text.size() || !std::isfinite(v))
-    throw BadRequest{"argument '" + std::string(name) + "': not a number ('" + text + "')"};
+    throw BadRequest{"argument '" + std::string(name) + "': not a number ('" + shown(text) + "')"};
   return v;
 }
 
@@ -69,7 +74,21 @@ bool answered_elsewhere(std::string_view k) {
   return services::responder_of(k) != services::QueryResponder::kProfileStore;
 }
 
-std::optional<fleet::QueryReply> answer_query(const ProfileStore& store, const fleet::Query& q) {
+std::size_t reply_bytes(const fleet::QueryReply& r) {
+  std::size_t n = 64 + r.error().size();
+  for (const auto& p : r.profiles()) {
+    n += 160 + p.section_id().size() + p.road_id().size() + 8 * (p.elevations_m().size() + p.band_spread_m().size());
+    for (const auto& v : p.vehicle_ids()) n += 8 + v.size();
+  }
+  for (const auto& c : r.calibrations()) {
+    n += 64 + c.vehicle_id().size() + 8 * c.parameters().size();
+    for (const auto& name : c.parameter_names()) n += 8 + name.size();
+  }
+  return n;
+}
+
+std::optional<fleet::QueryReply> answer_query(const ProfileStore& store, const fleet::Query& q,
+                                              std::size_t max_reply_bytes) {
   if (answered_elsewhere(q.kind())) return std::nullopt;
   fleet::QueryReply reply = services::make_reply(q);
   const std::string& k = q.kind();
@@ -83,7 +102,7 @@ std::optional<fleet::QueryReply> answer_query(const ProfileStore& store, const f
       }
       if (reply.profiles().empty()) {
         services::set_status(reply, QueryStatus::kNotFound);
-        reply.error("section '" + id + "': not stored");
+        reply.error("section '" + shown(id) + "': not stored");
       }
     } else if (k == kind::kRoad) {
       set_profiles(reply, store.sections_by_road(required(arguments(q, {arg::kRoadId}), arg::kRoadId)));
@@ -110,16 +129,21 @@ std::optional<fleet::QueryReply> answer_query(const ProfileStore& store, const f
           v.push_back(services::to_dds(*c));
         } else {
           services::set_status(reply, QueryStatus::kNotFound);
-          reply.error("vehicle '" + id + "': no calibration stored");
+          reply.error("vehicle '" + shown(id) + "': no calibration stored");
         }
       } else {
         for (const auto& c : store.calibrations()) v.push_back(services::to_dds(c));
       }
       reply.calibrations(std::move(v));
     } else {
-      throw BadRequest{"kind: unknown '" + k +
+      throw BadRequest{"kind: unknown '" + shown(k) +
                        "' (expected section, history, road, bbox, iri_above, sections, vehicles)"};
     }
+    if (const std::size_t bytes = reply_bytes(reply); bytes > max_reply_bytes)
+      throw BadRequest{"reply: " + std::to_string(reply.profiles().size()) + " profiles, " +
+                       std::to_string(reply.calibrations().size()) + " calibrations, " + std::to_string(bytes) +
+                       " bytes, above profile_store.max_reply_bytes " + std::to_string(max_reply_bytes) +
+                       " (narrow the query: bbox, road, section)"};
   } catch (const BadRequest& e) {
     services::set_status(reply, QueryStatus::kBadRequest);
     reply.error(e.message);

@@ -17,12 +17,54 @@ std::vector<std::pair<std::string, double>> StoreCounters::health_counters() con
           {"bad_queries", d(bad_queries)},
           {"errors", d(errors)},
           {"samples_ignored", d(samples_ignored)},
-          {"republished", d(republished)}};
+          {"republished", d(republished)},
+          {"samples_rejected", d(samples_rejected)}};
+}
+
+namespace {
+std::string too_many(const char* field, std::size_t n, std::size_t max, const char* key) {
+  return std::string(field) + ": " + std::to_string(n) + ", at most " + std::to_string(max) + " (profile_store." + key +
+         ")";
+}
+}  // namespace
+
+std::string check_limits(const fleet::SectionProfile& s, const StoreLimits& lim, const RoadNetwork* network) {
+  for (const auto& [field, text] : {std::pair<const char*, const std::string*>{"section_id", &s.section_id()},
+                                    {"road_id", &s.road_id()}, {"iso8608_class", &s.iso8608_class()}})
+    if (text->size() > lim.max_id_bytes) return too_many(field, text->size(), lim.max_id_bytes, "max_id_bytes");
+  if (s.elevations_m().size() > lim.max_profile_samples)
+    return too_many("elevations_m", s.elevations_m().size(), lim.max_profile_samples, "max_profile_samples");
+  if (s.band_spread_m().size() > lim.max_profile_samples)
+    return too_many("band_spread_m", s.band_spread_m().size(), lim.max_profile_samples, "max_profile_samples");
+  if (s.vehicle_ids().size() > lim.max_vehicle_ids)
+    return too_many("vehicle_ids", s.vehicle_ids().size(), lim.max_vehicle_ids, "max_vehicle_ids");
+  for (const auto& v : s.vehicle_ids())
+    if (v.size() > lim.max_id_bytes) return too_many("vehicle_ids[]", v.size(), lim.max_id_bytes, "max_id_bytes");
+  if (network && !network->find_section(s.section_id()))
+    return "section_id '" + s.section_id() + "': not a section of the road network (profile_store.roads)";
+  return {};
+}
+
+std::string check_limits(const fleet::VehicleCalibration& c, const StoreLimits& lim) {
+  for (const auto& [field, text] : {std::pair<const char*, const std::string*>{"vehicle_id", &c.vehicle_id()},
+                                    {"model", &c.model()}})
+    if (text->size() > lim.max_id_bytes) return too_many(field, text->size(), lim.max_id_bytes, "max_id_bytes");
+  if (c.parameters().size() > lim.max_parameters)
+    return too_many("parameters", c.parameters().size(), lim.max_parameters, "max_parameters");
+  if (c.parameter_names().size() > lim.max_parameters)
+    return too_many("parameter_names", c.parameter_names().size(), lim.max_parameters, "max_parameters");
+  for (const auto& n : c.parameter_names())
+    if (n.size() > lim.max_id_bytes) return too_many("parameter_names[]", n.size(), lim.max_id_bytes, "max_id_bytes");
+  return {};
 }
 
 StoreCore::StoreCore(ProfileStore& store, std::optional<RoadNetwork> network, std::string service_id,
-                     StoreOutputs outputs)
-    : store_(store), network_(std::move(network)), service_id_(std::move(service_id)), out_(std::move(outputs)) {
+                     StoreOutputs outputs, StoreLimits limits)
+    : store_(store),
+      network_(std::move(network)),
+      service_id_(std::move(service_id)),
+      out_(std::move(outputs)),
+      limits_(limits) {
   counters_.stored = store_.counts();
 }
 
@@ -47,10 +89,13 @@ void StoreCore::push(fleet::Query query) { enqueue(std::move(query)); }
 
 void StoreCore::enqueue(Item item) {
   {
-    std::lock_guard lk(queue_mu_);
+    // Bounded: the listener waits (reliable flow control holds the writers) rather than
+    // the queue growing without limit under a flood.
+    std::unique_lock lk(queue_mu_);
+    queue_cv_.wait(lk, [&] { return queue_.size() < limits_.max_queued; });
     queue_.push_back(std::move(item));
   }
-  queue_cv_.notify_one();
+  queue_cv_.notify_all();
 }
 
 bool StoreCore::process_next(std::chrono::milliseconds timeout) {
@@ -61,6 +106,7 @@ bool StoreCore::process_next(std::chrono::milliseconds timeout) {
     item = std::move(queue_.front());
     queue_.pop_front();
   }
+  queue_cv_.notify_all();  // a listener may wait for room
   try {
     std::visit([this](const auto& sample) { handle(sample); }, *item);
   } catch (const std::exception& e) {  // a store failure must not stop the service
@@ -71,9 +117,12 @@ bool StoreCore::process_next(std::chrono::milliseconds timeout) {
 }
 
 void StoreCore::handle(const fleet::SectionProfile& s) {
-  if (const auto err = services::validate(s); !err.empty()) {
-    spdlog::warn("{}: section profile '{}' rejected: {}", service_id_, s.section_id(), err);
+  std::string err = check_limits(s, limits_, network_ ? &*network_ : nullptr);
+  if (err.empty()) err = services::validate(s);
+  if (!err.empty()) {
+    spdlog::warn("{}: section profile '{}' rejected: {}", service_id_, s.section_id().substr(0, 256), err);
     count(&StoreCounters::errors);
+    count(&StoreCounters::samples_rejected);
     return;
   }
   auto rec = services::to_record(s);
@@ -95,9 +144,12 @@ void StoreCore::handle(const fleet::SectionProfile& s) {
 }
 
 void StoreCore::handle(const fleet::VehicleCalibration& c) {
-  if (const auto err = services::validate(c); !err.empty()) {
-    spdlog::warn("{}: calibration of '{}' rejected: {}", service_id_, c.vehicle_id(), err);
+  std::string err = check_limits(c, limits_);
+  if (err.empty()) err = services::validate(c);
+  if (!err.empty()) {
+    spdlog::warn("{}: calibration of '{}' rejected: {}", service_id_, c.vehicle_id().substr(0, 256), err);
     count(&StoreCounters::errors);
+    count(&StoreCounters::samples_rejected);
     return;
   }
   if (!store_.put_calibration(services::to_record(c))) {
@@ -113,13 +165,17 @@ void StoreCore::handle(const fleet::VehicleCalibration& c) {
 }
 
 void StoreCore::handle(const fleet::Query& q) {
-  auto reply = answer_query(store_, q);
+  auto reply = answer_query(store_, q, limits_.max_reply_bytes);
   if (!reply) return;  // another service's kind
   const QueryStatus status = services::status_of(*reply);
-  spdlog::debug("{}: query {} '{}' from {}: status {}, {} profiles, {} calibrations", service_id_, q.correlation_id(),
-                q.kind(), q.client_id(), services::to_string(status), reply->profiles().size(),
-                reply->calibrations().size());
-  if (status == QueryStatus::kBadRequest) count(&StoreCounters::bad_queries);
+  spdlog::debug("{}: query {} '{}' from {}: status {}, {} profiles, {} calibrations", service_id_,
+                q.correlation_id().substr(0, 256), q.kind().substr(0, 64), q.client_id().substr(0, 256),
+                services::to_string(status), reply->profiles().size(), reply->calibrations().size());
+  if (status == QueryStatus::kBadRequest) {
+    spdlog::warn("{}: query {} '{}' from {}: bad request: {}", service_id_, q.correlation_id().substr(0, 256),
+                 q.kind().substr(0, 64), q.client_id().substr(0, 256), reply->error());
+    count(&StoreCounters::bad_queries);
+  }
   if (status == QueryStatus::kInternalError) count(&StoreCounters::errors);
   if (!out_.reply(*reply)) {
     spdlog::error("{}: reply to {} failed", service_id_, q.correlation_id());

@@ -52,9 +52,31 @@ Pass from_dds(const fleet::Pass& pass);
 /// Largest chunk_count accepted (bounds the memory a malformed chunk can reserve).
 inline constexpr std::uint32_t kMaxChunkCount = 10000;
 
-/// Reassembles chunks by pass_id (any arrival order; duplicates ignored).
+/// What the reassembler may hold at once (fleet-solver config keys max_partial_passes,
+/// max_partial_passes_per_vehicle, max_partial_bytes): incomplete passes come from the
+/// network, so a sender that starts passes and never finishes them must not grow memory.
+struct ReassemblyLimits {
+  std::size_t max_partial_passes = 64;
+  std::size_t max_partial_per_vehicle = 4;      ///< by the chunks' vehicle_id
+  std::size_t max_partial_bytes = 256u << 20;   ///< sample payload held (8 bytes per value, 32 per fix)
+};
+
+/// A chunk the reassembler refused because a limit of ReassemblyLimits is reached; not a
+/// verdict on the pass (nothing is acked: the agent resends it whole later).
+class PartialPassesFull : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Payload bytes of a chunk as the reassembler counts them (8 per value, 32 per fix).
+std::size_t chunk_payload_bytes(const fleet::Pass& chunk);
+
+/// Reassembles chunks by pass_id (any arrival order; duplicates ignored), within limits.
 class PassReassembler {
  public:
+  PassReassembler() = default;
+  explicit PassReassembler(ReassemblyLimits limits) : limits_(limits) {}
+
   struct Complete {
     std::string pass_id;
     fleet::Pass pass;  ///< all chunks concatenated, chunk_index 0, chunk_count 1
@@ -62,9 +84,13 @@ class PassReassembler {
   /// Adds one chunk; returns the whole pass when its last missing chunk arrived.
   /// Throws PassConvertError when the chunk contradicts the ones held for its pass_id
   /// (count, header fields) or has chunk_index >= chunk_count; the partial pass is dropped.
+  /// Throws PartialPassesFull when a new partial pass would exceed max_partial_passes or
+  /// max_partial_per_vehicle, or a chunk max_partial_bytes (that partial pass is dropped).
   std::optional<Complete> add(const fleet::Pass& chunk);
   /// Passes waiting for chunks.
   std::size_t pending() const { return partial_.size(); }
+  /// Payload bytes held in partial passes.
+  std::size_t pending_bytes() const { return bytes_; }
   /// Drops partial passes whose first chunk arrived more than `max_age` before `now`;
   /// returns their ids (the agent resends them whole).
   std::vector<std::string> expire(std::chrono::steady_clock::time_point now, std::chrono::seconds max_age);
@@ -73,9 +99,17 @@ class PassReassembler {
   struct Partial {
     std::vector<std::optional<fleet::Pass>> chunks;
     std::size_t received = 0;
+    std::size_t bytes = 0;
+    std::string vehicle_id;
     std::chrono::steady_clock::time_point first_seen;
   };
-  std::map<std::string, Partial> partial_;
+  using PartialMap = std::map<std::string, Partial>;
+  void drop(PartialMap::iterator it);
+
+  ReassemblyLimits limits_;
+  PartialMap partial_;
+  std::map<std::string, std::size_t> per_vehicle_;
+  std::size_t bytes_ = 0;
 };
 
 }  // namespace roadfleet::services

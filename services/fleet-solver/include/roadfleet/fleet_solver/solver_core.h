@@ -5,7 +5,14 @@
 //    validate (pass_validation.h), map match and cut (segment_pass), store the pass and
 //    its sections in the state DB in one transaction, THEN ack (accepted or rejected,
 //    with the reason). Every pass is acked; a pass id seen before is acked again with
-//    the stored verdict (agents resend after reconnects).
+//    the stored verdict (agents resend after reconnects) when its content is the same,
+//    and rejected as a reused id, without touching the stored pass, when it differs.
+//  Hostile input (docs/topics.md, README "Hostile input and load"): a chunk larger than
+//    limits.max_chunk_samples is rejected on the listener thread, never queued; the ingest
+//    queue holds at most max_queued_bytes (the listener waits: DDS flow control then
+//    holds the writers); partial passes are bounded by partial_limits (a refused chunk is
+//    not acked, the agent resends) and expire after chunk_timeout; at most
+//    max_pending_resolves resolve queries wait (more get "internal error: busy").
 //  solve thread: a section becomes due `debounce_s` after its last new pass; it is
 //    solved (solve_section, same code as `fleetctl solve`) when it has at least
 //    min_distinct_vehicles distinct vehicles, or all its vehicles are calibrated and
@@ -52,6 +59,9 @@ struct SolverSettings {
   double debounce_s = 1.0;
   std::chrono::seconds chunk_timeout{600};
   PassLimits limits{};
+  ReassemblyLimits partial_limits{};
+  std::size_t max_queued_bytes = 256u << 20;  ///< chunk payload waiting for the ingest thread
+  std::size_t max_pending_resolves = 16;
 };
 
 /// Where results go (DDS writers in the service, vectors in tests). Called from the
@@ -76,9 +86,16 @@ struct SolverStats {
   std::size_t partial_passes = 0;
   std::size_t sections_with_data = 0;
   std::size_t stored_passes = 0;       ///< accepted passes in the state DB
+  std::uint64_t chunks_oversized = 0;  ///< rejected by validate_chunk_size (also in passes_rejected)
+  std::uint64_t chunks_refused = 0;    ///< PartialPassesFull: not acked, the agent resends
+  std::uint64_t partial_passes_expired = 0;
+  std::uint64_t passes_conflicting = 0;  ///< a known pass id with other content (also in passes_rejected)
+  std::uint64_t resolves_refused = 0;    ///< more than max_pending_resolves waiting
+  std::size_t partial_bytes = 0, queued_bytes = 0;
   /// fleet/health counters: passes_received, passes_accepted, passes_rejected,
   /// passes_duplicate, chunks_received, sections_solved, sections_with_data,
-  /// solve_seconds_total, queue_length, partial_passes.
+  /// solve_seconds_total, queue_length, partial_passes, chunks_oversized, chunks_refused,
+  /// partial_passes_expired, passes_conflicting, resolves_refused, partial_bytes, queued_bytes.
   std::vector<std::pair<std::string, double>> health_counters() const;
 };
 
@@ -126,6 +143,7 @@ class SolverCore {
   mutable std::mutex mu_;
   std::condition_variable cv_;       // ingest queue / solve work / idle
   std::deque<fleet::Pass> chunks_;
+  std::size_t queued_bytes_ = 0;   // chunk_payload_bytes of chunks_
   bool ingest_busy_ = false, solve_busy_ = false, stop_ = false;
   PassReassembler reassembler_;
   std::map<std::string, std::vector<PassSegment>> segments_;      // by section
@@ -134,6 +152,7 @@ class SolverCore {
   std::deque<Request> requests_;    // resolve queries
   std::map<std::string, bool> verdicts_;            // pass_id -> accepted
   std::map<std::string, std::string> reasons_;      // pass_id -> rejection reason
+  std::map<std::string, std::size_t> digests_;      // accepted pass_id -> hash of its stored fleet-pass/1 text
   std::map<std::string, VehicleModel, std::less<>> models_;
   std::map<std::string, std::uint32_t> revisions_;
   std::map<std::string, std::uint32_t> calibration_revisions_;

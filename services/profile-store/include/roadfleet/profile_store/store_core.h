@@ -35,6 +35,22 @@ struct StoreOutputs {
   std::function<bool(const fleet::QueryReply&)> reply;
 };
 
+/// What the store accepts from the network (profile_store config keys of the same names,
+/// README "Hostile input and load"): samples beyond them are rejected with a log line
+/// and counted (samples_rejected), replies beyond max_reply_bytes get status bad request.
+struct StoreLimits {
+  std::size_t max_profile_samples = 200'000;  ///< elevations_m per section (a 100 m section at 0.05 m: 2 000)
+  std::size_t max_vehicle_ids = 10'000;       ///< vehicle_ids per section
+  std::size_t max_parameters = 64;            ///< parameters per calibration
+  std::size_t max_id_bytes = 256;             ///< section_id, road_id, vehicle_id, model, names
+  std::size_t max_reply_bytes = 64u << 20;    ///< query_handler.h kDefaultMaxReplyBytes
+  std::size_t max_queued = 10'000;            ///< samples waiting for process_next; the listener waits beyond
+};
+
+/// Why a sample breaks `limits` (or names a section not in `network`, when given); empty if fine.
+std::string check_limits(const fleet::SectionProfile& sample, const StoreLimits& limits, const RoadNetwork* network);
+std::string check_limits(const fleet::VehicleCalibration& sample, const StoreLimits& limits);
+
 struct StoreCounters {
   StoreCounts stored;                ///< what the file holds (after the last stored sample)
   std::size_t queries_answered = 0;  ///< replies sent (any status)
@@ -42,15 +58,18 @@ struct StoreCounters {
   std::size_t errors = 0;            ///< invalid samples, store failures, failed writes
   std::size_t samples_ignored = 0;   ///< revision not newer than the stored one (redelivery, own republication)
   std::size_t republished = 0;       ///< samples written by republish()
+  std::size_t samples_rejected = 0;  ///< invalid or beyond StoreLimits (also counted in errors)
   /// fleet/health counters: profiles_stored, revisions, vehicles_stored,
-  /// calibration_revisions, queries_answered, bad_queries, errors, samples_ignored, republished.
+  /// calibration_revisions, queries_answered, bad_queries, errors, samples_ignored,
+  /// republished, samples_rejected.
   std::vector<std::pair<std::string, double>> health_counters() const;
 };
 
 class StoreCore {
  public:
   /// `network` (optional) gives stored sections their bounding boxes (bbox queries).
-  StoreCore(ProfileStore& store, std::optional<RoadNetwork> network, std::string service_id, StoreOutputs outputs);
+  StoreCore(ProfileStore& store, std::optional<RoadNetwork> network, std::string service_id, StoreOutputs outputs,
+            StoreLimits limits = {});
 
   /// Boxes for stored sections that have none yet (roads given after they were stored).
   void fill_missing_bboxes();
@@ -77,6 +96,7 @@ class StoreCore {
   std::optional<RoadNetwork> network_;
   std::string service_id_;
   StoreOutputs out_;
+  StoreLimits limits_;
 
   std::mutex queue_mu_;
   std::condition_variable queue_cv_;

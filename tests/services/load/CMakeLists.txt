@@ -1,0 +1,12 @@
+# Load test (label "load", a few minutes): >= 100 simulated vehicles in 4 agent processes
+# (load_agents: the vehicle-agent's AgentCore and spool) sending passes at a fixed rate to
+# the real fleet-solver and profile-store; zero loss, acks exactly once, rate held, VmRSS
+# over time. Heavier runs: tools/bench/load.sh.
+add_executable(load_agents load_agents.cpp)
+target_link_libraries(load_agents PRIVATE roadfleet_vehicle_agent_core CLI11::CLI11)
+add_test(NAME services.load_100_vehicles
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_load.sh
+                 --fleetctl $<TARGET_FILE:fleetctl> --solver $<TARGET_FILE:fleet-solver>
+                 --store $<TARGET_FILE:profile-store> --agents $<TARGET_FILE:load_agents>
+                 --source-dir ${PROJECT_SOURCE_DIR})
+set_tests_properties(services.load_100_vehicles PROPERTIES LABELS "load" TIMEOUT 600)

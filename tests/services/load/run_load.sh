@@ -1,0 +1,151 @@
+#!/usr/bin/env bash
+# Load test: the real profile-store and fleet-solver on a unique loopback domain, N simulated
+# vehicles (a campaign of `fleetctl simulate`) in P agent processes (load_agents) releasing
+# passes at R passes/s in total for T s. Samples every 10 s: VmRSS of every process and the
+# solver's passes_accepted / queue_length (fleetctl status). Checks
+#  1. zero loss: every released pass acked accepted exactly once (each agent's RESULT) and
+#     stored in the solver's state DB (accepted rows = released);
+#  2. rate held: accepted passes/s over the release window >= 90 % of R, and the solver's
+#     queue at the end of it no longer than R x 10 s;
+#  3. memory flat once steady: from 1/3 of T to the end of the release, VmRSS of the
+#     profile-store and of each agent grows by <= 16 MiB; the fleet-solver by <= 32 MiB plus
+#     the pass data it keeps in memory by design (24 bytes per accepted sample: acceleration,
+#     pitch rate, chainage of each pass's section segments).
+# Usage: run_load.sh --fleetctl F --solver S --store P --agents A --source-dir DIR
+#          [--vehicles 100] [--processes 4] [--rate 2] [--duration-s 150] [--keep]
+set -euo pipefail
+vehicles=100 processes=4 rate=2 duration=150 keep_always=0
+while [[ $# -gt 0 ]]; do
+  case $1 in
+    --fleetctl) fleetctl=$2 ;; --solver) solver=$2 ;; --store) store=$2 ;; --agents) agents=$2 ;;
+    --source-dir) src=$2 ;; --vehicles) vehicles=$2 ;; --processes) processes=$2 ;; --rate) rate=$2 ;;
+    --duration-s) duration=$2 ;; --keep) keep_always=1; shift; continue ;; *) echo "unknown argument $1"; exit 2 ;;
+  esac
+  shift 2
+done
+for arg in fleetctl solver store agents; do
+  [[ -x ${!arg:-} ]] || { echo "run_load.sh: --$arg: executable missing or not found"; exit 2; }
+done
+[[ -d ${src:-} ]] || { echo "run_load.sh: --source-dir: directory missing or not found"; exit 2; }
+src=$(cd "$src" && pwd)
+export ROADFLEET_DDS_DOMAIN=$(( ($$ + 113) % 230 ))
+work=$(mktemp -d /tmp/rf_load.XXXXXX)
+pids=()
+keep=1
+cleanup() {
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
+  if [[ $keep == 0 && $keep_always == 0 ]]; then rm -rf "$work"; else echo "logs kept in $work"; fi
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; for f in "$work"/*.log; do echo "== $f"; tail -n 15 "$f"; done; exit 1; }
+rss() { awk '/^VmRSS:/ { printf "%.1f", $2 / 1024 }' "/proc/$1/status" 2>/dev/null || echo -1; }
+
+# The fleet: N half-cars, one pass each over a 300 m road (3 sections), 500 Hz, 1 Hz GPS.
+cat > "$work/scenario.yaml" <<YAML
+scenario:
+  road_id: R1
+  road_length_m: 300
+  turn_deg: 20
+  section_length_m: 100
+  road_class: B
+  model: half_car
+  vehicles: $vehicles
+  passes_per_vehicle: 1
+  parameter_spread: 0.10
+  speed_min_mps: 12
+  speed_max_mps: 20
+  sample_rate_hz: 500
+  gps_rate_hz: 1
+  gps_error_m: 3
+  snr_power_ratio: 100
+  max_start_offset_m: 10
+  seed: 2027
+YAML
+echo "domain $ROADFLEET_DDS_DOMAIN, work dir $work; $vehicles vehicles in $processes processes, $rate passes/s for $duration s"
+"$fleetctl" simulate --out "$work/sc" --config "$work/scenario.yaml" > "$work/simulate.log" 2>&1 || fail "simulate"
+samples=$(( $(cat "$work"/sc/passes/*.csv | grep -vc '^#\|^t_s') / $(ls "$work"/sc/passes | wc -l) ))
+echo "campaign: $(ls "$work"/sc/passes | wc -l) passes of $samples samples on average"
+
+"$store" --config "$src/config/services/profile-store.yaml" --db "$work/store.sqlite" \
+  --roads "$work/sc/roads.geojson" > "$work/store.log" 2>&1 &
+store_pid=$!; pids+=("$store_pid")
+"$solver" --config "$src/config/services/fleet-solver.yaml" --roads "$work/sc/roads.geojson" \
+  --state "$work/solver.sqlite" > "$work/solver.log" 2>&1 &
+solver_pid=$!; pids+=("$solver_pid")
+
+per_process=$(awk -v r="$rate" -v p="$processes" 'BEGIN { printf "%.6f", r / p }')
+agent_pids=()
+for k in $(seq 0 $((processes - 1))); do
+  "$agents" --dds "$src/config/dds/dds.yaml" --passes "$work/sc/passes" --shard "$k" --shards "$processes" \
+    --rate "$per_process" --duration-s "$duration" --drain-s 180 --spool "$work/agent-$k.sqlite" \
+    > "$work/agent-$k.log" 2>&1 &
+  agent_pids+=($!); pids+=($!)
+done
+t0=$(date +%s.%N)
+echo "t_s,solver_rss_mib,store_rss_mib,agents_rss_mib,passes_accepted,queue_length" > "$work/rss.csv"
+sample() {
+  local t now st acc q agents_rss=""
+  now=$(date +%s.%N); t=$(awk -v a="$t0" -v b="$now" 'BEGIN { printf "%.0f", b - a }')
+  st=$("$fleetctl" status --json --timeout 2 2>/dev/null || echo '[]')
+  read -r acc q < <(python3 -c '
+import json, sys
+for s in json.loads(sys.argv[1]):
+    if s.get("service_kind") == "fleet-solver":
+        c = s["counters"]; print(int(c.get("passes_accepted", -1)), int(c.get("queue_length", -1))); break
+else:
+    print(-1, -1)' "$st")
+  for p in "${agent_pids[@]}"; do agents_rss+="$(rss "$p") "; done
+  echo "$t,$(rss "$solver_pid"),$(rss "$store_pid"),${agents_rss% },$acc,$q" | tee -a "$work/rss.csv"
+}
+running=1
+while [[ $running == 1 ]]; do
+  sample
+  running=0
+  for p in "${agent_pids[@]}"; do kill -0 "$p" 2>/dev/null && running=1; done
+  [[ $running == 1 ]] && sleep 8
+done
+fails=0
+for i in "${!agent_pids[@]}"; do
+  rc=0; wait "${agent_pids[$i]}" || rc=$?
+  grep RESULT "$work/agent-$i.log" || true
+  [[ $rc == 0 ]] || { echo "agent process $i exited with $rc"; fails=1; }
+done
+[[ $fails == 0 ]] || fail "an agent process lost, rejected or duplicated passes"
+kill -0 "$solver_pid" && kill -0 "$store_pid" || fail "a service died"
+released=$(grep -h RESULT "$work"/agent-*.log | sed -E 's/.*released ([0-9]+).*/\1/' | awk '{ s += $1 } END { print s }')
+stored=$(sqlite3 "$work/solver.sqlite" "SELECT count(*) FROM passes WHERE accepted=1")
+echo "zero loss: $released passes released, $stored accepted passes in the solver's state DB"
+[[ $stored == "$released" ]] || fail "state DB holds $stored accepted passes, $released released"
+
+python3 - "$work/rss.csv" "$rate" "$duration" "$samples" <<'PY' || fail "rate or memory check"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+rate, duration, samples = float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+def at(t):  # last sample at or before t
+    best = rows[0]
+    for r in rows:
+        if float(r["t_s"]) <= t: best = r
+    return best
+a, b = at(duration / 3), at(duration)
+ta, tb = float(a["t_s"]), float(b["t_s"])
+acc = (int(b["passes_accepted"]) - int(a["passes_accepted"])) / (tb - ta)
+ok = True
+print(f"rate: offered {rate:.2f} passes/s, accepted {acc:.2f} passes/s from t={ta:.0f} to {tb:.0f} s; "
+      f"solver queue {b['queue_length']} at t={tb:.0f} s")
+ok &= acc >= 0.9 * rate and int(b["queue_length"]) <= rate * 10
+kept = (int(b["passes_accepted"]) - int(a["passes_accepted"])) * samples * 24 / 2**20
+ds = float(b["solver_rss_mib"]) - float(a["solver_rss_mib"])
+dp = float(b["store_rss_mib"]) - float(a["store_rss_mib"])
+dag = [float(y) - float(x) for x, y in zip(a["agents_rss_mib"].split(), b["agents_rss_mib"].split())]
+print(f"memory from t={ta:.0f} to {tb:.0f} s: fleet-solver {float(a['solver_rss_mib']):.1f} -> "
+      f"{float(b['solver_rss_mib']):.1f} MiB ({ds:+.1f}; pass data kept {kept:.1f} MiB), profile-store "
+      f"{float(a['store_rss_mib']):.1f} -> {float(b['store_rss_mib']):.1f} MiB ({dp:+.1f}), agents "
+      + ", ".join(f"{d:+.1f}" for d in dag) + " MiB")
+ok &= ds <= 32 + kept and dp <= 16 and all(d <= 16 for d in dag)
+sys.exit(0 if ok else 1)
+PY
+kill -TERM "$solver_pid" "$store_pid"; wait "$solver_pid" "$store_pid" || fail "a service did not exit cleanly"
+pids=()
+keep=0
+echo "PASS"
