@@ -15,7 +15,12 @@
     whitelisted loopback interface. All participants of a domain must use the same
     transport profile (2.9 does not bridge SHM-only and UDP-only participants).
   - historyMemoryPolicy PREALLOCATED_WITH_REALLOC: our sequences are unbounded and the
-    generated "max size" assumes 100 elements; payloads grow as needed.
+    generated "max size" assumes 100 elements; payloads grow as needed. Nothing here caps a
+    sample's size: Fast DDS 2.9 delivers a 100 MB sample, and a REALLOC pool keeps the grown
+    payload for good. The readers of what services take from the network (passes, acks,
+    section profiles, calibrations, queries) are therefore DYNAMIC: each payload is freed
+    once taken, and the services reject oversized samples themselves (README "Hostile
+    input and load").
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -185,7 +190,7 @@
       <times>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC</historyMemoryPolicy>
     </data_reader>
 
     <!-- ================= fleet/pass_acks: reliable, keyed by pass_id ================= -->
@@ -224,7 +229,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC</historyMemoryPolicy>
     </data_reader>
 
     <!-- ================= fleet/section_profiles: reliable, transient-local, keep-last 1, keyed ================= -->
@@ -268,7 +273,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC</historyMemoryPolicy>
     </data_reader>
 
     <!-- ================= fleet/vehicle_calibrations: reliable, transient-local, keep-last 1, keyed ================= -->
@@ -308,7 +313,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC</historyMemoryPolicy>
     </data_reader>
 
     <!-- ================= fleet/queries: reliable, volatile, keep-last 64 (unkeyed) ================= -->
@@ -345,7 +350,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC</historyMemoryPolicy>
     </data_reader>
 
     <!-- ================= fleet/admin_queries (resolve): as fleet/queries ================= -->

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -302,7 +303,8 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     send_pass(p);
     expect_ack(std::to_string(static_cast<int>(huge_mb)) + " MB pass sample", p.pass_id(), false, "max_chunk_samples");
-    std::printf("  (%.1f s from write to ack)\n", std::chrono::duration<double>(Clock::now() - t0).count());
+    std::printf("  (%.1f s from write to ack; fleet-solver VmRSS %.1f MiB)\n",
+                std::chrono::duration<double>(Clock::now() - t0).count(), rss_mib(solver_pid));
   }
 
   // 3. A pass id reused with other content: rejected, the stored pass untouched; the
@@ -422,6 +424,11 @@ int main(int argc, char** argv) {
          s.band_spread_m({});
          return guarded_write(profiles, s, name);
        }},
+      {"profile huge again", [&](const std::string& name) {
+         auto s = make_profile(sid, 2009, huge_values);
+         s.band_spread_m({});
+         return guarded_write(profiles, s, name);
+       }},
       {"calibration NaN", [&](const std::string& name) {
          fleet::VehicleCalibration c;
          c.vehicle_id("veh-01");
@@ -453,7 +460,7 @@ int main(int argc, char** argv) {
          return guarded_write(calibrations, c, name);
        }},
   };
-  double sent = 0;
+  double sent = 0, store_rss_huge1 = 0, store_rss_huge2 = 0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const auto t0 = Clock::now();
     if (!samples[i].send(samples[i].name)) continue;
@@ -461,8 +468,11 @@ int main(int argc, char** argv) {
     if (!wait_until([&] { return mon.counter(store_id, "samples_rejected") >= want; }, 60s))
       fail(samples[i].name + ": samples_rejected did not reach " + std::to_string(want));
     else
-      std::printf("case %-28s rejected by the store in %.2f s (samples_rejected %.0f)\n", samples[i].name.c_str(),
-                  std::chrono::duration<double>(Clock::now() - t0).count(), want);
+      std::printf("case %-28s rejected by the store in %.2f s (samples_rejected %.0f, store VmRSS %.1f MiB)\n",
+                  samples[i].name.c_str(), std::chrono::duration<double>(Clock::now() - t0).count(), want,
+                  rss_mib(store_pid));
+    if (samples[i].name == "profile huge") store_rss_huge1 = rss_mib(store_pid);
+    if (samples[i].name == "profile huge again") store_rss_huge2 = rss_mib(store_pid);
   }
 
   // 6. fleet/queries: malformed and huge; the store and the solver answer each.
@@ -580,12 +590,23 @@ int main(int argc, char** argv) {
   if (!alive(solver_pid) || !running(solver_id)) fail("fleet-solver not running");
   if (!alive(store_pid) || !running(store_id)) fail("profile-store not running");
   if (solver_rss1 - solver_rss0 > rss_bound_mb) fail("fleet-solver RSS grew beyond the bound");
-  if (store_rss1 - store_rss0 > rss_bound_mb) fail("profile-store RSS grew beyond the bound");
+  // Fast DDS 2.9 deserializes every sample of a keyed topic once more into one object per
+  // reader to compute its key (DataReaderHistory's key object), which keeps the capacity of
+  // the largest sample ever received: the store (keyed profiles and calibrations) keeps up
+  // to one oversized sample per topic, bounded but not given back. So its bound is
+  // rss_bound + 2 x huge_mb, and a second huge sample must not add to it.
+  const double store_bound = rss_bound_mb + 2 * huge_mb;
+  std::printf("profile-store VmRSS after the first %.0f MB profile %.1f MiB, after the second %.1f MiB (%+.1f); "
+              "bound +%.0f MiB\n", huge_mb, store_rss_huge1, store_rss_huge2, store_rss_huge2 - store_rss_huge1,
+              store_bound);
+  if (store_rss_huge2 - store_rss_huge1 > 16) fail("profile-store RSS grows with each oversized sample");
+  if (store_rss1 - store_rss0 > store_bound) fail("profile-store RSS grew beyond the bound");
   for (const char* c : {"passes_rejected", "chunks_oversized", "chunks_refused", "partial_passes_expired",
                         "passes_conflicting", "resolves_refused"})
     std::printf("fleet-solver %s %.0f\n", c, mon.counter(solver_id, c));
   for (const char* c : {"samples_rejected", "bad_queries", "errors"})
     std::printf("profile-store %s %.0f\n", c, mon.counter(store_id, c));
+  if (const char* pause = std::getenv("ROADFLEET_HOSTILE_PAUSE_S")) std::this_thread::sleep_for(std::chrono::seconds(std::atoi(pause)));
   std::printf(failures ? "%d FAILURES\n" : "PASS\n", failures);
   return failures ? 1 : 0;
 }
