@@ -12,9 +12,9 @@
 #     the pass data it keeps in memory by design (24 bytes per accepted sample: acceleration,
 #     pitch rate, chainage of each pass's section segments).
 # Usage: run_load.sh --fleetctl F --solver S --store P --agents A --source-dir DIR
-#          [--vehicles 100] [--processes 4] [--rate 2] [--duration-s 150] [--keep]
+#          [--vehicles 100] [--processes 4] [--rate 1] [--duration-s 180] [--keep]
 set -euo pipefail
-vehicles=100 processes=4 rate=2 duration=150 keep_always=0
+vehicles=100 processes=4 rate=1 duration=180 keep_always=0
 while [[ $# -gt 0 ]]; do
   case $1 in
     --fleetctl) fleetctl=$2 ;; --solver) solver=$2 ;; --store) store=$2 ;; --agents) agents=$2 ;;
@@ -63,7 +63,22 @@ scenario:
   seed: 2027
 YAML
 echo "domain $ROADFLEET_DDS_DOMAIN, work dir $work; $vehicles vehicles in $processes processes, $rate passes/s for $duration s"
-"$fleetctl" simulate --out "$work/sc" --config "$work/scenario.yaml" > "$work/simulate.log" 2>&1 || fail "simulate"
+# libs/scenario starts each vehicle's pass later in the day and writes hour 24 past ~96
+# vehicles: the fleet is simulated in batches of <= 50 (other seeds, vehicle ids prefixed).
+batch=0 left=$vehicles
+while (( left > 0 )); do
+  n=$(( left < 50 ? left : 50 ))
+  sed -e "s/vehicles: $vehicles/vehicles: $n/" -e "s/seed: 2027/seed: $((2027 + batch))/" "$work/scenario.yaml" \
+    > "$work/scenario-$batch.yaml"
+  "$fleetctl" simulate --out "$work/sc-$batch" --config "$work/scenario-$batch.yaml" >> "$work/simulate.log" 2>&1 \
+    || fail "simulate"
+  mkdir -p "$work/sc/passes"
+  cp "$work/sc-$batch/roads.geojson" "$work/sc/roads.geojson"  # the same road in every batch
+  for f in "$work/sc-$batch"/passes/*.csv; do
+    sed "s/^# vehicle_id=/# vehicle_id=b$batch-/" "$f" > "$work/sc/passes/b$batch-$(basename "$f")"
+  done
+  batch=$((batch + 1)); left=$((left - n))
+done
 samples=$(( $(cat "$work"/sc/passes/*.csv | grep -vc '^#\|^t_s') / $(ls "$work"/sc/passes | wc -l) ))
 echo "campaign: $(ls "$work"/sc/passes | wc -l) passes of $samples samples on average"
 
