@@ -206,9 +206,12 @@ TEST(SolverStats, HealthCountersNameEveryStatistic) {
   s.solve_seconds_total = 1.5;
   s.queue_length = 2;
   const auto h = s.health_counters();
-  ASSERT_EQ(h.size(), 10u);
+  ASSERT_EQ(h.size(), 17u);
   const std::map<std::string, double> m(h.begin(), h.end());
-  EXPECT_EQ(m.size(), 10u);  // distinct names
+  EXPECT_EQ(m.size(), 17u);  // distinct names
+  for (const char* hostile : {"chunks_oversized", "chunks_refused", "partial_passes_expired", "passes_conflicting",
+                              "resolves_refused", "partial_bytes", "queued_bytes"})
+    EXPECT_EQ(m.count(hostile), 1u) << hostile;
   EXPECT_EQ(m.at("passes_accepted"), 3.0);
   EXPECT_EQ(m.at("solve_seconds_total"), 1.5);
   EXPECT_EQ(m.at("queue_length"), 2.0);

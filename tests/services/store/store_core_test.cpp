@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "roadfleet/profile_store/query_handler.h"
 #include "roadfleet/profile_store/store_core.h"
 #include "roadfleet/services/query_protocol.h"
 
@@ -106,9 +107,10 @@ TEST_F(StoreCoreTest, StoresAndRepublishesOnlyNewerRevisions) {
   EXPECT_EQ(c.samples_ignored, 3u);
   EXPECT_EQ(c.errors, 0u);
   const auto h = c.health_counters();
-  ASSERT_EQ(h.size(), 9u);
+  ASSERT_EQ(h.size(), 10u);
   EXPECT_EQ(h[0], (std::pair<std::string, double>{"profiles_stored", 1.0}));
   EXPECT_EQ(h[7], (std::pair<std::string, double>{"samples_ignored", 3.0}));
+  EXPECT_EQ(h[9], (std::pair<std::string, double>{"samples_rejected", 0.0}));
 }
 
 TEST_F(StoreCoreTest, InvalidSamplesAndFailedWritesAreCountedNotFatal) {
@@ -123,8 +125,46 @@ TEST_F(StoreCoreTest, InvalidSamplesAndFailedWritesAreCountedNotFatal) {
   core.push(profile("R1/fwd/2", 1, 2.0));  // stored, republication fails
   drain(core, 3);
   EXPECT_EQ(core.counters().errors, 3u);
+  EXPECT_EQ(core.counters().samples_rejected, 2u);  // the failed write is an error, not a rejection
   EXPECT_EQ(core.counters().stored.sections, 1u);
   EXPECT_FALSE(store_->section("R1/fwd/2")->bbox);  // no network
+}
+
+// Hostile senders: samples beyond StoreLimits or off the road network are rejected, a
+// reply above max_reply_bytes is refused as a bad request naming its size.
+TEST_F(StoreCoreTest, LimitsRejectOversizedSamplesAndReplies) {
+  StoreLimits lim;
+  lim.max_profile_samples = 100;
+  lim.max_parameters = 4;
+  lim.max_reply_bytes = 1000;
+  StoreCore core(*store_, network(), "store-test", outputs(), lim);
+  core.push(profile("R1/fwd/1", 1, 2.0));  // 100 samples: within the limit, stored
+  auto big = profile("R1/fwd/2", 1, 2.0);
+  big.elevations_m(std::vector<double>(101, 0.0));
+  big.band_spread_m({});
+  core.push(big);
+  core.push(profile("R7/fwd/0", 1, 2.0));  // not in the network
+  auto cal = calibration(1);
+  cal.parameter_names({"a", "b", "c", "d", "e"});
+  cal.parameters({1, 2, 3, 4, 5});
+  core.push(cal);
+  drain(core, 4);
+  const auto c = core.counters();
+  EXPECT_EQ(c.samples_rejected, 3u);
+  EXPECT_EQ(c.stored.sections, 1u);
+  EXPECT_FALSE(store_->section("R1/fwd/2"));
+  EXPECT_FALSE(store_->section("R7/fwd/0"));
+  EXPECT_EQ(check_limits(big, lim, &network()), "elevations_m: 101, at most 100 (profile_store.max_profile_samples)");
+  // `sections`: the stored profile alone is more than 1000 bytes (800 of elevations).
+  const auto reply = answer_query(*store_, services::make_query("c", "q-1", "sections", {}), lim.max_reply_bytes);
+  ASSERT_TRUE(reply);
+  EXPECT_EQ(reply->status(), 1);
+  EXPECT_NE(reply->error().find("above profile_store.max_reply_bytes 1000"), std::string::npos) << reply->error();
+  EXPECT_TRUE(reply->profiles().empty());
+  const auto ok = answer_query(*store_, services::make_query("c", "q-2", "sections", {}));  // default limit
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status(), 0);
+  EXPECT_EQ(ok->profiles().size(), 1u);
 }
 
 TEST_F(StoreCoreTest, AnswersTheStoresQueriesOnly) {
