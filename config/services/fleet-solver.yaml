@@ -20,3 +20,4 @@ fleet_solver:
   max_partial_bytes: 268435456   # 256 MiB of chunk payload held for reassembly
   max_queued_bytes: 268435456    # chunk payload waiting for the ingest thread; beyond, DDS flow control holds the agents
   max_pending_resolves: 16       # resolve queries waiting; more are answered "busy"
+  revision_sync_s: 3              # listen to the store's section revisions this long before publishing (revisions never go back)

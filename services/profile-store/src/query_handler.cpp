@@ -77,7 +77,7 @@ bool answered_elsewhere(std::string_view k) {
 std::size_t reply_bytes(const fleet::QueryReply& r) {
   std::size_t n = 64 + r.error().size();
   for (const auto& p : r.profiles()) {
-    n += 160 + p.section_id().size() + p.road_id().size() + 8 * (p.elevations_m().size() + p.band_spread_m().size());
+    n += 160 + p.section_id().size() + p.road_id().size() + 8 * (p.elevations_m().size() + p.pass_spread_m().size());
     for (const auto& v : p.vehicle_ids()) n += 8 + v.size();
   }
   for (const auto& c : r.calibrations()) {

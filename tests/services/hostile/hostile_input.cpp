@@ -377,8 +377,8 @@ int main(int argc, char** argv) {
     std::vector<double> z(samples);
     for (std::size_t k = 0; k < samples; ++k) z[k] = 1e-3 * std::sin(0.01 * static_cast<double>(k));
     s.elevations_m(z);
-    s.band_spread_m(std::vector<double>(samples, 1e-4));
-    s.band_uncertainty_m(1e-4);
+    s.pass_spread_m(std::vector<double>(samples, 1e-4));
+    s.pass_spread_rms_m(1e-4);
     s.iri_m_per_km(2.0);
     s.iso8608_class("B");
     s.n_vehicles(3);
@@ -406,7 +406,7 @@ int main(int argc, char** argv) {
       {"profile direction", [&](const std::string& name) { auto s = make_profile(sid, 2002, 2000); s.direction("up"); return guarded_write(profiles, s, name); }},
       {"profile end < start", [&](const std::string& name) { auto s = make_profile(sid, 2003, 2000); s.end_m(-5); return guarded_write(profiles, s, name); }},
       {"profile spacing 0", [&](const std::string& name) { auto s = make_profile(sid, 2004, 2000); s.spacing_m(0); return guarded_write(profiles, s, name); }},
-      {"profile spread length", [&](const std::string& name) { auto s = make_profile(sid, 2005, 2000); s.band_spread_m({1.0}); return guarded_write(profiles, s, name); }},
+      {"profile spread length", [&](const std::string& name) { auto s = make_profile(sid, 2005, 2000); s.pass_spread_m({1.0}); return guarded_write(profiles, s, name); }},
       {"profile unknown section", [&](const std::string& name) { return guarded_write(profiles, make_profile("R9/fwd/99999", 1, 2000), name); }},
       {"profile 300-byte road id", [&](const std::string& name) {
          auto s = make_profile(sid, 2008, 10);
@@ -421,12 +421,12 @@ int main(int argc, char** argv) {
        }},
       {"profile huge", [&](const std::string& name) {
          auto s = make_profile(sid, 2007, huge_values);
-         s.band_spread_m({});
+         s.pass_spread_m({});
          return guarded_write(profiles, s, name);
        }},
       {"profile huge again", [&](const std::string& name) {
          auto s = make_profile(sid, 2009, huge_values);
-         s.band_spread_m({});
+         s.pass_spread_m({});
          return guarded_write(profiles, s, name);
        }},
       {"calibration NaN", [&](const std::string& name) {

@@ -107,10 +107,10 @@ TEST_F(StoreCoreTest, StoresAndRepublishesOnlyNewerRevisions) {
   EXPECT_EQ(c.samples_ignored, 3u);
   EXPECT_EQ(c.errors, 0u);
   const auto h = c.health_counters();
-  ASSERT_EQ(h.size(), 10u);
+  ASSERT_EQ(h.size(), 12u);
   EXPECT_EQ(h[0], (std::pair<std::string, double>{"profiles_stored", 1.0}));
   EXPECT_EQ(h[7], (std::pair<std::string, double>{"samples_ignored", 3.0}));
-  EXPECT_EQ(h[9], (std::pair<std::string, double>{"samples_rejected", 0.0}));
+  EXPECT_EQ(h[11], (std::pair<std::string, double>{"samples_rejected", 0.0}));
 }
 
 TEST_F(StoreCoreTest, InvalidSamplesAndFailedWritesAreCountedNotFatal) {
@@ -141,7 +141,7 @@ TEST_F(StoreCoreTest, LimitsRejectOversizedSamplesAndReplies) {
   core.push(profile("R1/fwd/1", 1, 2.0));  // 100 samples: within the limit, stored
   auto big = profile("R1/fwd/2", 1, 2.0);
   big.elevations_m(std::vector<double>(101, 0.0));
-  big.band_spread_m({});
+  big.pass_spread_m({});
   core.push(big);
   core.push(profile("R7/fwd/0", 1, 2.0));  // not in the network
   auto cal = calibration(1);
