@@ -5,7 +5,14 @@
 //    validate (pass_validation.h), map match and cut (segment_pass), store the pass and
 //    its sections in the state DB in one transaction, THEN ack (accepted or rejected,
 //    with the reason). Every pass is acked; a pass id seen before is acked again with
-//    the stored verdict (agents resend after reconnects).
+//    the stored verdict (agents resend after reconnects) when its content is the same,
+//    and rejected as a reused id, without touching the stored pass, when it differs.
+//  Hostile input (docs/topics.md, README "Hostile input and load"): a chunk larger than
+//    limits.max_chunk_samples is rejected on the listener thread, never queued; the ingest
+//    queue holds at most max_queued_bytes (the listener waits: DDS flow control then
+//    holds the writers); partial passes are bounded by partial_limits (a refused chunk is
+//    not acked, the agent resends) and expire after chunk_timeout; at most
+//    max_pending_resolves resolve queries wait (more get "internal error: busy").
 //  solve thread: a section becomes due `debounce_s` after its last new pass; it is
 //    solved (solve_section, same code as `fleetctl solve`; from the passes of the last
 //    pass_window_days when set) when it has at least
@@ -67,6 +74,9 @@ struct SolverSettings {
   double pass_window_days = 0.0;
   std::chrono::seconds chunk_timeout{600};
   PassLimits limits{};
+  ReassemblyLimits partial_limits{};
+  std::size_t max_queued_bytes = 256u << 20;  ///< chunk payload waiting for the ingest thread
+  std::size_t max_pending_resolves = 16;
   /// Seconds after start before the first section is published, so that the store's
   /// transient-local revisions are known first (0: at once; the service default is 3).
   double revision_sync_s = 0.0;
@@ -94,13 +104,20 @@ struct SolverStats {
   std::size_t partial_passes = 0;
   std::size_t sections_with_data = 0;
   std::size_t stored_passes = 0;       ///< accepted passes in the state DB
+  std::uint64_t chunks_oversized = 0;  ///< rejected by validate_chunk_size (also in passes_rejected)
+  std::uint64_t chunks_refused = 0;    ///< PartialPassesFull: not acked, the agent resends
+  std::uint64_t partial_passes_expired = 0;
+  std::uint64_t passes_conflicting = 0;  ///< a known pass id with other content (also in passes_rejected)
+  std::uint64_t resolves_refused = 0;    ///< more than max_pending_resolves waiting
+  std::size_t partial_bytes = 0, queued_bytes = 0;
   std::uint64_t revisions_learned = 0; ///< section/vehicle revisions adopted from fleet/section_profiles, vehicle_calibrations
   std::uint64_t revision_conflicts = 0;  ///< our published revision did not reach the store: solved/published again
   std::uint64_t storage_errors = 0;    ///< state DB writes that failed (pass not acked, the agent resends)
   /// fleet/health counters: passes_received, passes_accepted, passes_rejected,
   /// passes_duplicate, chunks_received, sections_solved, sections_with_data,
-  /// solve_seconds_total, queue_length, partial_passes, revisions_learned,
-  /// revision_conflicts, storage_errors.
+  /// solve_seconds_total, queue_length, partial_passes, chunks_oversized, chunks_refused,
+  /// partial_passes_expired, passes_conflicting, resolves_refused, partial_bytes, queued_bytes,
+  /// revisions_learned, revision_conflicts, storage_errors.
   std::vector<std::pair<std::string, double>> health_counters() const;
 };
 
@@ -154,6 +171,7 @@ class SolverCore {
   mutable std::mutex mu_;
   std::condition_variable cv_;       // ingest queue / solve work / idle
   std::deque<fleet::Pass> chunks_;
+  std::size_t queued_bytes_ = 0;   // chunk_payload_bytes of chunks_
   bool ingest_busy_ = false, solve_busy_ = false, stop_ = false;
   PassReassembler reassembler_;
   std::map<std::string, std::vector<PassSegment>> segments_;      // by section
@@ -162,6 +180,7 @@ class SolverCore {
   std::deque<Request> requests_;    // resolve queries
   std::map<std::string, bool> verdicts_;            // pass_id -> accepted
   std::map<std::string, std::string> reasons_;      // pass_id -> rejection reason
+  std::map<std::string, std::size_t> digests_;      // accepted pass_id -> hash of its stored fleet-pass/1 text
   std::map<std::string, VehicleModel, std::less<>> models_;
   std::map<std::string, std::uint32_t> revisions_;
   std::map<std::string, std::uint32_t> calibration_revisions_;
