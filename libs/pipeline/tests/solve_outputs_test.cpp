@@ -151,7 +151,9 @@ TEST_F(SolveOutputs, SolveAndStoreWriteTheSameFiles) {
   // Same file names, same headers.
   const auto names = files_under(from_solve);
   EXPECT_EQ(names, (std::set<std::string>{"sections.csv", "vehicles.csv", "sections.geojson", "profiles/R1_fwd_1.csv",
-                                          "plots/R1_fwd_1.svg"}));
+                                          "plots/R1_fwd_1.svg", "erd/sections/R1_fwd_1.erd", "erd/roads/R1_fwd.erd",
+                                          "iri/iri_10m.csv", "iri/iri_100m.csv", "iri/iri_0.1mi.csv",
+                                          "points/R1_fwd.csv"}));
   EXPECT_EQ(files_under(from_store), names);
   for (const char* csv : {"sections.csv", "vehicles.csv", "profiles/R1_fwd_1.csv"})
     EXPECT_EQ(first_line(from_solve / csv), first_line(from_store / csv)) << csv;
