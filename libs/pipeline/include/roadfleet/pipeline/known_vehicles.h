@@ -1,5 +1,5 @@
 #pragma once
-// The operator's known vehicles (vehicles.yaml, DESIGN.md "Vehicle parameters"), wired
+// The operator's known vehicles (vehicles.yaml, docs/formats.md "Vehicle parameters (YAML)"), wired
 // the same way for `fleetctl solve --vehicles` and the fleet-solver (fleet_solver.vehicles):
 //   - each becomes a fixed, calibrated entry of the CalibrationBook (add_known): it is
 //     an anchor of every consensus it takes part in, and its sections can take the fast
