@@ -2,10 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <istream>
 #include <ostream>
 #include <sstream>
+
+#include "roadfleet/store/unix_time.h"
 
 namespace roadfleet {
 namespace {
@@ -31,14 +32,7 @@ std::string fmt(const char* f, double v) {
 }
 
 /// dd/Mon/yyyy (UTC), as LTPP's ERD files write DATE.
-std::string erd_date(std::int64_t unix_ns) {
-  const std::time_t t = static_cast<std::time_t>(unix_ns / 1000000000);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char b[32];
-  std::strftime(b, sizeof b, "%d/%b/%Y", &tm);
-  return b;
-}
+std::string erd_date(std::int64_t unix_ns) { return format_utc(unix_ns, "%d/%b/%Y"); }
 
 std::string trim(std::string s) {
   const auto a = s.find_first_not_of(" \t\r");

@@ -31,6 +31,7 @@
 #include "roadfleet/services/query_protocol.h"
 #include "roadfleet/services/section_result_convert.h"
 #include "roadfleet/services/store_records.h"
+#include "roadfleet/store/unix_time.h"
 #include "roadfleet/transport/config.h"
 #include "roadfleet/transport/endpoint.h"
 #include "roadfleet/transport/names.h"
@@ -250,14 +251,7 @@ void print_sections(const std::vector<fleet::SectionProfile>& v) {
 }
 
 /// Unix ns -> `YYYY-MM-DDTHH:MM:SSZ`.
-std::string utc_of(std::int64_t unix_ns) {
-  const std::time_t t = static_cast<std::time_t>(unix_ns / 1000000000);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char b[32];
-  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return b;
-}
+std::string utc_of(std::int64_t unix_ns) { return roadfleet::format_utc(unix_ns, "%Y-%m-%dT%H:%M:%SZ"); }
 
 /// How a section's IRI moved over its stored revisions (oldest first, as the store replies):
 /// revision, when it was solved, IRI with its interval (when the profile carries one), the change
