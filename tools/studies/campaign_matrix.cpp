@@ -37,6 +37,8 @@
 #include "roadfleet/campaign/campaign.h"
 #include "roadfleet/campaign/campaign_matrix.h"
 #include "roadfleet/pipeline/evaluation.h"
+#include "roadfleet/pipeline/known_vehicles.h"
+#include "roadfleet/roughness/iri.h"
 #include "roadfleet/pipeline/pipeline_config.h"
 #include "roadfleet/pipeline/section_solver.h"
 
@@ -61,6 +63,9 @@ struct Row {
   double iri_estimate = kNaN, iri_true = kNaN, iri_signed_error = kNaN, band_correlation = kNaN;
   double rho = kNaN, offset_m = kNaN, datum_bound_m = kNaN, datum_ratio = kNaN;
   double objective = kNaN;  ///< the section's consensus J
+  /// Mean over the section's passes of each pass profile's IRI (diagnosis: the gap to
+  /// iri_estimate is what averaging the passes removes, noise and misalignment).
+  double iri_pass_mean = kNaN;
   // IRI interval (pipeline/iri_interval.h): the reported one and the bootstrap part alone.
   double iri_low = kNaN, iri_high = kNaN, iri_bootstrap_low = kNaN, iri_bootstrap_high = kNaN;
   std::string flags;          ///< ';'-separated
@@ -84,20 +89,32 @@ double thread_cpu_s() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, const PipelineConfig& config,
-                         const fs::path& write_dir) {
+// Diagnosis runs: what to give the solver or change in the drawn campaign, so that the
+// error left can be split between its causes.
+struct Diagnosis {
+  bool known_vehicles = false;   ///< the true vehicles (parameters, wheelbases) given
+  double snr = kNaN;             ///< replaces the drawn SNR (inf: noise-free)
+  double gnss_sigma_m = kNaN;    ///< replaces the drawn GNSS error
+};
+
+CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, const PipelineConfig& given_config,
+                         const fs::path& write_dir, const Diagnosis& diagnosis) {
   CampaignRun run;
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = thread_cpu_s();
   try {
     run.spec = draw_campaign(matrix, seed);
+    if (!std::isnan(diagnosis.snr)) run.spec.snr_power_ratio = diagnosis.snr;
+    if (!std::isnan(diagnosis.gnss_sigma_m)) run.spec.gnss.sigma_m = diagnosis.gnss_sigma_m;
     const CampaignSpec& s = run.spec;
     const Campaign campaign = generate_campaign(s);
     if (!write_dir.empty()) write_campaign(write_dir / s.campaign_id, campaign);
     const auto t1 = std::chrono::steady_clock::now();
     run.generate_s = std::chrono::duration<double>(t1 - t0).count();
 
+    PipelineConfig config = given_config;
     CalibrationBook book = make_calibration_book(config);
+    if (diagnosis.known_vehicles) add_known_vehicles(campaign.vehicles, book, config);
     const SolveReport report = solve_offline(campaign.network.network, campaign.passes, config, book);
     const auto t2 = std::chrono::steady_clock::now();
     run.solve_s = std::chrono::duration<double>(t2 - t1).count();
@@ -163,6 +180,18 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
         row.offset_m = e.iri_filtered_offset_m;
         row.datum_bound_m = s.gnss.sigma_m / std::sqrt(static_cast<double>(std::max<std::size_t>(1, r.n_passes)));
         row.datum_ratio = std::abs(row.offset_m) / row.datum_bound_m;
+        double sum = 0;
+        for (const auto& p : r.pass_profiles_m) {
+          std::vector<double> d(p.size()), e(p.size());
+          const bool rev = r.section.direction == TravelDirection::reverse;
+          for (std::size_t j = 0; j < p.size(); ++j) {
+            const std::size_t k = rev ? p.size() - 1 - j : j;
+            d[j] = rev ? r.chainage_m.back() - r.chainage_m[k] : r.chainage_m[k] - r.chainage_m.front();
+            e[j] = p[k];
+          }
+          sum += iri_m_per_km(d, e);
+        }
+        if (!r.pass_profiles_m.empty()) row.iri_pass_mean = sum / static_cast<double>(r.pass_profiles_m.size());
         ++run.solved;
         run.solved_expected += is_expected;
       }
@@ -283,7 +312,7 @@ constexpr const char* kSectionsCsvHeader =
     "n_vehicles,n_passes,section_id,direction,reported_length_m,status,expected,section_passes,section_vehicles,iri_estimate_m_per_km,"
     "iri_true_m_per_km,iri_signed_error,band_correlation,iri_filtered_correlation,iri_filtered_offset_m,"
     "datum_bound_m,datum_error_over_bound,objective,iri_low_m_per_km,iri_high_m_per_km,iri_bootstrap_low_m_per_km,"
-    "iri_bootstrap_high_m_per_km,iri_in_interval,flags,at_junction\n";
+    "iri_bootstrap_high_m_per_km,iri_in_interval,flags,at_junction,iri_pass_mean_m_per_km\n";
 
 void write_rows(std::ostream& o, const CampaignRun& r) {
   o.precision(6);
@@ -295,7 +324,7 @@ void write_rows(std::ostream& o, const CampaignRun& r) {
       << x.iri_true << ',' << x.iri_signed_error << ',' << x.band_correlation << ',' << x.rho << ',' << x.offset_m
       << ',' << x.datum_bound_m << ',' << x.datum_ratio << ',' << x.objective << ',' << x.iri_low << ','
       << x.iri_high << ',' << x.iri_bootstrap_low << ',' << x.iri_bootstrap_high << ','
-      << (x.solved() ? (x.covered() ? "1" : "0") : "") << ',' << x.flags << ',' << (x.at_junction ? 1 : 0) << '\n';
+      << (x.solved() ? (x.covered() ? "1" : "0") : "") << ',' << x.flags << ',' << (x.at_junction ? 1 : 0) << ',' << x.iri_pass_mean << '\n';
 }
 
 void write_sections_csv(const fs::path& path, const std::vector<CampaignRun>& runs) {
@@ -348,12 +377,15 @@ struct Args {
   double min_length_m = 50.0;
   bool write_campaigns = false;
   bool check = false;
+  std::vector<std::uint64_t> seeds;  ///< instead of the set's
+  Diagnosis diagnosis;
 };
 
 int run(const Args& a) {
   const CampaignMatrixSpec matrix = load_campaign_matrix(a.config);
   PipelineConfig config = load_pipeline_config(a.pipeline_config);
   std::vector<std::uint64_t> seeds = a.set == "heldout" ? matrix.heldout_seeds : matrix.tuning_seeds;
+  if (!a.seeds.empty()) seeds = a.seeds;
   if (seeds.empty()) throw std::runtime_error(a.config + ": no " + a.set + " seeds");
   if (a.only > 0 && a.only < seeds.size()) seeds.resize(a.only);
   const fs::path out = a.out.empty() ? fs::path("out/campaign_matrix") / a.set : fs::path(a.out);
@@ -370,7 +402,7 @@ int run(const Args& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto worker = [&] {
     for (std::size_t i = next++; i < seeds.size(); i = next++) {
-      runs[i] = run_campaign(matrix, seeds[i], config, write_dir);
+      runs[i] = run_campaign(matrix, seeds[i], config, write_dir, a.diagnosis);
       const CampaignRun& r = runs[i];
       const std::lock_guard lock(print);
       write_rows(partial, r);
@@ -466,6 +498,11 @@ int main(int argc, char** argv) {
                  "sections solved on a shorter stretch (road ends) are counted, not in the distributions")
       ->capture_default_str();
   app.add_flag("--write-campaigns", a.write_campaigns, "also write each campaign to OUT/campaigns/<id> (fleetctl solve input)");
+  app.add_option("--seeds", a.seeds, "these seeds instead of the set's (diagnosis)");
+  app.add_flag("--known-vehicles", a.diagnosis.known_vehicles,
+               "diagnosis: give the solver the true vehicles (parameters and wheelbases)");
+  app.add_option("--snr", a.diagnosis.snr, "diagnosis: replace every campaign's SNR (inf: noise-free)");
+  app.add_option("--gnss-sigma", a.diagnosis.gnss_sigma_m, "diagnosis: replace every campaign's GNSS error (m)");
   app.add_flag("--check", a.check, "exit 1 unless sections were solved and the figures are finite");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::warn);
