@@ -93,6 +93,8 @@ double thread_cpu_s() {
 // error left can be split between its causes.
 struct Diagnosis {
   bool known_vehicles = false;   ///< the true vehicles (parameters, wheelbases) given
+  bool known_wheelbases = false; ///< only the true half-car wheelbases given
+  bool truth_templates = false;  ///< the true half-cars are the search's start templates
   double snr = kNaN;             ///< replaces the drawn SNR (inf: noise-free)
   double gnss_sigma_m = kNaN;    ///< replaces the drawn GNSS error
 };
@@ -115,6 +117,15 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
     PipelineConfig config = given_config;
     CalibrationBook book = make_calibration_book(config);
     if (diagnosis.known_vehicles) add_known_vehicles(campaign.vehicles, book, config);
+    if (diagnosis.truth_templates) {
+      config.consensus.half_car_start_templates.clear();
+      for (const Vehicle& v : campaign.vehicles)
+        if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters))
+          config.consensus.half_car_start_templates.push_back(*hc);
+    }
+    if (diagnosis.known_wheelbases)
+      for (const Vehicle& v : campaign.vehicles)
+        if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters)) config.wheelbase_m[v.vehicle_id] = hc->wheelbase_m();
     const SolveReport report = solve_offline(campaign.network.network, campaign.passes, config, book);
     const auto t2 = std::chrono::steady_clock::now();
     run.solve_s = std::chrono::duration<double>(t2 - t1).count();
@@ -501,6 +512,10 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", a.seeds, "these seeds instead of the set's (diagnosis)");
   app.add_flag("--known-vehicles", a.diagnosis.known_vehicles,
                "diagnosis: give the solver the true vehicles (parameters and wheelbases)");
+  app.add_flag("--known-wheelbases", a.diagnosis.known_wheelbases,
+               "diagnosis: give the solver the true half-car wheelbases only");
+  app.add_flag("--truth-templates", a.diagnosis.truth_templates,
+               "diagnosis: the true half-cars replace the search's start templates");
   app.add_option("--snr", a.diagnosis.snr, "diagnosis: replace every campaign's SNR (inf: noise-free)");
   app.add_option("--gnss-sigma", a.diagnosis.gnss_sigma_m, "diagnosis: replace every campaign's GNSS error (m)");
   app.add_flag("--check", a.check, "exit 1 unless sections were solved and the figures are finite");

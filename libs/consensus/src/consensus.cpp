@@ -399,6 +399,10 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const ConsensusOpti
       x = best_x;
     }
   }
+  // Given starts (a search continued from an earlier band) replace the templates' choice.
+  for (std::size_t v = 0; v < V; ++v)
+    if (auto start = anchor_of(o.half_car_start, v); start && map.slot[v] >= 0)
+      x.segment<NG>(NG * map.slot[v]) = half_car_groups(*start);
   std::string stop;
   if (o.improved_ce_generations > 0) {
     CrossEntropyOptions ce = o.cross_entropy;

@@ -2,9 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
 #include <stdexcept>
 
 #include "roadfleet/inverse/band_limit.h"
+#include "roadfleet/inverse/noise_floor.h"
+#include "roadfleet/signal/statistics.h"
 
 namespace roadfleet {
 
@@ -44,15 +49,47 @@ FleetDataOptions fleet_data_options(std::span<const FleetPassInput> passes, cons
   return d;
 }
 
+double median_band_snr(std::span<const FleetPassInput> passes, double shortest_wavelength_m) {
+  std::vector<double> snr;
+  for (const auto& p : passes) {
+    if (p.front_chainage_m.size() < 2 || !(p.dt_s > 0)) continue;
+    std::vector<double> speed(p.front_chainage_m.size() - 1);
+    for (std::size_t i = 1; i < p.front_chainage_m.size(); ++i)
+      speed[i - 1] = std::abs(p.front_chainage_m[i] - p.front_chainage_m[i - 1]) / p.dt_s;
+    const double v = median(speed);
+    try {
+      snr.push_back(band_snr(p.accel_mps2, p.dt_s, v / (1.2 * shortest_wavelength_m), v / shortest_wavelength_m).snr);
+    } catch (const std::invalid_argument&) {
+      // too short, or the band above the noise band at this speed: no reading
+    }
+  }
+  return snr.empty() ? std::numeric_limits<double>::quiet_NaN() : median(snr);
+}
+
 ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, const FleetConsensusOptions& o) {
   const FleetData profile_data =
       prepare_fleet_data(passes, fleet_data_options(passes, o, o.profile_shortest_wavelength_m));
   if (!(o.calibration_shortest_wavelength_m > 0) ||
       o.calibration_shortest_wavelength_m == o.profile_shortest_wavelength_m)
     return solve_consensus(profile_data, o.consensus);
-  return solve_consensus_two_band(
-      profile_data, prepare_fleet_data(passes, fleet_data_options(passes, o, o.calibration_shortest_wavelength_m)),
-      o.consensus);
+  const FleetData calibration_data =
+      prepare_fleet_data(passes, fleet_data_options(passes, o, o.calibration_shortest_wavelength_m));
+  const bool refinable = profile_data.model == VehicleModel::half_car &&
+                         o.consensus.mode == ConsensusMode::Improved && o.refine_min_band_snr > 0;
+  const double snr = refinable ? median_band_snr(passes, o.profile_shortest_wavelength_m) : 0.0;
+  if (!(snr >= o.refine_min_band_snr)) return solve_consensus_two_band(profile_data, calibration_data, o.consensus);
+  // Clean passes: continue on the profile band from the calibration band's result.
+  const ConsensusResult calibrated = solve_consensus(calibration_data, o.consensus);
+  ConsensusOptions refine = o.consensus;
+  refine.half_car_start.assign(calibrated.half_car.begin(), calibrated.half_car.end());
+  refine.half_car_start_templates.clear();
+  ConsensusResult r = solve_consensus(profile_data, refine);
+  r.generations += calibrated.generations;
+  r.evaluations += calibrated.evaluations;
+  r.refine_iterations += calibrated.refine_iterations;
+  r.stop_reason = calibrated.stop_reason + "; band SNR " + std::to_string(static_cast<long>(snr)) +
+                  ", continued on the profile band: " + r.stop_reason;
+  return r;
 }
 
 }  // namespace roadfleet

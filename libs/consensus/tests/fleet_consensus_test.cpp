@@ -54,5 +54,43 @@ TEST(FleetConsensus, CalibrationBandRemovesNoiseBias) {
   EXPECT_LT(band_two, 0.8 * band_single);
 }
 
+// The noise-adaptive refinement (fleet_consensus.h, D22): the passes' spectra decide.
+TEST(FleetConsensus, ContinuesOnTheProfileBandOnlyWhenThePassesAreClean) {
+  const auto fleet = table4_fleet();
+  const RoadProfile road = testing::paper_road(11, 260, 0.01, Iso8608Class::B);
+  const auto passes_at = [&](double snr) {
+    std::vector<FleetPassInput> passes;
+    for (std::size_t v = 0; v < fleet.size(); ++v) {
+      testing::PassSimulation s;
+      s.speed_mps = 18.5;
+      s.speed_variation = 0.33;
+      s.recorded_m = 200;
+      s.snr = snr;
+      s.noise_seed = v + 1;
+      passes.push_back(testing::simulate_pass(road, "veh-" + std::to_string(v), &fleet[v], nullptr, s));
+    }
+    return passes;
+  };
+  const auto noisy = passes_at(10), clean = passes_at(10000);
+  const double snr_noisy = median_band_snr(noisy, 1.0), snr_clean = median_band_snr(clean, 1.0);
+  std::printf("median band SNR at 1-1.2 m: recorder SNR 10: %.2f, recorder SNR 10000: %.0f\n", snr_noisy, snr_clean);
+  EXPECT_LT(snr_noisy, 5.0);
+  EXPECT_GT(snr_clean, 10 * kRefineMinBandSnr);
+
+  FleetConsensusOptions o;
+  o.consensus.half_car_initial = fleet[0];
+  const ConsensusResult r_noisy = solve_fleet_consensus(noisy, o);
+  const ConsensusResult r_clean = solve_fleet_consensus(clean, o);
+  EXPECT_EQ(r_noisy.stop_reason.find("continued on the profile band"), std::string::npos) << r_noisy.stop_reason;
+  EXPECT_NE(r_clean.stop_reason.find("continued on the profile band"), std::string::npos) << r_clean.stop_reason;
+  // Clean passes: the continued search ends no worse on the profile band than the
+  // calibration band's parameters would.
+  o.refine_min_band_snr = 0;
+  const ConsensusResult r_two_band = solve_fleet_consensus(clean, o);
+  std::printf("clean passes: J on the profile band %.5f continued, %.5f two-band\n", r_clean.objective,
+              r_two_band.objective);
+  EXPECT_LE(r_clean.objective, r_two_band.objective * (1 + 1e-9));
+}
+
 }  // namespace
 }  // namespace roadfleet

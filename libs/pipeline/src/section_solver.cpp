@@ -248,6 +248,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     fco.grid_spacing_m = config.grid_spacing_m;
     fco.profile_shortest_wavelength_m = config.shortest_wavelength_m;
     fco.calibration_shortest_wavelength_m = config.calibration_shortest_wavelength_m;
+    fco.refine_min_band_snr = config.calibration_refine_min_band_snr;
     fco.max_speed_mps = vmax;
     const FleetDataOptions profile_band = fleet_data_options(inputs, fco, fco.profile_shortest_wavelength_m);
 

@@ -84,6 +84,9 @@ struct ConsensusOptions {
   /// of each, the measured wheelbase kept) that gives the lowest J with the others at
   /// their current start; one sweep. Empty: every vehicle starts at half_car_initial.
   std::vector<HalfCarParameters> half_car_start_templates;
+  /// Per-vehicle start of the search (indexed like FleetData::vehicle_ids; nullopt or
+  /// absent: half_car_initial and the templates). Used by the band continuation.
+  std::vector<std::optional<HalfCarParameters>> half_car_start;
   HalfCarRefine refine = HalfCarRefine::LevenbergMarquardt;
   int refine_max_iterations = 100;     ///< LM iterations
   NelderMeadOptions nelder_mead{};

@@ -17,6 +17,23 @@
 // So: parameters are searched on data band-limited at calibration_shortest_wavelength_m,
 // then the consensus profile is computed with those parameters at
 // profile_shortest_wavelength_m.
+//
+// Noise-adaptive refinement (docs/decisions.md D22). Where the sensors are clean, the
+// calibration band is too long: the 1.5 m band leaves the search a shallow valley along
+// which every vehicle's unsprung mass and tyre stiffness grow together (wheel hop kept,
+// the tyre-deflection term of Eq. 31 shrunk), and a search from the templates settles
+// there with the profiles' 1-3 m content damped. Measured on the campaign matrix's tuning
+// seeds (mixed fleets, SNR 100-1000): every half-car's ln(Kt/ms) +0.2 to +0.9 above
+// the truth, IRI 5-10 % low, while a search started at the true parameters ends at a lower
+// J on the same band. Continuing the search on the profile band (1 m) from the
+// calibration result leaves that valley (tuning seeds with SNR >= 30 and >= 6 vehicles:
+// IRI bias -4.4 % -> -0.9 %), but with noisy sensors the 1 m band is what biases the
+// search (SNR 10: +25 % to +680 %). So the refinement runs only where the passes' own
+// spectra say the band's short end is clean: the median over passes of band_snr
+// (inverse/noise_floor.h) at wavelengths [1, 1.2] x profile_shortest_wavelength_m, at
+// each pass's median speed, is at least refine_min_band_snr. On the tuning seeds that
+// median is about 1 at SNR 10, 10-30 where refining hurt (SNR 100, class B, Table 4
+// fleet), 70-100 where it helped (SNR 100, class A, mixed) and ~1000 at SNR 300-1000.
 #include <span>
 
 #include "roadfleet/consensus/consensus.h"
@@ -27,6 +44,8 @@ namespace roadfleet {
 
 /// Default shortest wavelength of the calibration band (see above).
 inline constexpr double kCalibrationShortestWavelength_m = 1.5;
+/// Default band SNR above which the search continues on the profile band (see above).
+inline constexpr double kRefineMinBandSnr = 50.0;
 
 struct FleetConsensusOptions {
   ConsensusOptions consensus{};
@@ -37,6 +56,9 @@ struct FleetConsensusOptions {
   double profile_shortest_wavelength_m = kShortestWavelength_m;
   /// 0 calibrates on the profile band.
   double calibration_shortest_wavelength_m = kCalibrationShortestWavelength_m;
+  /// Half-car, improved mode: continue the search on the profile band when the passes'
+  /// median band SNR there (median_band_snr) is at least this; 0: never.
+  double refine_min_band_snr = kRefineMinBandSnr;
   /// Speed that sets the band limits (cut-off = kBandLimitSpeedMargin x speed / shortest
   /// wavelength); 0: the passes' highest speed from their chainage (max_speed_mps).
   double max_speed_mps = 0.0;
@@ -54,13 +76,19 @@ double max_speed_mps(std::span<const FleetPassInput> passes);
 FleetDataOptions fleet_data_options(std::span<const FleetPassInput> passes, const FleetConsensusOptions& options,
                                     double shortest_wavelength_m);
 
+/// Median over the passes of band_snr (noise_floor.h) of the body acceleration at
+/// wavelengths [shortest_wavelength_m, 1.2 x shortest_wavelength_m], each pass at its
+/// median speed; passes too short or too slow for the band are left out. NaN if none is left.
+double median_band_snr(std::span<const FleetPassInput> passes, double shortest_wavelength_m);
+
 /// The core: search on `calibration_data`, consensus profile and statistics on
 /// `profile_data` (the same passes prepared with a different band limit).
 ConsensusResult solve_consensus_two_band(const FleetData& profile_data, const FleetData& calibration_data,
                                          const ConsensusOptions& options);
 
-/// Search on the calibration band, profile on the profile band. The result's search
-/// statistics (generations, evaluations, stop reason) are those of the calibration.
+/// Search on the calibration band (then, if the passes are clean enough, on the profile
+/// band from there), profile on the profile band. The result's search statistics
+/// (generations, evaluations, stop reason) are those of the whole search.
 ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, const FleetConsensusOptions& options);
 
 }  // namespace roadfleet

@@ -1,0 +1,39 @@
+#include "roadfleet/inverse/noise_floor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "roadfleet/signal/psd.h"
+#include "roadfleet/signal/statistics.h"
+
+namespace roadfleet {
+
+BandSnr band_snr(std::span<const double> signal, double dt_s, double f_lo_hz, double f_hi_hz) {
+  if (!(dt_s > 0)) throw std::invalid_argument("band_snr: dt_s must be > 0");
+  const double fs = 1.0 / dt_s;
+  if (!(f_lo_hz > 0 && f_hi_hz > f_lo_hz && f_hi_hz < kNoiseBandLowFraction * fs))
+    throw std::invalid_argument("band_snr: need 0 < f_lo < f_hi < " + std::to_string(kNoiseBandLowFraction * fs) + " Hz");
+  if (signal.size() < 256) throw std::invalid_argument("band_snr: need >= 256 samples");
+  // Segments long enough to resolve the band (>= 4 bins in it), at most a quarter of the signal.
+  std::size_t seg = 256;
+  while (seg < signal.size() / 4 && fs / static_cast<double>(seg) > 0.25 * (f_hi_hz - f_lo_hz)) seg *= 2;
+  const Psd psd = welch_psd(signal, dt_s, seg, WelchDetrend::Linear);
+  std::vector<double> noise, band;
+  for (std::size_t k = 0; k < psd.frequency.size(); ++k) {
+    const double f = psd.frequency[k];
+    if (f >= kNoiseBandLowFraction * fs && f <= kNoiseBandHighFraction * fs) noise.push_back(psd.density[k]);
+    if (f >= f_lo_hz && f <= f_hi_hz) band.push_back(psd.density[k]);
+  }
+  if (noise.empty() || band.empty()) throw std::invalid_argument("band_snr: the signal is too short to resolve the bands");
+  BandSnr r;
+  r.noise_density = median(noise);
+  for (double d : band) r.band_density += d;
+  r.band_density /= static_cast<double>(band.size());
+  r.snr = r.noise_density > 0 ? r.band_density / r.noise_density - 1.0 : std::numeric_limits<double>::infinity();
+  return r;
+}
+
+}  // namespace roadfleet
