@@ -52,7 +52,7 @@ endforeach()
 
 if(ROADFLEET_BUILD_DDS)
   foreach(dir idl libs/transport services/common services/vehicle-agent services/fleet-solver services/profile-store
-              services/fleet-web)
+              services/fleet-web services/discovery-server)
     add_subdirectory(${dir})
   endforeach()
 endif()

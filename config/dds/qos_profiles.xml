@@ -53,6 +53,39 @@
         <maxMessageSize>4194304</maxMessageSize>
         <port_queue_capacity>512</port_queue_capacity>
       </transport_descriptor>
+      <!-- LAN: UDPv4 on every interface (no whitelist; dds.yaml network.interfaces narrows it).
+           1 MB passes travel as ~16 fragments of 64 kB: 4 MiB socket buffers hold a few passes
+           in flight (the kernel caps them at net.core.rmem_max / wmem_max). -->
+      <transport_descriptor>
+        <transport_id>rf_udp_lan_transport</transport_id>
+        <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
+      </transport_descriptor>
+      <!-- Cellular: TCPv4. Vehicles connect out to the depot (NAT lets outgoing connections
+           through); the depot's participants listen, each on its own port (dds.yaml
+           network.tcp_ports, ROADFLEET_DDS_TCP_PORT; set by libs/transport, D21). Keep-alives
+           find a dead link within 15 s so the connection is opened again when it returns. -->
+      <transport_descriptor>
+        <transport_id>rf_tcp_transport</transport_id>
+        <type>TCPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
+        <keep_alive_frequency_ms>5000</keep_alive_frequency_ms>
+        <keep_alive_timeout_ms>15000</keep_alive_timeout_ms>
+        <enable_tcp_nodelay>true</enable_tcp_nodelay>
+      </transport_descriptor>
+      <!-- The discovery server's TCP listener: 11811 unless network.discovery_server names another port. -->
+      <transport_descriptor>
+        <transport_id>rf_tcp_discovery_server_transport</transport_id>
+        <type>TCPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
+        <keep_alive_frequency_ms>5000</keep_alive_frequency_ms>
+        <keep_alive_timeout_ms>15000</keep_alive_timeout_ms>
+        <enable_tcp_nodelay>true</enable_tcp_nodelay>
+        <listening_ports><port>11811</port></listening_ports>
+      </transport_descriptor>
     </transport_descriptors>
 
     <!-- ================= participants ================= -->
@@ -138,6 +171,94 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
           <transport_id>rf_shm_only_transport</transport_id>
+        </userTransports>
+      </rtps>
+    </participant>
+
+    <!-- LAN (depot and vehicles on one routed/bridged network, e.g. the depot yard's Wi-Fi):
+         UDPv4 on the real interfaces, SPDP announcements to the default multicast group
+         (239.255.0.1), endpoint discovery and data unicast. Every host of the domain uses it. -->
+    <participant profile_name="rf_participant_udp_lan">
+      <rtps>
+        <name>roadfleet</name>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><sec>2</sec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>10</count>
+              <period><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>rf_udp_lan_transport</transport_id>
+        </userTransports>
+      </rtps>
+    </participant>
+
+    <!-- Cellular, every participant except the discovery server: a discovery CLIENT of the
+         depot's server over TCPv4 (no multicast, no UDP). The server's address and port here
+         are placeholders: dds.yaml network.discovery_server (ROADFLEET_DDS_DISCOVERY_SERVER)
+         sets them; the prefix must equal rf_participant_discovery_server's. The lease is
+         long so that a link that drops for less than 30 s does not unmatch the vehicle. -->
+    <participant profile_name="rf_participant_tcp_client">
+      <rtps>
+        <name>roadfleet</name>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <discoveryServersList>
+              <RemoteServer prefix="72.66.00.5f.64.65.70.6f.74.00.00.01">
+                <metatrafficUnicastLocatorList>
+                  <locator>
+                    <tcpv4>
+                      <address>127.0.0.1</address>
+                      <physical_port>11811</physical_port>
+                      <port>11811</port>
+                    </tcpv4>
+                  </locator>
+                </metatrafficUnicastLocatorList>
+              </RemoteServer>
+            </discoveryServersList>
+            <clientAnnouncementPeriod><sec>1</sec></clientAnnouncementPeriod>
+            <leaseDuration><sec>30</sec></leaseDuration>
+            <leaseAnnouncement><sec>5</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>rf_tcp_transport</transport_id>
+        </userTransports>
+      </rtps>
+    </participant>
+
+    <!-- Cellular: the depot's discovery SERVER (services/discovery-server), TCPv4 on every
+         interface, port 11811 or the one of network.discovery_server. -->
+    <participant profile_name="rf_participant_discovery_server">
+      <rtps>
+        <name>roadfleet-discovery-server</name>
+        <prefix>72.66.00.5f.64.65.70.6f.74.00.00.01</prefix>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>SERVER</discoveryProtocol>
+            <leaseDuration><sec>30</sec></leaseDuration>
+            <leaseAnnouncement><sec>5</sec></leaseAnnouncement>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <tcpv4>
+                <address>0.0.0.0</address>
+                <physical_port>11811</physical_port>
+                <port>11811</port>
+              </tcpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+        </builtin>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>rf_tcp_discovery_server_transport</transport_id>
         </userTransports>
       </rtps>
     </participant>

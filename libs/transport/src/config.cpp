@@ -54,7 +54,97 @@ bool parse_bool(const std::string& text, const std::string& origin, const YAML::
   fail(origin, node, field, "must be true or false (got '" + text + "')");
 }
 
+int to_port(const std::string& text) {  // -1 unless an integer in 1..65535
+  std::size_t used = 0;
+  long v = -1;
+  try {
+    v = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  return used == text.size() && v >= 1 && v <= 65535 ? static_cast<int>(v) : -1;
+}
+
+int parse_port(const std::string& text, const std::string& origin, const YAML::Node& node, const std::string& field) {
+  const int port = to_port(text);
+  if (port < 0) fail(origin, node, field, "must be a TCP/UDP port in 1..65535 (got '" + text + "')");
+  return port;
+}
+
+bool is_ipv4(const std::string& text) {
+  int parts = 0;
+  std::size_t i = 0;
+  while (i <= text.size()) {
+    const std::size_t dot = text.find('.', i);
+    const std::string part = text.substr(i, dot == std::string::npos ? std::string::npos : dot - i);
+    if (part.empty() || part.size() > 3 || part.find_first_not_of("0123456789") != std::string::npos ||
+        std::stoi(part) > 255)
+      return false;
+    ++parts;
+    if (dot == std::string::npos) break;
+    i = dot + 1;
+  }
+  return parts == 4;
+}
+
+std::vector<std::string> parse_interfaces(const std::vector<std::string>& items, const std::string& origin,
+                                          const YAML::Node& node, const std::string& field) {
+  for (const auto& a : items)
+    if (!is_ipv4(a)) fail(origin, node, field, "expected IPv4 addresses such as 192.168.1.20 (got '" + a + "')");
+  return items;
+}
+
+void parse_network(const YAML::Node& net, const std::string& origin, DdsNetwork& out) {
+  if (!net.IsMap()) fail(origin, net, "network", "must be a map {interfaces, discovery_server, tcp_ports}");
+  for (const auto& kv : net) {
+    const auto key = kv.first.as<std::string>();
+    if (key != "interfaces" && key != "discovery_server" && key != "tcp_ports")
+      fail(origin, kv.first, "network." + key, "unknown key (expected interfaces, discovery_server, tcp_ports)");
+  }
+  if (const YAML::Node n = net["interfaces"]; n && !n.IsNull()) {
+    if (!n.IsSequence()) fail(origin, n, "network.interfaces", "must be a list of IPv4 addresses");
+    std::vector<std::string> items;
+    for (const auto& a : n) {
+      if (!a.IsScalar()) fail(origin, a, "network.interfaces", "must be a list of IPv4 addresses");
+      items.push_back(a.as<std::string>());
+    }
+    out.interfaces = parse_interfaces(items, origin, n, "network.interfaces");
+  }
+  if (const YAML::Node n = net["discovery_server"]; n && !n.IsNull()) {
+    if (!n.IsScalar()) fail(origin, n, "network.discovery_server", "must be \"host:port\"");
+    try {
+      split_host_port(n.as<std::string>());
+    } catch (const ConfigError& e) {
+      fail(origin, n, "network.discovery_server", e.what());
+    }
+    out.discovery_server = n.as<std::string>();
+  }
+  if (const YAML::Node n = net["tcp_ports"]; n && !n.IsNull()) {
+    if (!n.IsMap()) fail(origin, n, "network.tcp_ports", "must be a map of role to TCP port");
+    for (const auto& kv : n) {
+      const auto role = kv.first.as<std::string>();
+      if (!kv.second.IsScalar()) fail(origin, kv.second, "network.tcp_ports." + role, "must be a TCP port");
+      out.tcp_ports[role] = parse_port(kv.second.as<std::string>(), origin, kv.second, "network.tcp_ports." + role);
+    }
+  }
+}
+
 }  // namespace
+
+std::pair<std::string, int> split_host_port(const std::string& text) {
+  const auto colon = text.rfind(':');
+  const std::string host = colon == std::string::npos ? std::string() : text.substr(0, colon);
+  const int port = colon == std::string::npos ? -1 : to_port(text.substr(colon + 1));
+  if (host.empty() || host.find_first_of(" /[]:") != std::string::npos || port < 0)
+    throw ConfigError("expected host:port with a port in 1..65535, e.g. 203.0.113.10:11811 (got '" + text + "')");
+  return {host, port};
+}
+
+int DdsNetwork::tcp_port_for(const std::string& role) const {
+  if (tcp_port_override > 0) return tcp_port_override;
+  const auto it = tcp_ports.find(role);
+  return it == tcp_ports.end() ? -1 : it->second;
+}
 
 DdsConfig DdsConfig::parse(const std::string& yaml_text, const std::filesystem::path& base_dir,
                            const std::string& origin) {
@@ -111,6 +201,7 @@ DdsConfig DdsConfig::parse(const std::string& yaml_text, const std::filesystem::
       cfg.security.dir = std::filesystem::absolute(d.lexically_normal());
     }
   }
+  if (const YAML::Node net = root["network"]; net && !net.IsNull()) parse_network(net, origin, cfg.network);
   return cfg;
 }
 
@@ -136,6 +227,23 @@ void DdsConfig::apply_env_overrides() {
   if (const char* d = std::getenv("ROADFLEET_DDS_SECURITY_DIR"); d && *d)
     security.dir = std::filesystem::absolute(d).lexically_normal();
   if (const char* r = std::getenv("ROADFLEET_DDS_SECURITY_ROLE"); r && *r) security.role = r;
+  if (const char* i = std::getenv("ROADFLEET_DDS_INTERFACES"); i && *i) {
+    std::vector<std::string> items;
+    std::stringstream ss(i);
+    for (std::string a; std::getline(ss, a, ',');)
+      if (!a.empty()) items.push_back(a);
+    network.interfaces = parse_interfaces(items, "environment", YAML::Node(), "ROADFLEET_DDS_INTERFACES");
+  }
+  if (const char* d = std::getenv("ROADFLEET_DDS_DISCOVERY_SERVER"); d && *d) {
+    try {
+      split_host_port(d);
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string("environment: field 'ROADFLEET_DDS_DISCOVERY_SERVER': ") + e.what());
+    }
+    network.discovery_server = d;
+  }
+  if (const char* t = std::getenv("ROADFLEET_DDS_TCP_PORT"); t && *t)
+    network.tcp_port_override = parse_port(t, "environment", YAML::Node(), "ROADFLEET_DDS_TCP_PORT");
 }
 
 std::vector<std::pair<std::string, std::string>> DdsSecurity::participant_properties() const {

@@ -6,6 +6,7 @@
 
 #include <set>
 
+#include "network_qos.h"
 #include "participant_state.h"
 #include "roadfleet/transport/config.h"
 
@@ -78,15 +79,13 @@ void ParticipantState::release_topic(fdds::Topic* topic) {
 
 }  // namespace detail
 
-Participant::Participant(const DdsConfig& config, fdds::DomainParticipantListener* listener)
-    : Participant(config.qos_file, config.participant_profile, config.domain_id,
-                  config.security.enabled ? &config.security : nullptr, listener) {}
+namespace {
 
-Participant::Participant(const std::filesystem::path& qos_file, std::string_view participant_profile, int domain_id)
-    : Participant(qos_file, participant_profile, domain_id, nullptr, nullptr) {}
-
-Participant::Participant(const std::filesystem::path& qos_file, std::string_view participant_profile, int domain_id,
-                         const DdsSecurity* security, fdds::DomainParticipantListener* listener) {
+std::shared_ptr<detail::ParticipantState> make_participant(const std::filesystem::path& qos_file,
+                                                           std::string_view participant_profile, int domain_id,
+                                                           const DdsSecurity* security, const DdsNetwork* network,
+                                                           const std::string& role,
+                                                           fdds::DomainParticipantListener* listener) {
   if (domain_id < 0 || domain_id > kMaxDomainId)
     throw TransportError("DDS: domain id " + std::to_string(domain_id) + " outside 0.." + std::to_string(kMaxDomainId));
   load_profiles(qos_file);
@@ -97,6 +96,8 @@ Participant::Participant(const std::filesystem::path& qos_file, std::string_view
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(state->profile, qos) != ReturnCode_t::RETCODE_OK)
     throw TransportError("DDS: participant profile '" + state->profile + "' not found in " + qos_file.string());
+  // Addresses and ports of a deployment across machines (dds.yaml `network`): locators only.
+  if (network && !network->empty()) detail::apply_network(*network, role, state->profile, qos);
   if (security) {
     // The security files depend on the role and the run directory, not on the QoS: they are
     // participant properties added here to the XML profile's QoS (docs/decisions.md).
@@ -111,14 +112,32 @@ Participant::Participant(const std::filesystem::path& qos_file, std::string_view
                          (security ? ", DDS Security role '" + security->role + "' from " + security->dir.string() +
                                          ": certificate, key, governance or permissions rejected (see the Fast DDS log)"
                                    : std::string()) +
+                         (network && !network->empty()
+                              ? ", network: discovery server '" + network->discovery_server + "', TCP port " +
+                                    std::to_string(network->tcp_port_for(role)) + " (in use?)"
+                              : std::string()) +
                          ")");
   state->publisher = state->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   state->subscriber = state->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!state->publisher || !state->subscriber) throw TransportError("DDS: cannot create publisher/subscriber");
   spdlog::debug("DDS participant '{}' on domain {}{}", state->profile, domain_id,
                 security ? ", secured as " + security->role : std::string());
-  state_ = std::move(state);
+  return state;
 }
+
+}  // namespace
+
+Participant::Participant(const DdsConfig& config, fdds::DomainParticipantListener* listener)
+    : state_(make_participant(config.qos_file, config.participant_profile, config.domain_id,
+                              config.security.enabled ? &config.security : nullptr, &config.network,
+                              config.security.role, listener)) {}
+
+Participant::Participant(const std::filesystem::path& qos_file, std::string_view participant_profile, int domain_id)
+    : state_(make_participant(qos_file, participant_profile, domain_id, nullptr, nullptr, {}, nullptr)) {}
+
+Participant::Participant(const std::filesystem::path& qos_file, std::string_view participant_profile, int domain_id,
+                         const DdsSecurity* security, fdds::DomainParticipantListener* listener)
+    : state_(make_participant(qos_file, participant_profile, domain_id, security, nullptr, {}, listener)) {}
 
 Participant::~Participant() = default;
 Participant::Participant(Participant&&) noexcept = default;

@@ -42,18 +42,48 @@ struct DdsSecurity {
   std::vector<std::pair<std::string, std::string>> participant_properties() const;
 };
 
+/// Where the participants of a deployment across machines listen and find each other
+/// (dds.yaml `network`, env overrides). The XML profile says how (UDP multicast on a LAN,
+/// TCP with a discovery server over cellular); this says where: addresses and ports are
+/// deployment, not QoS (docs/decisions.md D21). Unset fields leave the profile as it is.
+struct DdsNetwork {
+  /// Interface whitelist (IPv4 addresses) of the profile's UDPv4/TCPv4 transports; empty: the
+  /// profile's own (every interface for the LAN and cellular profiles).
+  std::vector<std::string> interfaces;
+  /// The depot's discovery server, "host:port" (host an IPv4 address or a name). Replaces the
+  /// address and port of the profile's discovery servers (CLIENT profiles) or, for the
+  /// SERVER profile, the port it listens on. Empty: the profile's own.
+  std::string discovery_server;
+  /// TCP listening port per role (fleet-solver, profile-store, fleet-web, vehicle-agent,
+  /// fleetctl, discovery-server, ...): each participant on a host needs its own. Used by TCP
+  /// profiles only; a role not listed keeps the profile's port.
+  std::map<std::string, int> tcp_ports;
+  /// ROADFLEET_DDS_TCP_PORT: this process's port, over tcp_ports; -1: none given.
+  int tcp_port_override = -1;
+
+  /// The TCP listening port for `role`: the override, else tcp_ports[role], else -1.
+  int tcp_port_for(const std::string& role) const;
+  bool empty() const { return interfaces.empty() && discovery_server.empty() && tcp_ports.empty() && tcp_port_override < 0; }
+};
+
+/// "host:port" split and checked (port 1..65535); ConfigError saying what was expected.
+std::pair<std::string, int> split_host_port(const std::string& text);
+
 struct DdsConfig {
   int domain_id = 0;
   std::string participant_profile = "rf_participant_udp_loopback";
   std::filesystem::path qos_file;                    ///< absolute after load()
   std::map<std::string, std::string> service_ids;    ///< e.g. {"fleet_solver": "solver-1"}
   DdsSecurity security;                              ///< off unless dds.yaml or env turn it on
+  DdsNetwork network;                                ///< addresses and ports across machines (optional)
 
   /// Parses YAML text. Relative `qos_file` is resolved against base_dir; `origin` names
   /// the source in error messages. Schema:
   ///   dds: {domain_id: int 0..232, participant_profile: str, qos_file: path}
   ///   services: {<name>: <id>, ...}        (optional)
   ///   security: {enabled: bool, dir: path} (optional; off by default)
+  ///   network: {interfaces: [ipv4, ...], discovery_server: "host:port",
+  ///             tcp_ports: {<role>: port, ...}}          (optional; see DdsNetwork)
   /// Throws ConfigError naming the field on any missing/ill-typed/out-of-range value,
   /// and when qos_file does not exist.
   static DdsConfig parse(const std::string& yaml_text, const std::filesystem::path& base_dir,
@@ -63,7 +93,9 @@ struct DdsConfig {
 
   /// Environment overrides, applied after loading: ROADFLEET_DDS_DOMAIN (int),
   /// ROADFLEET_DDS_PROFILE, ROADFLEET_DDS_QOS_FILE, ROADFLEET_DDS_SECURITY (1/0, true/false),
-  /// ROADFLEET_DDS_SECURITY_DIR, ROADFLEET_DDS_SECURITY_ROLE. Throws ConfigError on bad values.
+  /// ROADFLEET_DDS_SECURITY_DIR, ROADFLEET_DDS_SECURITY_ROLE, ROADFLEET_DDS_INTERFACES
+  /// (comma-separated IPv4 addresses), ROADFLEET_DDS_DISCOVERY_SERVER (host:port),
+  /// ROADFLEET_DDS_TCP_PORT (this process's TCP listening port). Throws ConfigError on bad values.
   void apply_env_overrides();
 
   /// Service id for `name`, or `fallback` when not configured.

@@ -21,6 +21,12 @@ inline constexpr std::string_view kParticipantShmUdp = "rf_participant_shm_udp";
 /// Shared memory only (discovery too), 4 MiB messages so 1 MB passes are not fragmented.
 /// Same host and user only; fastest for large samples.
 inline constexpr std::string_view kParticipantShmOnly = "rf_participant_shm_only";
+/// Across machines on a LAN: UDPv4 on every interface, multicast SPDP discovery.
+inline constexpr std::string_view kParticipantUdpLan = "rf_participant_udp_lan";
+/// Across machines over cellular: discovery client of the depot's server, TCPv4.
+inline constexpr std::string_view kParticipantTcpClient = "rf_participant_tcp_client";
+/// The depot's discovery server (services/discovery-server), TCPv4.
+inline constexpr std::string_view kParticipantDiscoveryServer = "rf_participant_discovery_server";
 }  // namespace profiles
 
 namespace topics {
