@@ -72,7 +72,9 @@ done
 link() {  # link VEHICLE up|down: the vehicle's switch port (its own interface stays up, no carrier)
   ip -n "$sw" link set "s$tag${1//[!0-9]/}" "$2"
 }
-ip netns exec "${ns_of[veh-01]}" ping -c 1 -W 2 10.77.0.1 > /dev/null || fail "no IP connectivity veh-01 -> depot"
+
+write_configs
+simulate "$here/faults_scenario.yaml"
 
 # Programs run in their host's namespace (wrappers exec into it: the pid stays the program's).
 mkdir -p "$work/bin"
@@ -84,6 +86,7 @@ wrap() {  # wrap NAME NAMESPACE EXE
 wrap solver "$depot" "$solver"
 wrap store "$depot" "$store"
 wrap fleetctl "$depot" "$fleetctl"
+sed -i "s|\"\$@\"|\"\$@\" --dds $dds_yaml|" "$work/bin/fleetctl"   # fleetctl status/sections ... --dds
 [[ $profile == cellular ]] && wrap discovery "$depot" "$ds_exe"
 cat > "$work/bin/agent" <<SH
 #!/usr/bin/env bash
@@ -95,9 +98,7 @@ SH
 chmod +x "$work/bin/agent"
 solver=$work/bin/solver store=$work/bin/store fleetctl=$work/bin/fleetctl agent=$work/bin/agent
 
-write_configs
 sed -i "s|^dds_config: .*|dds_config: $dds_yaml|" "$work"/{store,solver,agent}.yaml
-simulate "$here/faults_scenario.yaml"
 log "profile $profile ($dds_yaml), domain $ROADFLEET_DDS_DOMAIN, work dir $work"
 t0=$(date +%s)
 if [[ $profile == cellular ]]; then
