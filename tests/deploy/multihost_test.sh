@@ -33,6 +33,11 @@ set -- "${rest[@]}"
 source "$(dirname "$0")/../services/faults/lib.sh"
 [[ $profile == lan || -x $ds_exe ]] || { echo "$0: --discovery-server: executable missing"; exit 2; }
 outage_s=${OUTAGE_S:-20}
+# A fresh fleetctl participant needs its discovery: ~2-3 s through the discovery server (TCP
+# connect, logical ports, then the server's relay), well under 1 s with multicast.
+status_timeout=$([[ $profile == lan ]] && echo 2 || echo 5)
+status_json() { "$fleetctl" status --json --timeout "$status_timeout" 2> /dev/null; }
+# (wait_until counts 0.5 s polls, so with a 5 s status each SECONDS bound is ~11x longer.)
 dds_yaml=$src/deploy/config/$profile/dds.yaml
 sw=rfsw$tag depot=rfdepot$tag
 vehicles=(veh-01 veh-02 veh-03 veh-04)
