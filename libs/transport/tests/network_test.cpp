@@ -149,7 +149,7 @@ TEST(TransportNetwork, UnresolvableServerNamesTheHost) {
 
 // Cellular profile end to end on 127.0.0.1: a discovery server and two TCP clients (as
 // solver and agent); a transient-local section profile reaches the late reader and a pass
-// of 100 000 samples (1.6 MB, fragmented over TCP) crosses intact.
+// of 100 000 samples (0.8 MB, fragmented over TCP) crosses intact.
 TEST(TransportNetwork, CellularProfileCarriesDataThroughTheDiscoveryServer) {
   set_intraprocess_delivery(false);
   const int domain = test_domain_id(11);
