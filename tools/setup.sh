@@ -11,6 +11,7 @@ packages=(
   libboost-dev gnuplot-nox python3
   libcpp-httplib-dev libjs-leaflet chromium   # fleet-web: HTTP server, local map library, browser test
   openssl
+  iproute2   # deploy.multihost_lan: network namespaces (ip netns)
 )
 missing=()
 for p in "${packages[@]}"; do
