@@ -11,6 +11,8 @@ fleet_solver:
   debounce_s: 1.0                # a section is solved this long after its last new pass
   pass_window_days: 30           # solve from the passes of the 30 days before a section's newest (0: all);
                                  # older campaigns stay in the store's earlier revisions
+  max_section_passes: 32         # a solve uses at most this many of a section's passes in the window, newest first
+                                 # one per vehicle in turn (0: all); bounds a solve's memory and time (D21)
   chunk_timeout_s: 600           # partial (chunked) passes dropped after this; the agent resends
   min_rate_hz: 100               # accepted sample rates (fleet-pass/1: 100 Hz - 5 kHz)
   max_rate_hz: 5000
@@ -22,4 +24,6 @@ fleet_solver:
   max_partial_bytes: 268435456   # 256 MiB of chunk payload held for reassembly
   max_queued_bytes: 268435456    # chunk payload waiting for the ingest thread; beyond, DDS flow control holds the agents
   max_pending_resolves: 16       # resolve queries waiting; more are answered "busy"
+  ack_linger_s: 60               # a fleet/pass_acks instance is unregistered this long after its last ack
+                                 # (the topic holds 10 000 instances; a missed ack is resent by the agent)
   revision_sync_s: 3              # listen to the store's section revisions this long before publishing (revisions never go back)

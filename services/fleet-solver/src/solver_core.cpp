@@ -1,5 +1,7 @@
 #include "roadfleet/fleet_solver/solver_core.h"
 
+#include "roadfleet/fleet_solver/section_passes.h"
+
 #include <algorithm>
 #include <sstream>
 
@@ -15,31 +17,12 @@ namespace roadfleet::services {
 namespace {
 using Clock = std::chrono::steady_clock;
 
-/// Start of a pass from its id `<vehicle_id>@<start_utc>`; nullopt if it does not parse.
-std::optional<std::int64_t> pass_start_ns(const std::string& pass_id) {
-  const auto at = pass_id.rfind('@');
-  if (at == std::string::npos) return std::nullopt;
-  try {
-    return utc_to_unix_ns(pass_id.substr(at + 1));
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
-
-/// The segments of passes that started within window_days before the newest one (all when
-/// window_days <= 0; a pass whose start does not parse is kept).
-std::vector<PassSegment> recent_segments(std::vector<PassSegment> segs, double window_days) {
-  if (!(window_days > 0)) return segs;
-  std::optional<std::int64_t> newest;
-  for (const auto& s : segs)
-    if (const auto t = pass_start_ns(s.pass_id)) newest = std::max(newest.value_or(*t), *t);
-  if (!newest) return segs;
-  const auto oldest = *newest - static_cast<std::int64_t>(window_days * 86400.0 * 1e9);
-  std::erase_if(segs, [&](const PassSegment& s) {
-    const auto t = pass_start_ns(s.pass_id);
-    return t && *t < oldest;
-  });
-  return segs;
+/// The segment without its samples: what the solver keeps in memory (D21).
+PassSegment header_only(PassSegment s) {
+  s.accel_mps2 = {};
+  s.pitch_rate_radps = {};
+  s.front_chainage_m = {};
+  return s;
 }
 
 }  // namespace
@@ -75,31 +58,29 @@ SolverCore::~SolverCore() {
 }
 
 void SolverCore::restore() {
-  std::size_t n_pass = 0, n_rej = 0;
-  state_.for_each_pass([&](const SolverStateDb::StoredPass& stored) {
-    const std::string& id = stored.pass_id;
-    if (!stored.accepted) {
-      verdicts_[id] = false;
-      reasons_[id] = stored.reason;
-      ++n_rej;
-      return;
-    }
+  // A file of schema 1 (or one whose segments are missing): segment those passes once and store them.
+  std::size_t n_backfilled = 0;
+  for (const auto& id : state_.passes_without_segments()) {
+    const auto stored = state_.find_pass(id);
+    if (!stored || !stored->accepted) continue;
     try {
-      std::istringstream in(stored.csv);
+      std::istringstream in(stored->csv);
       const Pass pass = parse_pass_csv(in, "state:" + id);
       auto segs = segment_pass(projector_, pass, config_);
-      for (auto& s : segs) {
-        s.pass_id = id;
-        segments_[s.section_id].push_back(std::move(s));
-      }
-      models_[pass.vehicle_id] = pass.model;
-      verdicts_[id] = true;
-      digests_[id] = std::hash<std::string>{}(stored.csv);
-      ++n_pass;
+      for (auto& s : segs) s.pass_id = id;
+      state_.add_segments(segs);
+      ++n_backfilled;
+    } catch (const sqlite::Error&) {
+      throw;  // the file cannot be written: the service cannot start
     } catch (const std::exception& e) {
       spdlog::error("state: stored pass {} cannot be restored: {}", id, e.what());
     }
-  });
+  }
+  for (const auto& [vehicle, model] : state_.vehicle_models())
+    if (const auto m = parse_vehicle_model(model)) models_[vehicle] = *m;
+  std::vector<PassSegment> headers;
+  state_.for_each_segment_header([&](const PassSegment& s) { headers.push_back(s); });
+  add_headers_locked(std::move(headers));
   for (const auto& s : state_.sections()) {
     revisions_[s.section_id] = s.revision;
     if (s.dirty) dirty_[s.section_id] = Clock::now();
@@ -122,11 +103,27 @@ void SolverCore::restore() {
       spdlog::error("state: calibration of {} cannot be restored: {}", v.vehicle_id(), e.what());
     }
   }
-  stats_.stored_passes = n_pass;
+  stats_.stored_passes = state_.accepted_passes();
+  if (stats_.stored_passes)
+    spdlog::info("state {}: {} accepted passes ({} segmented again), {} sections with {} segments in the window "
+                 "({} dirty), {} calibrations",
+                 settings_.state_db.string(), stats_.stored_passes, n_backfilled, segments_.size(),
+                 stats_.segments_in_window, dirty_.size(), book_.size());
+}
+
+void SolverCore::add_headers_locked(std::vector<PassSegment> segments) {
+  std::set<std::string> touched;
+  for (auto& s : segments) {
+    if (touched.insert(s.section_id).second) stats_.segments_in_window -= segments_[s.section_id].size();
+    segments_[s.section_id].push_back(header_only(std::move(s)));
+  }
+  // Passes older than the window before a section's newest are never solved again: not kept.
+  for (const auto& sid : touched) {
+    auto& v = segments_[sid];
+    v = within_window(std::move(v), settings_.pass_window_days);
+    stats_.segments_in_window += v.size();
+  }
   stats_.sections_with_data = segments_.size();
-  if (n_pass || n_rej)
-    spdlog::info("state {}: restored {} accepted and {} rejected passes, {} sections ({} dirty), {} calibrations",
-                 settings_.state_db.string(), n_pass, n_rej, segments_.size(), dirty_.size(), book_.size());
 }
 
 void SolverCore::on_chunk(const fleet::Pass& chunk) {
@@ -252,43 +249,44 @@ void SolverCore::handle_chunk(const fleet::Pass& chunk) {
   }
   if (!done && reason.empty()) return;  // waiting for more chunks
 
+  // Seen before (the state DB, not memory: D21): the same content is acked again with the
+  // stored verdict; other content under a known id is rejected and changes nothing (the
+  // stored pass stays as it is). A rejected id is answered with its stored reason whatever comes.
+  std::optional<SolverStateDb::StoredPass> known;
   {
-    // Seen before: the same content is acked again with the stored verdict; other content
-    // under a known id is rejected and changes nothing (the stored pass stays as it is).
-    std::unique_lock lk(mu_);
-    if (auto it = verdicts_.find(id); it != verdicts_.end()) {
-      const bool accepted = it->second;
-      lk.unlock();
-      std::string conflict;  // a rejected id is answered with its stored reason whatever comes
-      if (accepted && !reason.empty()) {
-        conflict = reason;
-      } else if (accepted) {
-        try {
-          std::ostringstream os;
-          write_pass_csv(os, from_dds(done->pass));
-          lk.lock();
-          if (std::hash<std::string>{}(os.str()) != digests_[id]) conflict = "content differs from the accepted pass";
-          lk.unlock();
-        } catch (const std::exception& e) {
-          conflict = e.what();
-        }
+    std::lock_guard dl(db_mu_);
+    known = state_.find_pass(id);
+  }
+  if (known) {
+    std::string conflict;
+    if (known->accepted && !reason.empty()) {
+      conflict = reason;
+    } else if (known->accepted) {
+      try {
+        std::ostringstream os;
+        write_pass_csv(os, from_dds(done->pass));
+        if (os.str() != known->csv) conflict = "content differs from the accepted pass";
+      } catch (const std::exception& e) {
+        conflict = e.what();
       }
-      lk.lock();
-      if (conflict.empty()) {
+    }
+    if (conflict.empty()) {
+      {
+        std::lock_guard lk(mu_);
         ++stats_.passes_duplicate;
-        const std::string stored_reason = accepted ? "" : reasons_[id];
-        lk.unlock();
-        ack(id, chunk.vehicle_id(), accepted, stored_reason);
-        return;
       }
-      ++stats_.passes_conflicting;
-      ++stats_.passes_rejected;
-      lk.unlock();
-      const std::string why = "pass_id: reused (already accepted) with other content: " + conflict;
-      spdlog::warn("pass {} rejected: {}", id.substr(0, 256), why);
-      ack(id, chunk.vehicle_id(), false, why);
+      ack(id, chunk.vehicle_id(), known->accepted, known->accepted ? "" : known->reason);
       return;
     }
+    {
+      std::lock_guard lk(mu_);
+      ++stats_.passes_conflicting;
+      ++stats_.passes_rejected;
+    }
+    const std::string why = "pass_id: reused (already accepted) with other content: " + conflict;
+    spdlog::warn("pass {} rejected: {}", id.substr(0, 256), why);
+    ack(id, chunk.vehicle_id(), false, why);
+    return;
   }
 
   Pass pass;
@@ -315,47 +313,40 @@ void SolverCore::handle_chunk(const fleet::Pass& chunk) {
     }
   }
   const bool accepted = reason.empty();
-  std::string csv_text;  // what is stored, hashed to recognise a resend
-  // Persist first, ack after commit: an acked pass survives a crash.
+  if (!accepted) segs.clear();
+  const std::size_t n_sections = segs.size();
+  for (auto& s : segs) s.pass_id = id;
+  // Persist first (the pass, its segments with their samples), ack after commit: an acked pass survives a crash.
   {
     SolverStateDb::StoredPass stored{id, chunk.vehicle_id(), chunk.model(), accepted, reason, {}};
     if (accepted) {
       std::ostringstream os;
       write_pass_csv(os, pass);
       stored.csv = os.str();
-      csv_text = stored.csv;
     }
-    std::vector<std::string> section_ids;
-    for (const auto& s : segs) section_ids.push_back(s.section_id);
     std::lock_guard dl(db_mu_);
-    state_.record_pass(stored, unix_now_ns(), section_ids);
+    state_.record_pass(stored, unix_now_ns(), segs);
   }
   {
     std::lock_guard lk(mu_);
     degraded_ = false;
     ++stats_.passes_received;
-    verdicts_[id] = accepted;
     if (accepted) {
       ++stats_.passes_accepted;
       ++stats_.stored_passes;
       models_[pass.vehicle_id] = pass.model;
-      digests_[id] = std::hash<std::string>{}(csv_text);
-      for (auto& s : segs) {
-        s.pass_id = id;
-        const std::string sid = s.section_id;
-        segments_[sid].push_back(std::move(s));
-        dirty_[sid] = Clock::now();
-        waiting_.erase(sid);
+      for (const auto& s : segs) {
+        dirty_[s.section_id] = Clock::now();
+        waiting_.erase(s.section_id);
       }
-      stats_.sections_with_data = segments_.size();
+      add_headers_locked(std::move(segs));
     } else {
       ++stats_.passes_rejected;
-      reasons_[id] = reason;
     }
   }
   cv_.notify_all();
   if (accepted)
-    spdlog::info("pass {} accepted ({} samples, {} sections)", id, pass.size(), segs.size());
+    spdlog::info("pass {} accepted ({} samples, {} sections)", id, pass.size(), n_sections);
   else
     spdlog::warn("pass {} rejected: {}", id.substr(0, 256), reason);
   ack(id, chunk.vehicle_id(), accepted, reason);
@@ -467,7 +458,13 @@ void SolverCore::solve_one(const Request& req) {
     std::lock_guard lk(mu_);
     if (auto it = segments_.find(req.section_id); it != segments_.end()) segs = it->second;
   }
-  segs = recent_segments(std::move(segs), settings_.pass_window_days);
+  segs = select_section_passes(std::move(segs), settings_.pass_window_days, settings_.max_section_passes);
+  if (!segs.empty()) {  // the samples of the passes used, from the state DB (D21)
+    std::vector<std::string> ids;
+    for (const auto& s : segs) ids.push_back(s.pass_id);
+    std::lock_guard dl(db_mu_);
+    segs = state_.load_segments(req.section_id, ids);
+  }
   if (segs.empty()) {
     if (req.query) reply_error(*req.query, QueryStatus::kNotFound, "section " + req.section_id + ": no passes");
     return;
@@ -664,7 +661,7 @@ std::vector<std::pair<std::string, double>> SolverStats::health_counters() const
           {"resolves_refused", d(resolves_refused)},     {"partial_bytes", d(partial_bytes)},
           {"queued_bytes", d(queued_bytes)},
           {"revisions_learned", d(revisions_learned)},   {"revision_conflicts", d(revision_conflicts)},
-          {"storage_errors", d(storage_errors)}};
+          {"storage_errors", d(storage_errors)},         {"segments_in_window", d(segments_in_window)}};
 }
 
 }  // namespace roadfleet::services

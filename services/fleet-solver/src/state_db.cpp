@@ -1,6 +1,7 @@
 #include "roadfleet/fleet_solver/state_db.h"
 
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 
 #include "roadfleet/sqlite/statement.h"
@@ -27,6 +28,58 @@ std::vector<double> split_doubles(const std::string& s) {
   return v;
 }
 
+std::string_view doubles_blob(const std::vector<double>& v) {
+  return {reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double)};
+}
+
+std::vector<double> blob_doubles(std::string_view b, std::size_t n, const std::string& what) {
+  if (b.size() != n * sizeof(double))
+    throw sqlite::Error("fleet-solver state: pass_segments." + what + ": " + std::to_string(b.size()) +
+                        " bytes, expected " + std::to_string(n) + " samples x 8");
+  std::vector<double> v(n);
+  if (n) std::memcpy(v.data(), b.data(), b.size());
+  return v;
+}
+
+constexpr const char* kSegmentColumns =
+    "section_id, pass_id, vehicle_id, model, dt_s, first_sample, forward, wheelbase_m, max_speed_mps, "
+    "match_residual_rms_m, n_samples";
+
+/// The header columns (kSegmentColumns, 0..10) of the current row.
+PassSegment segment_header(const sqlite::Statement& st) {
+  PassSegment s;
+  s.section_id = st.text(0);
+  s.pass_id = st.text(1);
+  s.vehicle_id = st.text(2);
+  const auto model = parse_vehicle_model(st.text(3));
+  if (!model) throw sqlite::Error("fleet-solver state: pass_segments.model: unknown model '" + st.text(3) + "'");
+  s.model = *model;
+  s.dt_s = st.real(4);
+  s.first_sample = static_cast<std::size_t>(st.int64(5));
+  s.forward = st.int64(6) != 0;
+  s.wheelbase_m = st.real(7);
+  s.max_speed_mps = st.real(8);
+  s.match_residual_rms_m = st.real(9);
+  return s;
+}
+
+void insert_segments(sqlite::Database& db, const std::vector<PassSegment>& segments) {
+  sqlite::Statement ins(db, std::string("INSERT OR REPLACE INTO pass_segments(") + kSegmentColumns +
+                                ", accel_mps2, pitch_rate_radps, front_chainage_m) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  for (const auto& s : segments) {
+    if (s.front_chainage_m.size() != s.accel_mps2.size() ||
+        (!s.pitch_rate_radps.empty() && s.pitch_rate_radps.size() != s.accel_mps2.size()))
+      throw std::invalid_argument("segment " + s.pass_id + " " + s.section_id + ": arrays of different lengths");
+    ins.reset();
+    ins.bind(1, s.section_id).bind(2, s.pass_id).bind(3, s.vehicle_id).bind(4, std::string(to_string(s.model)));
+    ins.bind(5, s.dt_s).bind(6, static_cast<std::int64_t>(s.first_sample)).bind(7, s.forward ? 1 : 0);
+    ins.bind(8, s.wheelbase_m).bind(9, s.max_speed_mps).bind(10, s.match_residual_rms_m);
+    ins.bind(11, static_cast<std::int64_t>(s.accel_mps2.size()));
+    ins.bind_blob(12, doubles_blob(s.accel_mps2)).bind_blob(13, doubles_blob(s.pitch_rate_radps));
+    ins.bind_blob(14, doubles_blob(s.front_chainage_m)).run();
+  }
+}
+
 }  // namespace
 
 SolverStateDb::SolverStateDb(const std::filesystem::path& file)
@@ -46,6 +99,71 @@ void SolverStateDb::for_each_pass(const std::function<void(const StoredPass&)>& 
   }
 }
 
+std::optional<SolverStateDb::StoredPass> SolverStateDb::find_pass(const std::string& pass_id) {
+  sqlite::Statement st(db_, "SELECT pass_id, vehicle_id, model, accepted, reason, csv FROM passes WHERE pass_id=?");
+  st.bind(1, pass_id);
+  if (!st.step()) return std::nullopt;
+  StoredPass p{st.text(0), st.text(1), st.text(2), st.int64(3) != 0, st.text(4), {}};
+  if (p.accepted) p.csv = st.blob(5);
+  return p;
+}
+
+std::size_t SolverStateDb::accepted_passes() {
+  sqlite::Statement st(db_, "SELECT count(*) FROM passes WHERE accepted=1");
+  return st.step() ? static_cast<std::size_t>(st.int64(0)) : 0;
+}
+
+std::vector<std::pair<std::string, std::string>> SolverStateDb::vehicle_models() {
+  // The model of each vehicle's latest accepted pass (SQLite: the bare column of max()'s row).
+  sqlite::Statement st(db_,
+                       "SELECT vehicle_id, model, max(received_unix_ns) FROM passes WHERE accepted=1 GROUP BY vehicle_id");
+  std::vector<std::pair<std::string, std::string>> out;
+  while (st.step()) out.emplace_back(st.text(0), st.text(1));
+  return out;
+}
+
+std::vector<std::string> SolverStateDb::passes_without_segments() {
+  sqlite::Statement st(db_,
+                       "SELECT pass_id FROM passes p WHERE accepted=1 AND NOT EXISTS "
+                       "(SELECT 1 FROM pass_segments s WHERE s.pass_id = p.pass_id)");
+  std::vector<std::string> out;
+  while (st.step()) out.push_back(st.text(0));
+  return out;
+}
+
+void SolverStateDb::for_each_segment_header(const std::function<void(const PassSegment&)>& visit) {
+  sqlite::Statement st(db_, std::string("SELECT ") + kSegmentColumns + " FROM pass_segments");
+  while (st.step()) visit(segment_header(st));
+}
+
+std::vector<PassSegment> SolverStateDb::load_segments(const std::string& section_id,
+                                                      const std::vector<std::string>& pass_ids) {
+  sqlite::Statement st(db_, std::string("SELECT ") + kSegmentColumns +
+                                ", accel_mps2, pitch_rate_radps, front_chainage_m FROM pass_segments "
+                                "WHERE section_id=? AND pass_id=?");
+  std::vector<PassSegment> out;
+  out.reserve(pass_ids.size());
+  for (const auto& id : pass_ids) {
+    st.reset();
+    st.bind(1, section_id).bind(2, id);
+    if (!st.step()) continue;
+    PassSegment s = segment_header(st);
+    const auto n = static_cast<std::size_t>(st.int64(10));
+    s.accel_mps2 = blob_doubles(st.blob_view(11), n, "accel_mps2");
+    const std::string_view pitch = st.blob_view(12);
+    s.pitch_rate_radps = blob_doubles(pitch, pitch.empty() ? 0 : n, "pitch_rate_radps");
+    s.front_chainage_m = blob_doubles(st.blob_view(13), n, "front_chainage_m");
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+void SolverStateDb::add_segments(const std::vector<PassSegment>& segments) {
+  sqlite::Transaction tx(db_);
+  insert_segments(db_, segments);
+  tx.commit();
+}
+
 std::vector<SolverStateDb::StoredSection> SolverStateDb::sections() {
   sqlite::Statement st(db_, "SELECT section_id, revision, dirty FROM sections");
   std::vector<StoredSection> out;
@@ -63,7 +181,7 @@ std::vector<SolverStateDb::StoredCalibration> SolverStateDb::calibrations() {
 }
 
 void SolverStateDb::record_pass(const StoredPass& pass, std::int64_t received_unix_ns,
-                                const std::vector<std::string>& section_ids) {
+                                const std::vector<PassSegment>& segments) {
   sqlite::Transaction tx(db_);
   sqlite::Statement ins(db_,
                         "INSERT OR REPLACE INTO passes(pass_id, vehicle_id, model, accepted, reason, received_unix_ns, "
@@ -77,12 +195,13 @@ void SolverStateDb::record_pass(const StoredPass& pass, std::int64_t received_un
   sqlite::Statement dirty(db_,
                           "INSERT INTO sections(section_id, dirty) VALUES(?,1) "
                           "ON CONFLICT(section_id) DO UPDATE SET dirty=1");
-  for (const auto& section_id : section_ids) {
+  for (const auto& seg : segments) {
     link.reset();
-    link.bind(1, pass.pass_id).bind(2, section_id).run();
+    link.bind(1, pass.pass_id).bind(2, seg.section_id).run();
     dirty.reset();
-    dirty.bind(1, section_id).run();
+    dirty.bind(1, seg.section_id).run();
   }
+  insert_segments(db_, segments);
   tx.commit();
 }
 

@@ -9,10 +9,6 @@ add_test(NAME services.load_100_vehicles
                  --fleetctl $<TARGET_FILE:fleetctl> --solver $<TARGET_FILE:fleet-solver>
                  --store $<TARGET_FILE:profile-store> --agents $<TARGET_FILE:load_agents>
                  --source-dir ${PROJECT_SOURCE_DIR})
-set_tests_properties(services.load_100_vehicles PROPERTIES LABELS "load" TIMEOUT 600)
-# Disabled (shown by CTest as "Not Run (Disabled)"; run it with
-# `ctest -R services.load_100_vehicles -C load --output-on-failure` after removing this, or
-# the script directly): on an idle 2-core machine it holds the rate (1.02 accepted for 1.00
-# offered passes/s) with zero loss, but the fleet-solver's memory is not flat (133 -> 312 MiB
-# over 120 s of steady load, 26 MiB of it pass data), which the test rightly fails. Issue 9.
-set_tests_properties(services.load_100_vehicles PROPERTIES DISABLED TRUE)
+# About 4-5 minutes: 210 s of release, the drain and the fleet's simulation; RSS flat from
+# 70 s on (run_load.sh). Disabled until the fleet-solver kept no pass data in memory (D21).
+set_tests_properties(services.load_100_vehicles PROPERTIES LABELS "load" TIMEOUT 480)

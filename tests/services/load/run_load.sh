@@ -7,14 +7,17 @@
 #     stored in the solver's state DB (accepted rows = released);
 #  2. rate held: accepted passes/s over the release window >= 90 % of R, and the solver's
 #     queue at the end of it no longer than R x 10 s;
-#  3. memory flat once steady: from 1/3 of T to the end of the release, VmRSS of the
-#     profile-store and of each agent grows by <= 16 MiB; the fleet-solver by <= 32 MiB plus
-#     the pass data it keeps in memory by design (24 bytes per accepted sample: acceleration,
-#     pitch rate, chainage of each pass's section segments).
+#  3. memory flat once steady: steady is from 1/3 of T on (every section then has more
+#     passes than the fleet-solver's max_section_passes, so its solves no longer grow, and
+#     every service has met every kind of work); from there to the end of the release the
+#     VmRSS of the fleet-solver, the profile-store and each agent grows by <= 16 MiB, small
+#     against the pass data arriving meanwhile (printed: 16 bytes per sample, acceleration
+#     and pitch rate; ~47 MiB in the default run). The solver keeps no pass data in memory
+#     (docs/decisions.md D21).
 # Usage: run_load.sh --fleetctl F --solver S --store P --agents A --source-dir DIR
-#          [--vehicles 100] [--processes 4] [--rate 1] [--duration-s 180] [--keep]
+#          [--vehicles 100] [--processes 4] [--rate 1] [--duration-s 210] [--keep]
 set -euo pipefail
-vehicles=100 processes=4 rate=1 duration=180 keep_always=0
+vehicles=100 processes=4 rate=1 duration=210 keep_always=0
 while [[ $# -gt 0 ]]; do
   case $1 in
     --fleetctl) fleetctl=$2 ;; --solver) solver=$2 ;; --store) store=$2 ;; --agents) agents=$2 ;;
@@ -149,15 +152,16 @@ ok = True
 print(f"rate: offered {rate:.2f} passes/s, accepted {acc:.2f} passes/s from t={ta:.0f} to {tb:.0f} s; "
       f"solver queue {b['queue_length']} at t={tb:.0f} s")
 ok &= acc >= 0.9 * rate and int(b["queue_length"]) <= rate * 10
-kept = (int(b["passes_accepted"]) - int(a["passes_accepted"])) * samples * 24 / 2**20
+arrived = (int(b["passes_accepted"]) - int(a["passes_accepted"])) * samples * 16 / 2**20
 ds = float(b["solver_rss_mib"]) - float(a["solver_rss_mib"])
 dp = float(b["store_rss_mib"]) - float(a["store_rss_mib"])
 dag = [float(y) - float(x) for x, y in zip(a["agents_rss_mib"].split(), b["agents_rss_mib"].split())]
 print(f"memory from t={ta:.0f} to {tb:.0f} s: fleet-solver {float(a['solver_rss_mib']):.1f} -> "
-      f"{float(b['solver_rss_mib']):.1f} MiB ({ds:+.1f}; pass data kept {kept:.1f} MiB), profile-store "
+      f"{float(b['solver_rss_mib']):.1f} MiB ({ds:+.1f}), profile-store "
       f"{float(a['store_rss_mib']):.1f} -> {float(b['store_rss_mib']):.1f} MiB ({dp:+.1f}), agents "
-      + ", ".join(f"{d:+.1f}" for d in dag) + " MiB")
-ok &= ds <= 32 + kept and dp <= 16 and all(d <= 16 for d in dag)
+      + ", ".join(f"{d:+.1f}" for d in dag) + f" MiB; pass data arrived meanwhile {arrived:.1f} MiB; bound +16 MiB each")
+print("agents from t=%.0f to %.0f s: " % (ta, tb) + ", ".join(f"{x} -> {y}" for x, y in zip(a["agents_rss_mib"].split(), b["agents_rss_mib"].split())) + " MiB")
+ok &= ds <= 16 and dp <= 16 and all(d <= 16 for d in dag)
 sys.exit(0 if ok else 1)
 PY
 kill -TERM "$solver_pid" "$store_pid"; wait "$solver_pid" "$store_pid" || fail "a service did not exit cleanly"

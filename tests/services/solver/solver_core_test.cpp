@@ -11,6 +11,7 @@
 #include "roadfleet/pipeline/pipeline_config.h"
 #include "roadfleet/scenario/scenario.h"
 #include "roadfleet/services/pass_convert.h"
+#include "roadfleet/sqlite/database.h"
 
 using namespace roadfleet;
 using namespace roadfleet::services;
@@ -50,9 +51,10 @@ class SolverCoreTest : public ::testing::Test {
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  std::unique_ptr<SolverCore> make(Recorder& r) {
+  std::unique_ptr<SolverCore> make(Recorder& r, std::size_t max_section_passes = 0) {
     SolverSettings s;
     s.state_db = dir_ / "state.sqlite";
+    s.max_section_passes = max_section_passes;
     // Long enough for every pass of a burst to be ingested (map matching and the
     // wheelbase estimate, up to ~1 s per pass on a loaded machine) before a section is due.
     s.debounce_s = 3.0;
@@ -271,15 +273,59 @@ TEST_F(SolverCoreTest, RevisionsContinueAboveTheStoresAfterTheStateDbIsLost) {
   EXPECT_EQ(rec2.replies[0].profiles()[0].revision(), 9u);
 }
 
+// D21: a solve uses at most max_section_passes passes, read from the state DB; a state
+// file without stored segments (schema 1) has its passes segmented again on start.
+TEST_F(SolverCoreTest, CapLimitsASolveAndAFileWithoutSegmentsIsSegmentedAgain) {
+  const auto& passes = scenario().passes;
+  {
+    Recorder rec;
+    auto core = make(rec, 3);
+    for (const Pass& p : passes) core->on_chunk(to_dds_chunks(p, "t", 100000)[0]);
+    ASSERT_TRUE(core->wait_idle(60s));
+    ASSERT_EQ(rec.acks.size(), 4u);
+    std::size_t inner = 0;
+    for (const auto& p : rec.profiles)
+      if (p.section_id() == "R1/fwd/2") {
+        ++inner;
+        EXPECT_EQ(p.n_passes(), 3u);  // of the 4 that cover it
+        EXPECT_EQ(p.n_vehicles(), 3u);
+      }
+    EXPECT_GE(inner, 1u);
+    EXPECT_GE(core->stats().segments_in_window, 12u);  // headers only: 4 passes x >= 3 sections
+  }
+  {
+    sqlite::Database raw(dir_ / "state.sqlite");
+    raw.exec("DELETE FROM pass_segments");
+  }
+  Recorder rec;
+  auto core = make(rec);  // no cap
+  EXPECT_EQ(core->stats().stored_passes, 4u);
+  EXPECT_GE(core->stats().segments_in_window, 12u);
+  fleet::Query q;
+  q.correlation_id("c-1");
+  q.client_id("test");
+  q.kind("resolve");
+  fleet::Argument a;
+  a.name("section_id");
+  a.value("R1/fwd/2");
+  q.arguments({a});
+  core->on_query(q);
+  ASSERT_TRUE(core->wait_idle(60s));
+  ASSERT_EQ(rec.replies.size(), 1u);
+  ASSERT_EQ(rec.replies[0].profiles().size(), 1u) << rec.replies[0].error();
+  EXPECT_EQ(rec.replies[0].profiles()[0].n_passes(), 4u);
+  EXPECT_EQ(rec.replies[0].profiles()[0].n_vehicles(), 4u);
+}
+
 TEST(SolverStats, HealthCountersNameEveryStatistic) {
   SolverStats s;
   s.passes_accepted = 3;
   s.solve_seconds_total = 1.5;
   s.queue_length = 2;
   const auto h = s.health_counters();
-  ASSERT_EQ(h.size(), 20u);
+  ASSERT_EQ(h.size(), 21u);
   const std::map<std::string, double> m(h.begin(), h.end());
-  EXPECT_EQ(m.size(), 20u);  // distinct names
+  EXPECT_EQ(m.size(), 21u);  // distinct names
   for (const char* hostile : {"chunks_oversized", "chunks_refused", "partial_passes_expired", "passes_conflicting",
                               "resolves_refused", "partial_bytes", "queued_bytes"})
     EXPECT_EQ(m.count(hostile), 1u) << hostile;

@@ -31,7 +31,12 @@ class SolverStateDbTest : public ::testing::Test {
 TEST_F(SolverStateDbTest, RoundTripsPassesSectionsAndCalibrations) {
   {
     SolverStateDb db(file());  // creates var/
-    db.record_pass({"veh-01/1", "veh-01", "half_car", true, "", "csv text"}, 11, {"R1/fwd/0", "R1/fwd/1"});
+    PassSegment s0, s1;
+    s0.pass_id = s1.pass_id = "veh-01/1";
+    s0.vehicle_id = s1.vehicle_id = "veh-01";
+    s0.section_id = "R1/fwd/0";
+    s1.section_id = "R1/fwd/1";
+    db.record_pass({"veh-01/1", "veh-01", "half_car", true, "", "csv text"}, 11, {s0, s1});
     db.record_pass({"veh-02/1", "veh-02", "half_car", false, "sample rate", "ignored"}, 12, {});
     db.record_solve({"R1/fwd/0", 3, false, "solved", 2.5, 4, 2, 99},
                     {{"veh-01", "half_car", {0.1, 1.0 / 3.0, 4e5}, 7, 1e-3, 2}});
@@ -92,4 +97,87 @@ TEST_F(SolverStateDbTest, AdoptsAFileFromBeforeTheSchemaWasVersioned) {
   EXPECT_TRUE(sections[0].dirty);
   sqlite::Database check(file());
   EXPECT_EQ(sqlite::user_version(check), sqlite::latest_version(solver_state_migrations()));
+}
+
+TEST_F(SolverStateDbTest, SegmentsRoundTripExactlyAndHeadersComeWithoutSamples) {
+  PassSegment a;
+  a.pass_id = "veh-01@2026-01-01T10:00:00Z";
+  a.vehicle_id = "veh-01";
+  a.model = VehicleModel::half_car;
+  a.section_id = "R1/fwd/1";
+  a.dt_s = 0.002;
+  a.first_sample = 1234;
+  a.accel_mps2 = {0.1, -1.0 / 3.0, 2e-9};
+  a.pitch_rate_radps = {1e-3, 2e-3, -3e-3};
+  a.front_chainage_m = {100.0, 100.03, 100.06};
+  a.forward = false;
+  a.wheelbase_m = 4.75;
+  a.max_speed_mps = 17.5;
+  a.match_residual_rms_m = 0.4;
+  PassSegment b = a;
+  b.section_id = "R1/fwd/2";
+  b.model = VehicleModel::sprung_mass;
+  b.pitch_rate_radps.clear();
+  {
+    SolverStateDb db(file());
+    db.record_pass({a.pass_id, "veh-01", "half_car", true, "", "csv"}, 11, {a, b});
+  }
+  SolverStateDb db(file());
+  const auto got = db.load_segments("R1/fwd/1", {"nobody", a.pass_id});
+  ASSERT_EQ(got.size(), 1u);  // the unknown pass is skipped
+  const PassSegment& g = got[0];
+  EXPECT_EQ(g.pass_id, a.pass_id);
+  EXPECT_EQ(g.vehicle_id, a.vehicle_id);
+  EXPECT_EQ(g.model, a.model);
+  EXPECT_EQ(g.first_sample, a.first_sample);
+  EXPECT_EQ(g.accel_mps2, a.accel_mps2);  // bit-exact
+  EXPECT_EQ(g.pitch_rate_radps, a.pitch_rate_radps);
+  EXPECT_EQ(g.front_chainage_m, a.front_chainage_m);
+  EXPECT_EQ(g.forward, a.forward);
+  EXPECT_EQ(g.dt_s, a.dt_s);
+  EXPECT_EQ(g.wheelbase_m, a.wheelbase_m);
+  EXPECT_EQ(g.max_speed_mps, a.max_speed_mps);
+  EXPECT_EQ(g.match_residual_rms_m, a.match_residual_rms_m);
+  const auto sm = db.load_segments("R1/fwd/2", {a.pass_id});
+  ASSERT_EQ(sm.size(), 1u);
+  EXPECT_EQ(sm[0].model, VehicleModel::sprung_mass);
+  EXPECT_TRUE(sm[0].pitch_rate_radps.empty());
+  std::vector<PassSegment> headers;
+  db.for_each_segment_header([&](const PassSegment& s) { headers.push_back(s); });
+  ASSERT_EQ(headers.size(), 2u);
+  for (const auto& h : headers) {
+    EXPECT_EQ(h.pass_id, a.pass_id);
+    EXPECT_TRUE(h.accel_mps2.empty());
+  }
+  EXPECT_TRUE(db.passes_without_segments().empty());
+  EXPECT_EQ(db.accepted_passes(), 1u);
+  ASSERT_TRUE(db.find_pass(a.pass_id).has_value());
+  EXPECT_EQ(db.find_pass(a.pass_id)->csv, "csv");
+  EXPECT_FALSE(db.find_pass("nobody").has_value());
+  EXPECT_EQ(db.vehicle_models(), (std::vector<std::pair<std::string, std::string>>{{"veh-01", "half_car"}}));
+}
+
+TEST_F(SolverStateDbTest, ABlobOfTheWrongSizeIsRefused) {
+  PassSegment a;
+  a.pass_id = "p";
+  a.vehicle_id = "v";
+  a.section_id = "s";
+  a.accel_mps2 = a.front_chainage_m = {1.0, 2.0};
+  {
+    SolverStateDb db(file());
+    db.record_pass({"p", "v", "half_car", true, "", "csv"}, 1, {a});
+  }
+  {
+    sqlite::Database raw(file());
+    raw.exec("UPDATE pass_segments SET accel_mps2 = x'0102'");
+  }
+  SolverStateDb db(file());
+  try {
+    db.load_segments("s", {"p"});
+    FAIL() << "no error";
+  } catch (const sqlite::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pass_segments.accel_mps2: 2 bytes, expected 2 samples x 8"),
+              std::string::npos)
+        << e.what();
+  }
 }

@@ -24,9 +24,14 @@
 //    found for an unknown section or one without a profile, internal error if it fails).
 //
 // State DB (state_db.h; SQLite, WAL): passes (accepted with their fleet-pass/1 text,
-// rejected with the reason), pass_sections, sections (revision, dirty), calibrations. On start the
-// accepted passes are segmented again, the book restored and dirty sections re-queued:
-// nothing acked is lost.
+// rejected with the reason), pass_segments (each accepted pass's section segments with
+// their samples), sections (revision, dirty), calibrations. Memory holds no pass data
+// (docs/decisions.md D21): per section the headers of the segments within the pass
+// window (pass, vehicle, model; what scheduling needs), and a solve reads the samples of
+// the passes it uses (section_passes.h: window, at most max_section_passes) from the DB;
+// a pass id's verdict and stored text are looked up in the DB. On start the headers are
+// read back (passes of an older file without segments are segmented again), the book
+// restored and dirty sections re-queued: nothing acked is lost.
 //
 // Revisions never go back (also when the state DB is lost): the service feeds every
 // sample it sees on fleet/section_profiles and fleet/vehicle_calibrations (the store's
@@ -72,6 +77,9 @@ struct SolverSettings {
   /// its newest pass (start time from the pass id); older passes saw the road as it was and
   /// are kept in the store's earlier revisions, not mixed into today's profile. 0: all.
   double pass_window_days = 0.0;
+  /// > 0: a solve uses at most this many of the section's passes in the window, newest
+  /// first one per vehicle in turn (section_passes.h); bounds a solve's memory and time.
+  std::size_t max_section_passes = 0;
   std::chrono::seconds chunk_timeout{600};
   PassLimits limits{};
   ReassemblyLimits partial_limits{};
@@ -104,6 +112,7 @@ struct SolverStats {
   std::size_t partial_passes = 0;
   std::size_t sections_with_data = 0;
   std::size_t stored_passes = 0;       ///< accepted passes in the state DB
+  std::size_t segments_in_window = 0;  ///< segment headers held (all sections, within the pass window)
   std::uint64_t chunks_oversized = 0;  ///< rejected by validate_chunk_size (also in passes_rejected)
   std::uint64_t chunks_refused = 0;    ///< PartialPassesFull: not acked, the agent resends
   std::uint64_t partial_passes_expired = 0;
@@ -117,7 +126,7 @@ struct SolverStats {
   /// passes_duplicate, chunks_received, sections_solved, sections_with_data,
   /// solve_seconds_total, queue_length, partial_passes, chunks_oversized, chunks_refused,
   /// partial_passes_expired, passes_conflicting, resolves_refused, partial_bytes, queued_bytes,
-  /// revisions_learned, revision_conflicts, storage_errors.
+  /// revisions_learned, revision_conflicts, storage_errors, segments_in_window.
   std::vector<std::pair<std::string, double>> health_counters() const;
 };
 
@@ -159,6 +168,7 @@ class SolverCore {
   std::size_t distinct_vehicles_locked(const std::string& section_id) const;
   void solve_one(const Request& request);
   void reply_error(const fleet::Query& q, QueryStatus status, const std::string& error);
+  void add_headers_locked(std::vector<PassSegment> segments);
 
   RoadNetwork net_;
   NetworkProjector projector_;
@@ -174,13 +184,10 @@ class SolverCore {
   std::size_t queued_bytes_ = 0;   // chunk_payload_bytes of chunks_
   bool ingest_busy_ = false, solve_busy_ = false, stop_ = false;
   PassReassembler reassembler_;
-  std::map<std::string, std::vector<PassSegment>> segments_;      // by section
+  std::map<std::string, std::vector<PassSegment>> segments_;      // by section: headers (no samples), in the window
   std::map<std::string, std::chrono::steady_clock::time_point> dirty_;  // section -> last change
   std::set<std::string> waiting_;   // dirty but not solvable yet (too few vehicles)
   std::deque<Request> requests_;    // resolve queries
-  std::map<std::string, bool> verdicts_;            // pass_id -> accepted
-  std::map<std::string, std::string> reasons_;      // pass_id -> rejection reason
-  std::map<std::string, std::size_t> digests_;      // accepted pass_id -> hash of its stored fleet-pass/1 text
   std::map<std::string, VehicleModel, std::less<>> models_;
   std::map<std::string, std::uint32_t> revisions_;
   std::map<std::string, std::uint32_t> calibration_revisions_;

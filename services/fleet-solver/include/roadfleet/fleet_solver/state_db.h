@@ -2,14 +2,18 @@
 // The fleet-solver's state file (libs/sqlite: WAL, busy timeout; schema
 // services/fleet-solver/schema/NNNN_*.sql, version in PRAGMA user_version): what it needs
 // to restart without losing anything it acked. Rows only; SolverCore decides what they mean.
+// Accepted passes keep their fleet-pass/1 text and (schema 2) their section segments, the
+// samples a section solve reads (load_segments) so that the solver need not hold them.
 //
 // Not thread-safe: one thread at a time (SolverCore serializes with its db mutex).
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "roadfleet/pipeline/pass_segment.h"
 #include "roadfleet/sqlite/database.h"
 #include "roadfleet/sqlite/migrations.h"
 
@@ -54,12 +58,31 @@ class SolverStateDb {
 
   /// Every stored pass, one at a time (a pass's text is freed before the next is read).
   void for_each_pass(const std::function<void(const StoredPass&)>& visit);
+  /// The stored pass with this id (its text if accepted); nullopt if never stored.
+  std::optional<StoredPass> find_pass(const std::string& pass_id);
+  /// Number of accepted passes.
+  std::size_t accepted_passes();
+  /// (vehicle_id, model) of every vehicle with an accepted pass.
+  std::vector<std::pair<std::string, std::string>> vehicle_models();
+  /// Accepted passes without stored segments (a file of schema 1, or segments lost).
+  std::vector<std::string> passes_without_segments();
+
+  /// Every stored segment without its samples (the three arrays empty), one at a time:
+  /// what scheduling needs (pass, vehicle, model, section).
+  void for_each_segment_header(const std::function<void(const PassSegment&)>& visit);
+  /// The segments of `section_id` of the given passes, with their samples, in the order
+  /// of `pass_ids` (a pass without a segment there is skipped). Throws sqlite::Error,
+  /// also for a blob whose size does not match its n_samples.
+  std::vector<PassSegment> load_segments(const std::string& section_id, const std::vector<std::string>& pass_ids);
+  /// Stores segments (with their samples; replacing rows of the same section and pass) in one transaction.
+  void add_segments(const std::vector<PassSegment>& segments);
   std::vector<StoredSection> sections();
   std::vector<StoredCalibration> calibrations();
 
-  /// One transaction: the pass (replacing a row of the same id) and, for each section it
-  /// covers, the pass-section link and the section marked dirty.
-  void record_pass(const StoredPass& pass, std::int64_t received_unix_ns, const std::vector<std::string>& section_ids);
+  /// One transaction: the pass (replacing a row of the same id) and, for each segment
+  /// (section it covers), the segment with its samples, the pass-section link and the
+  /// section marked dirty. Segments' pass_id must be pass.pass_id.
+  void record_pass(const StoredPass& pass, std::int64_t received_unix_ns, const std::vector<PassSegment>& segments);
   /// One transaction: the section's row and the calibrations the solve changed.
   void record_solve(const SectionSolve& solve, const std::vector<StoredCalibration>& calibrations);
   /// The section's stored revision becomes max(stored, revision) (a revision learned
