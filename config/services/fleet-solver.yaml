@@ -24,6 +24,4 @@ fleet_solver:
   max_partial_bytes: 268435456   # 256 MiB of chunk payload held for reassembly
   max_queued_bytes: 268435456    # chunk payload waiting for the ingest thread; beyond, DDS flow control holds the agents
   max_pending_resolves: 16       # resolve queries waiting; more are answered "busy"
-  ack_linger_s: 60               # a fleet/pass_acks instance is unregistered this long after its last ack
-                                 # (the topic holds 10 000 instances; a missed ack is resent by the agent)
   revision_sync_s: 3              # listen to the store's section revisions this long before publishing (revisions never go back)

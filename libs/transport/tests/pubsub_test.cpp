@@ -1,8 +1,6 @@
 // In-process DDS tests over the repository QoS profiles, each on its own domain.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <csignal>
 #include <map>
@@ -242,39 +240,6 @@ TEST(TransportPubSub, InstancesDisposeAndDestructionOrder) {
   EXPECT_TRUE(wait_until([&] { return sub->disposed() >= 1; }, 5s));
   p.reset();    // endpoints keep the participant alive
   sub.reset();  // then the reader goes, then (with pub) the participant
-}
-
-// fleet/pass_acks holds 10 000 instances (rf_pass_acks_*): more acks than that flow when
-// the writer unregisters acknowledged instances (the fleet-solver's AckRetirement), at
-// the writer and at a reader that sees them all (an agent reads every vehicle's acks).
-TEST(TransportPubSub, UnregisteredAckInstancesAreFreedPastTheInstanceLimit) {
-  const int domain = test_domain_id(6);
-  constexpr int kAcks = 10'600, kBatch = 400;
-  Participant solver(kQos, profiles::kParticipantUdpLoopback, domain);
-  Participant agent(kQos, profiles::kParticipantUdpLoopback, domain);
-  Publisher<fleet::PassAck> pub(solver, topics::kPassAcks);
-  std::atomic<int> n{0};
-  Subscriber<fleet::PassAck> sub(agent, topics::kPassAcks, [&](const fleet::PassAck&) { ++n; });
-  ASSERT_TRUE(pub.wait_for_matched(1, 10s));
-  fleet::PassAck a;
-  a.vehicle_id("veh-01");
-  a.accepted(true);
-  a.solver_id("fleet-solver-1");
-  for (int first = 0; first < kAcks; first += kBatch) {
-    const int last = std::min(kAcks, first + kBatch);
-    for (int i = first; i < last; ++i) {
-      a.pass_id("veh-01@" + std::to_string(i));
-      ASSERT_TRUE(pub.write(a)) << "ack " << i;
-    }
-    ASSERT_TRUE(wait_until([&] { return n.load() == last; }, 20s)) << n.load() << " of " << last << " acks read";
-    ASSERT_TRUE(pub.wait_for_acknowledgments(10s));
-    for (int i = first; i < last; ++i) {
-      a.pass_id("veh-01@" + std::to_string(i));
-      ASSERT_TRUE(pub.unregister(a)) << "ack " << i;
-    }
-  }
-  EXPECT_EQ(n.load(), kAcks);
-  EXPECT_EQ(sub.received(), static_cast<std::size_t>(kAcks));
 }
 
 TEST(TransportPubSub, UnknownProfilesAreNamed) {

@@ -7,7 +7,6 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include "roadfleet/fleet_solver/ack_retirement.h"
 #include "roadfleet/fleet_solver/solver_core.h"
 #include "roadfleet/pipeline/pipeline_config.h"
 #include "roadfleet/services/service_main.h"
@@ -31,14 +30,13 @@ int main(int argc, char** argv) {
   PipelineConfig pcfg;
   std::vector<Vehicle> known;
   SolverSettings settings;
-  double ack_linger_s = 60;
   auto configure = [&] {
     const ServiceContext ctx = load_service_context(config_file, "fleet_solver");
     keep_freed_memory_for_reuse();
     ctx.check_keys({"service_id", "roads", "pipeline_config", "vehicles", "state_db", "debounce_s",
                     "pass_window_days", "max_section_passes", "chunk_timeout_s", "min_rate_hz", "max_rate_hz", "max_samples",
                     "max_chunk_samples", "max_partial_passes", "max_partial_passes_per_vehicle", "max_partial_bytes",
-                    "max_queued_bytes", "max_pending_resolves", "revision_sync_s", "ack_linger_s"});
+                    "max_queued_bytes", "max_pending_resolves", "revision_sync_s"});
     if (roads.empty()) roads = ctx.get_path("roads");
     if (roads.empty()) throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.roads: missing (or --roads)");
     net = load_road_network(roads);
@@ -73,9 +71,6 @@ int main(int argc, char** argv) {
     settings.revision_sync_s = ctx.get_double("revision_sync_s", 3.0);
     if (!(settings.revision_sync_s >= 0 && settings.revision_sync_s <= 600))
       throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.revision_sync_s: expected seconds in [0, 600]");
-    ack_linger_s = ctx.get_double("ack_linger_s", 60.0);
-    if (!(ack_linger_s >= 1 && ack_linger_s <= 3600))
-      throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.ack_linger_s: expected seconds in [1, 3600]");
     return ServiceIdentity{settings.solver_id, "fleet-solver", ctx.dds, ctx.health_period};
   };
 
@@ -86,14 +81,10 @@ int main(int argc, char** argv) {
     transport::Publisher<fleet::VehicleCalibration> calibrations(participant, transport::topics::kVehicleCalibrations);
     transport::Publisher<fleet::QueryReply> replies(participant, transport::topics::kQueryReplies);
     std::mutex write_mu;
-    // Acked instances are unregistered ack_linger_s after their last ack (ack_retirement.h).
-    AckRetirement retirement(std::chrono::duration_cast<AckRetirement::Clock::duration>(
-        std::chrono::duration<double>(ack_linger_s)));
     SolverOutputs outs;
     outs.ack = [&](const fleet::PassAck& a) {
       std::lock_guard lk(write_mu);
       if (!acks.write(a)) spdlog::warn("ack {}: write failed", a.pass_id());
-      else retirement.written(a.pass_id(), AckRetirement::Clock::now());
     };
     outs.profile = [&](const fleet::SectionProfile& p) {
       std::lock_guard lk(write_mu);
@@ -128,15 +119,6 @@ int main(int argc, char** argv) {
     health.set_state("running");
     bool degraded = false;
     while (!rt.shutdown().wait_for(std::chrono::milliseconds(500))) {
-      {
-        std::lock_guard lk(write_mu);
-        fleet::PassAck key;
-        for (auto& id : retirement.due(AckRetirement::Clock::now())) {
-          key.pass_id(std::move(id));
-          if (!acks.unregister(key)) spdlog::warn("ack {}: unregister failed", key.pass_id());
-        }
-        health.set("ack_instances", static_cast<double>(retirement.pending()));
-      }
       for (const auto& [name, value] : core.stats().health_counters()) health.set(name, value);
       if (core.degraded() != degraded) {  // storage trouble: passes are not acked until it clears
         degraded = !degraded;

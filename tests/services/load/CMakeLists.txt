@@ -9,6 +9,6 @@ add_test(NAME services.load_100_vehicles
                  --fleetctl $<TARGET_FILE:fleetctl> --solver $<TARGET_FILE:fleet-solver>
                  --store $<TARGET_FILE:profile-store> --agents $<TARGET_FILE:load_agents>
                  --source-dir ${PROJECT_SOURCE_DIR})
-# About 4-5 minutes: 210 s of release, the drain and the fleet's simulation; RSS flat from
-# 70 s on (run_load.sh). Disabled until the fleet-solver kept no pass data in memory (D21).
+# About 5 minutes: the fleet's simulation, 240 s of release and the drain; RSS flat from
+# 110 s on (run_load.sh). It was disabled until the fleet-solver kept no pass data in memory (D21).
 set_tests_properties(services.load_100_vehicles PROPERTIES LABELS "load" TIMEOUT 480)

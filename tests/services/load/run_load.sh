@@ -7,17 +7,18 @@
 #     stored in the solver's state DB (accepted rows = released);
 #  2. rate held: accepted passes/s over the release window >= 90 % of R, and the solver's
 #     queue at the end of it no longer than R x 10 s;
-#  3. memory flat once steady: steady is from 1/3 of T on (every section then has more
-#     passes than the fleet-solver's max_section_passes, so its solves no longer grow, and
-#     every service has met every kind of work); from there to the end of the release the
+#  3. memory flat once steady: steady is from max(T/3, N/R + 10 s) on (every vehicle has
+#     driven once, so per-vehicle state - calibrations, their DDS instances - is complete,
+#     and every section has more passes than the fleet-solver's max_section_passes, so its
+#     solves no longer grow); from there to the end of the release the
 #     VmRSS of the fleet-solver, the profile-store and each agent grows by <= 16 MiB, small
 #     against the pass data arriving meanwhile (printed: 16 bytes per sample, acceleration
 #     and pitch rate; ~47 MiB in the default run). The solver keeps no pass data in memory
 #     (docs/decisions.md D21).
 # Usage: run_load.sh --fleetctl F --solver S --store P --agents A --source-dir DIR
-#          [--vehicles 100] [--processes 4] [--rate 1] [--duration-s 210] [--keep]
+#          [--vehicles 100] [--processes 4] [--rate 1] [--duration-s 240] [--keep]
 set -euo pipefail
-vehicles=100 processes=4 rate=1 duration=210 keep_always=0
+vehicles=100 processes=4 rate=1 duration=240 keep_always=0
 while [[ $# -gt 0 ]]; do
   case $1 in
     --fleetctl) fleetctl=$2 ;; --solver) solver=$2 ;; --store) store=$2 ;; --agents) agents=$2 ;;
@@ -136,16 +137,17 @@ stored=$(sqlite3 "$work/solver.sqlite" "SELECT count(*) FROM passes WHERE accept
 echo "zero loss: $released passes released, $stored accepted passes in the solver's state DB"
 [[ $stored == "$released" ]] || fail "state DB holds $stored accepted passes, $released released"
 
-python3 - "$work/rss.csv" "$rate" "$duration" "$samples" <<'PY' || fail "rate or memory check"
+python3 - "$work/rss.csv" "$rate" "$duration" "$samples" "$vehicles" <<'PY' || fail "rate or memory check"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-rate, duration, samples = float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+rate, duration, samples, vehicles = float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5])
+steady = max(duration / 3, vehicles / rate + 10)
 def at(t):  # last sample at or before t
     best = rows[0]
     for r in rows:
         if float(r["t_s"]) <= t: best = r
     return best
-a, b = at(duration / 3), at(duration)
+a, b = at(steady), at(duration)
 ta, tb = float(a["t_s"]), float(b["t_s"])
 acc = (int(b["passes_accepted"]) - int(a["passes_accepted"])) / (tb - ta)
 ok = True
