@@ -17,11 +17,12 @@ namespace roadfleet::services {
 namespace {
 using Clock = std::chrono::steady_clock;
 
-/// The segment without its samples: what the solver keeps in memory (D21).
+/// The segment without its samples: what the solver keeps in memory (D21). (Move-assigned
+/// empty vectors: `= {}` would keep the capacity, i.e. the samples' memory.)
 PassSegment header_only(PassSegment s) {
-  s.accel_mps2 = {};
-  s.pitch_rate_radps = {};
-  s.front_chainage_m = {};
+  s.accel_mps2 = std::vector<double>();
+  s.pitch_rate_radps = std::vector<double>();
+  s.front_chainage_m = std::vector<double>();
   return s;
 }
 
