@@ -11,6 +11,8 @@ fleet_solver:
   debounce_s: 1.0                # a section is solved this long after its last new pass
   pass_window_days: 30           # solve from the passes of the 30 days before a section's newest (0: all);
                                  # older campaigns stay in the store's earlier revisions
+  max_section_passes: 32         # a solve uses at most this many of a section's passes in the window, newest first
+                                 # one per vehicle in turn (0: all); bounds a solve's memory and time (D24)
   chunk_timeout_s: 600           # partial (chunked) passes dropped after this; the agent resends
   min_rate_hz: 100               # accepted sample rates (fleet-pass/1: 100 Hz - 5 kHz)
   max_rate_hz: 5000

@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     const ServiceContext ctx = load_service_context(config_file, "fleet_solver");
     keep_freed_memory_for_reuse();
     ctx.check_keys({"service_id", "roads", "pipeline_config", "vehicles", "state_db", "debounce_s",
-                    "pass_window_days", "chunk_timeout_s", "min_rate_hz", "max_rate_hz", "max_samples",
+                    "pass_window_days", "max_section_passes", "chunk_timeout_s", "min_rate_hz", "max_rate_hz", "max_samples",
                     "max_chunk_samples", "max_partial_passes", "max_partial_passes_per_vehicle", "max_partial_bytes",
                     "max_queued_bytes", "max_pending_resolves", "revision_sync_s"});
     if (roads.empty()) roads = ctx.get_path("roads");
@@ -48,6 +48,10 @@ int main(int argc, char** argv) {
     settings.solver_id = ctx.get_string("service_id", ctx.dds.service_id("fleet_solver", "fleet-solver-1"));
     settings.debounce_s = ctx.get_double("debounce_s", 1.0);
     settings.pass_window_days = ctx.get_double("pass_window_days", 0.0);
+    const long long max_section_passes = ctx.get_int("max_section_passes", 0);
+    if (max_section_passes < 0)
+      throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.max_section_passes: must be >= 0 (0: no cap)");
+    settings.max_section_passes = static_cast<std::size_t>(max_section_passes);
     settings.chunk_timeout = std::chrono::seconds(ctx.get_int("chunk_timeout_s", 600));
     settings.limits.min_rate_hz = ctx.get_double("min_rate_hz", 100.0);
     settings.limits.max_rate_hz = ctx.get_double("max_rate_hz", 5000.0);
