@@ -316,7 +316,8 @@
 
     <!-- ================= fleet/pass_acks: reliable, keyed by pass_id ================= -->
     <!-- Volatile: an agent that restarts republishes unacked passes and is acked again.
-         Writers should unregister an acked pass instance to free it. -->
+         Writers do not unregister acked instances: with Fast DDS 2.9.1 a reliable reader
+         received nothing after the first unregister (docs/topics.md, D24). -->
     <data_writer profile_name="rf_pass_acks_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
