@@ -20,8 +20,12 @@ target_link_libraries(campaign_matrix PRIVATE roadfleet::campaign roadfleet::pip
                       Threads::Threads)
 target_compile_options(campaign_matrix PRIVATE -Wall -Wextra)
 # Sanity of the matrix on the first 3 tuning campaigns (no accuracy targets yet).
-add_test(NAME campaign_matrix_sanity
-         COMMAND campaign_matrix --config config/studies/campaign_matrix.yaml --set tune --only 3 --threads 2
-                 --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_matrix_sanity --check
+# Three tuning campaigns (S2: sprung masses; S4: mixed, SNR 300, junction; S6: mixed,
+# SNR 1000, IRI -9 % in every section before D22), with limits they meet since D22
+# (measured: 39 sections, median 1.5 %, bias -0.5 %; before D22: median 1.3 %, bias -2.5 %).
+add_test(NAME campaign_matrix_tuning_accuracy
+         COMMAND campaign_matrix --config config/studies/campaign_matrix.yaml --seeds 2 4 6 --threads 2
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_matrix_tuning_accuracy --check
+                 --max-median-error 0.02 --max-abs-bias 0.015
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(campaign_matrix_sanity PROPERTIES LABELS accuracy TIMEOUT 600)
+set_tests_properties(campaign_matrix_tuning_accuracy PROPERTIES LABELS accuracy TIMEOUT 900)

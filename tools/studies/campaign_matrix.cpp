@@ -388,6 +388,8 @@ struct Args {
   double min_length_m = 50.0;
   bool write_campaigns = false;
   bool check = false;
+  double max_median_error = kNaN;  ///< --check: the "all" group's median IRI error must not exceed this
+  double max_abs_bias = kNaN;      ///< --check: nor its |signed bias| this
   std::vector<std::uint64_t> seeds;  ///< instead of the set's
   Diagnosis diagnosis;
 };
@@ -482,6 +484,13 @@ int run(const Args& a) {
     const bool ok = g.solved > 0 && g.failed == 0 && std::isfinite(g.iri_err_median) && std::isfinite(g.rho_median) &&
                     std::isfinite(g.datum_ratio_median) && fs::exists(out / "summary.md") &&
                     fs::exists(out / "summary.csv");
+    const bool within = !(g.iri_err_median > a.max_median_error) && !(std::abs(g.iri_bias) > a.max_abs_bias);
+    if (ok && !within) {
+      std::fprintf(stderr, "campaign_matrix --check: IRI error median %s (limit %s), bias %s (limit +-%s)\n",
+                   pct(g.iri_err_median).c_str(), pct(a.max_median_error).c_str(), pct(g.iri_bias).c_str(),
+                   pct(a.max_abs_bias).c_str());
+      return 1;
+    }
     if (!ok) {
       std::fprintf(stderr, "campaign_matrix --check: failed (solved %zu, failed campaigns %zu, medians %s/%s/%s)\n",
                    g.solved, g.failed, fmt(g.iri_err_median).c_str(), fmt(g.rho_median).c_str(),
@@ -519,6 +528,8 @@ int main(int argc, char** argv) {
   app.add_option("--snr", a.diagnosis.snr, "diagnosis: replace every campaign's SNR (inf: noise-free)");
   app.add_option("--gnss-sigma", a.diagnosis.gnss_sigma_m, "diagnosis: replace every campaign's GNSS error (m)");
   app.add_flag("--check", a.check, "exit 1 unless sections were solved and the figures are finite");
+  app.add_option("--max-median-error", a.max_median_error, "--check: limit on the median IRI error (fraction)");
+  app.add_option("--max-abs-bias", a.max_abs_bias, "--check: limit on |IRI bias| (fraction)");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::warn);
   try {

@@ -77,7 +77,8 @@ ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, co
   const bool refinable = profile_data.model == VehicleModel::half_car &&
                          o.consensus.mode == ConsensusMode::Improved && o.refine_min_band_snr > 0;
   const double snr = refinable ? median_band_snr(passes, o.profile_shortest_wavelength_m) : 0.0;
-  if (!(snr >= o.refine_min_band_snr)) return solve_consensus_two_band(profile_data, calibration_data, o.consensus);
+  if (!refinable || !(snr >= o.refine_min_band_snr))
+    return solve_consensus_two_band(profile_data, calibration_data, o.consensus);
   // Clean passes: continue on the profile band from the calibration band's result.
   const ConsensusResult calibrated = solve_consensus(calibration_data, o.consensus);
   ConsensusOptions refine = o.consensus;

@@ -84,9 +84,10 @@ TEST(FleetConsensus, ContinuesOnTheProfileBandOnlyWhenThePassesAreClean) {
   EXPECT_EQ(r_noisy.stop_reason.find("continued on the profile band"), std::string::npos) << r_noisy.stop_reason;
   EXPECT_NE(r_clean.stop_reason.find("continued on the profile band"), std::string::npos) << r_clean.stop_reason;
   // Clean passes: the continued search ends no worse on the profile band than the
-  // calibration band's parameters would.
+  // calibration band's parameters would. 0 switches the continuation off.
   o.refine_min_band_snr = 0;
   const ConsensusResult r_two_band = solve_fleet_consensus(clean, o);
+  EXPECT_EQ(r_two_band.stop_reason.find("continued on the profile band"), std::string::npos) << r_two_band.stop_reason;
   std::printf("clean passes: J on the profile band %.5f continued, %.5f two-band\n", r_clean.objective,
               r_two_band.objective);
   EXPECT_LE(r_clean.objective, r_two_band.objective * (1 + 1e-9));
