@@ -5,7 +5,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # Debian libcpp-httplib-dev
 
 add_library(roadfleet_fleet_web_core STATIC src/fleet_view.cpp src/web_json.cpp src/web_server.cpp
-            src/store_query_client.cpp)
+            src/store_query_client.cpp src/web_exports.cpp)
 target_include_directories(roadfleet_fleet_web_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(roadfleet_fleet_web_core PUBLIC roadfleet::service_common roadfleet::export roadfleet::geo
                       PkgConfig::CPP_HTTPLIB spdlog::spdlog nlohmann_json::nlohmann_json)

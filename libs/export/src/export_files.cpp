@@ -7,9 +7,8 @@
 #include <map>
 #include <stdexcept>
 
-#include "roadfleet/export/erd.h"
 #include "roadfleet/export/iri_report.h"
-#include "roadfleet/export/profile_points.h"
+#include "roadfleet/export/profile_export_files.h"
 #include "roadfleet/export/profile_run.h"
 #include "roadfleet/export/section_plot.h"
 #include "roadfleet/vehicle/vehicle_parameters.h"
@@ -77,6 +76,8 @@ void write_file(const std::filesystem::path& path, const std::string& content) {
   o.close();
   if (!o) throw std::runtime_error(path.string() + ": cannot write");
 }
+
+void write_export_file(const std::filesystem::path& out, const ExportFile& f) { write_file(out / f.path, f.content); }
 
 std::vector<std::string> parameter_columns(std::span<const VehicleExport> vehicles) {
   std::vector<std::string> cols = vehicle_parameter_names(VehicleModel::half_car);
@@ -198,24 +199,17 @@ ExportSummary write_export(const std::filesystem::path& out, std::span<const Sec
     write_file(out / "plots" / (stem + ".svg"), section_plot_svg(s));
     ++summary.profiles;
     if (s.elevation_m.size() >= 2) {
-      const ProfileRun run = section_run(s);
-      write_file(out / "erd" / "sections" / (stem + ".erd"),
-                 erd_text(run, erd_section_title(run, s.section_id), s.updated_unix_ns));
+      write_export_file(out, section_erd_file(s));
       ++summary.erd_sections;
     }
   }
   const std::vector<ProfileRun> runs = road_profile_runs(sections);
-  // Runs per lane, to name a lane's files (one run: no part number).
-  std::map<std::string, std::size_t> runs_per_lane, part;
-  for (const auto& r : runs) ++runs_per_lane[road_file_stem(r.road_id, r.direction)];
-  for (const auto& r : runs) {
-    const std::string lane = road_file_stem(r.road_id, r.direction);
-    const std::string name = runs_per_lane[lane] == 1 ? lane : lane + "_part" + std::to_string(++part[lane]);
-    write_file(out / "erd" / "roads" / (name + ".erd"), erd_text(r, erd_road_title(r)));
+  for (const auto& f : road_erd_files(runs)) {
+    write_export_file(out, f);
     ++summary.erd_roads;
   }
   for (const auto& interval : kIriReportIntervals) {
-    write_file(out / "iri" / ("iri_" + std::string(interval.name) + ".csv"), iri_report_csv(runs, interval.length_m));
+    write_export_file(out, iri_report_file(runs, interval));
     for (const auto& r : runs) summary.iri_intervals += iri_intervals(r, interval.length_m).size();
   }
   write_file(out / "vehicles.csv", vehicles_csv(vehicles));
@@ -224,13 +218,10 @@ ExportSummary write_export(const std::filesystem::path& out, std::span<const Sec
     const nlohmann::json geo = sections_geojson(*net, sections, &summary.not_in_network);
     summary.geojson_features = geo["features"].size();
     write_file(out / "sections.geojson", geo.dump(1) + "\n");
-    // Point files per lane, of the roads in the network.
-    std::map<std::string, std::vector<ProfileRun>> lanes;
-    for (const auto& r : runs)
-      if (net->find(r.road_id)) lanes[road_file_stem(r.road_id, r.direction)].push_back(r);
-    if (!lanes.empty()) fs::create_directories(out / "points");
-    for (const auto& [lane, lane_runs] : lanes) {
-      write_file(out / "points" / (lane + ".csv"), profile_points_csv(*net->find(lane_runs.front().road_id), lane_runs));
+    const auto points = profile_points_files(*net, runs);
+    if (!points.empty()) fs::create_directories(out / "points");
+    for (const auto& f : points) {
+      write_export_file(out, f);
       ++summary.point_files;
     }
   }

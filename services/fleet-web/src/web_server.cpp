@@ -12,6 +12,7 @@
 
 #include "roadfleet/geo/road_network.h"
 #include "roadfleet/export/export_files.h"
+#include "roadfleet/fleet_web/web_exports.h"
 #include "roadfleet/store/unix_time.h"
 
 namespace roadfleet::fleet_web {
@@ -48,6 +49,31 @@ std::optional<double> number_param(const httplib::Request& req, const char* name
   if (used != v.size() || !std::isfinite(x))
     throw HttpError{400, std::string("parameter '") + name + "': expected a number in m/km, got '" + v + "'"};
   return x;
+}
+
+std::optional<int> int_param(const httplib::Request& req, const char* name) {
+  if (!req.has_param(name) || req.get_param_value(name).empty()) return std::nullopt;
+  const std::string v = req.get_param_value(name);
+  std::size_t used = 0;
+  int x = 0;
+  try {
+    x = std::stoi(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != v.size())
+    throw HttpError{400, std::string("parameter '") + name + "': expected an integer, got '" + v.substr(0, 64) + "'"};
+  return x;
+}
+
+std::string text_param(const httplib::Request& req, const char* name) {
+  return req.has_param(name) ? req.get_param_value(name) : std::string();
+}
+
+/// A profile download (web_exports.h) as an attachment.
+void send_download(httplib::Response& res, const Download& d) {
+  res.set_header("Content-Disposition", "attachment; filename=\"" + d.file_name + "\"");
+  res.set_content(d.body, d.content_type);
 }
 
 SectionFilter filter_of(const httplib::Request& req) {
@@ -102,6 +128,9 @@ struct WebServer::Impl {
       } catch (const HttpError& e) {
         res.status = e.status;
         res.set_content(json{{"error", e.message}}.dump(), kJson);
+      } catch (const DownloadError& e) {
+        res.status = e.status();
+        res.set_content(json{{"error", e.what()}}.dump(), kJson);
       } catch (const std::exception& e) {
         spdlog::warn("fleet-web: {}: {}", req.path, e.what());
         res.status = 500;
@@ -205,6 +234,30 @@ struct WebServer::Impl {
       const auto r = section_of(req);
       if (r.elevations_m.empty()) throw HttpError{404, "section '" + r.section_id + "' has no profile samples"};
       res.set_content(section_plot_svg(r), "image/svg+xml");
+    });
+    // Profile exports (web_exports.h): per section, per lane, per road or the network.
+    const RoadNetwork* net = view.network() ? &*view.network() : nullptr;
+    get("/api/section/downloads", [this, net](const httplib::Request& req, httplib::Response& res) {
+      res.set_content(section_downloads_json(view.sections(), section_of(req), net).dump(), kJson);
+    });
+    get("/api/section/profile.erd", [this](const httplib::Request& req, httplib::Response& res) {
+      send_download(res, section_erd(section_of(req)));
+    });
+    get("/api/section/iri.csv", [this](const httplib::Request& req, httplib::Response& res) {
+      send_download(res, section_iri_csv(section_of(req), text_param(req, "interval")));
+    });
+    get("/api/section/points.csv", [this, net](const httplib::Request& req, httplib::Response& res) {
+      send_download(res, section_points_csv(net, section_of(req)));
+    });
+    get("/api/road/profile.erd", [this](const httplib::Request& req, httplib::Response& res) {
+      send_download(res, road_erd(view.sections(), text_param(req, "road"), text_param(req, "direction"), int_param(req, "part")));
+    });
+    get("/api/road/iri.csv", [this](const httplib::Request& req, httplib::Response& res) {
+      send_download(res, road_iri_csv(view.sections(), text_param(req, "road"), text_param(req, "direction"),
+                             text_param(req, "interval")));
+    });
+    get("/api/road/points.csv", [this, net](const httplib::Request& req, httplib::Response& res) {
+      send_download(res, road_points_csv(net, view.sections(), text_param(req, "road"), text_param(req, "direction")));
     });
     get("/api/section/history", [this](const httplib::Request& req, httplib::Response& res) {
       res.set_content(history_json(required_param(req, "id")).dump(), kJson);

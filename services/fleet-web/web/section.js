@@ -12,6 +12,11 @@
     ["api/section?" + q, "JSON (with samples)"], ["api/section/profile.csv?" + q, "profile CSV"],
     ["api/section/plot.svg?" + q, "plot SVG"], ["api/section/history?" + q, "history JSON"],
   ].map(([u, t]) => `<a href="${u}">${t}</a>`).join(" ");
+  // Profile exports as fleetctl export writes them (ERD, IRI at report intervals, lat/lon
+  // points): the section's own and its lane's, links from api/section/downloads.
+  const exportLinks = (list) => list.map((d) =>
+    `<a class="rf-download" data-kind="${rf.esc(d.kind)}" href="${rf.esc(d.href)}" download="${rf.esc(d.file_name)}" ` +
+    `title="${rf.esc(d.file_name)}">${rf.esc(d.label)}</a>`).join(" ");
 
   // RMS spread of the passes about the consensus (named band_uncertainty_m before pass_spread_rms_m).
   const spreadOf = (x) => x.pass_spread_rms_m !== undefined ? x.pass_spread_rms_m : x.band_uncertainty_m;
@@ -35,6 +40,10 @@
       ["revision", `<span id="revision">${s.revision}</span>, ${rf.time(s.updated_unix_ns)}`],
     ];
     document.getElementById("facts").innerHTML = rows.map(([k, v]) => `<tr><th>${k}</th><td>${v}</td></tr>`).join("");
+    const d = await rf.fetchJson("api/section/downloads?" + q);
+    document.getElementById("exports").innerHTML = d.section.length
+      ? `section: ${exportLinks(d.section)}<br>road ${rf.esc(s.road_id)} ${rf.esc(s.direction)}: ${exportLinks(d.lane)}`
+      : "no profile to export";
     if (s.n_samples > 0) document.getElementById("profile-plot").innerHTML = await rf.fetchText("api/section/plot.svg?" + q);
     else document.getElementById("profile-plot").textContent = "no profile samples";
 

@@ -28,6 +28,8 @@
 //       and in/mi (iri_report.h).
 //   OUT/points/<road_file_stem>.csv (given a road network)   every profile sample of the
 //       joined runs with its lat/lon on the road (profile_points.h).
+//   The erd/, iri/ and points/ files are named and written by profile_export_files.h, which
+//   fleet-web's download endpoints use too (the same bytes under the same names).
 //
 // Absent values (NaN, empty, nullopt; see section_export.h) are empty cells in CSV and
 // null in GeoJSON: every column and key is there whatever the source. Numbers are

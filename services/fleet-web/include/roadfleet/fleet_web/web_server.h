@@ -13,6 +13,13 @@
 //   /api/section?id=R1/fwd/3   one section with its samples
 //   /api/section/profile.csv?id=, /api/section/plot.svg?id=   libs/export profile file and plot
 //   /api/section/history?id=   IRI over revisions (profile store's history query, else seen here)
+//   /api/section/downloads?id= the profile downloads of the section and its lane (links)
+//   /api/section/profile.erd?id=, /api/section/iri.csv?id=&interval=10m|100m|0.1mi,
+//   /api/section/points.csv?id=                  a section's ERD, IRI intervals, GIS points
+//   /api/road/profile.erd?road=&direction=[&part=k], /api/road/points.csv?road=&direction=
+//                              a lane's sections joined (as fleetctl export's erd/roads, points/)
+//   /api/road/iri.csv?interval=[&road=][&direction=]   IRI intervals (iri/iri_<interval>.csv)
+//   (web_exports.h: the libs/export writers of fleetctl export)
 //   /api/vehicles, /api/vehicles.csv   calibrations
 //   /api/services              last fleet/health of every service
 // A bad parameter is 400 naming it and what was expected; an unknown section 404.
