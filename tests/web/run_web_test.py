@@ -4,16 +4,22 @@
 Starts profile-store, fleet-solver, fleet-web and one vehicle-agent per vehicle of
 tests/services/e2e/small_scenario.yaml (500 m road, 4 half-cars) on a private loopback
 DDS domain, waits for the stored sections, asks the solver to re-solve one section (so
-its history has at least two revisions), then loads the pages in headless Chromium and checks what
+its history has at least two revisions) while the section page and the map are open in headless
+Chromium (DevTools protocol over a pipe, cdp.py), then loads the pages again and checks what
 the browser rendered (the DOM after the scripts ran):
+  0. live: the open section page shows the new revision and one more history point, the open
+     map a new data version, without a reload (the same document; they poll /api/version);
   1. map: one section shape (path.rf-section) per section of /api/sections.geojson, as
      many as the sections stored, the legend, the section list; filtered by IRI through
      its address (?iri_min=median), as many shapes as /api/sections?iri_min= returns;
   2. section page: the profile plot (libs/export SVG: consensus path) and the IRI
      history plot with one point per revision (>= 2), the IRI shown as the API gives it;
+     its export links (ERD, IRI 10 m / 100 m / 0.1 mi, points; section and lane), each
+     answering with its format;
   3. fleet page: one row per calibrated vehicle, a row per service on fleet/health;
   4. clean shutdown (every service exits 0 on SIGTERM).
-Screenshots of the three pages are kept in --artefacts (the build tree).
+Screenshots of the three pages, and of the live section page after the update
+(section_live.png), are kept in --artefacts (the build tree).
 Exit 77 (CTest SKIP_RETURN_CODE) when Chromium cannot start, with the reason.
 Python standard library only.
 """
@@ -30,6 +36,8 @@ import time
 import urllib.parse
 import urllib.request
 
+import cdp
+
 SKIP = 77
 
 
@@ -42,10 +50,13 @@ def main():
     os.makedirs(a.artefacts, exist_ok=True)
     work = tempfile.mkdtemp(prefix="rf_web.")
     procs = []  # (name, Popen)
+    browsers = []
     ok = False
     try:
-        ok = run(a, work, procs)
+        ok = run(a, work, procs, browsers)
     finally:
+        for b in browsers:
+            b.close()
         for _, p in procs:
             if p.poll() is None:
                 p.send_signal(signal.SIGTERM)
@@ -83,7 +94,7 @@ def get(url, timeout=5):
         return json.loads(r.read().decode())
 
 
-def run(a, work, procs):
+def run(a, work, procs, browsers):
     # 0. Can Chromium start at all?
     profile_dir = os.path.join(work, "chromium")
     try:
@@ -164,11 +175,29 @@ def run(a, work, procs):
     rev1 = next(s["revision"] for s in sections if s["section_id"] == sid)
     print("fleet-web holds %d section(s); re-solving %s (revision %d)" % (len(sections), sid, rev1))
 
+    # Live pages: the section page and the map stay open in one browser (DevTools protocol
+    # over a pipe, cdp.py) while the section gets a new revision; they must show it without
+    # a reload (the pages poll /api/version).
+    live = cdp.Browser(a.chromium, os.path.join(work, "chromium-live"))
+    browsers.append(live)
+    q = "id=" + urllib.parse.quote(sid, safe="")
+    n_revs1 = len(get(base + "api/section/history?" + q)["revisions"])
+    points_js = "document.querySelectorAll('#history-plot .rf-point').length"
+    sec_tab = live.open(base + "section.html?" + q, height=1500)
+    if not live.wait_for(sec_tab, "(document.getElementById('revision') || {}).textContent === '%d' && %s === %d"
+                         % (rev1, points_js, n_revs1), 60):
+        fail("live section page: revision %d with %d history point(s) not rendered within 60 s" % (rev1, n_revs1))
+    map_tab = live.open(base)
+    if not live.wait_for(map_tab, "document.body.dataset.sectionsDrawn === '%d'" % len(sections), 60):
+        fail("live map: %d sections not drawn within 60 s" % len(sections))
+    map_version1 = live.eval(map_tab, "document.body.dataset.dataVersion")
+    for tab in (sec_tab, map_tab):  # a reload would lose this
+        live.eval(tab, "window.rfSameDocument = true")
+
     # A second revision of one section: the history plot then has two points.
     r = subprocess.run([a.fleetctl, "resolve", sid, "--timeout", "60"], capture_output=True, text=True, env=env)
     if r.returncode != 0:
         fail("fleetctl resolve %s: %s %s" % (sid, r.stdout, r.stderr))
-    q = "id=" + urllib.parse.quote(sid, safe="")
     for _ in range(100):
         s = get(base + "api/section?" + q)
         if s["revision"] > rev1:
@@ -176,6 +205,26 @@ def run(a, work, procs):
         time.sleep(0.2)
     else:
         fail("the re-solved revision of %s did not reach fleet-web" % sid)
+    t_api = time.time()
+    n_revs2 = len(get(base + "api/section/history?" + q)["revisions"])
+    shown = live.wait_for(sec_tab, "window.rfSameDocument === true && document.getElementById('revision').textContent"
+                          " === '%d' && %s === %d" % (s["revision"], points_js, n_revs2), 30)
+    t_sec = time.time() - t_api
+    live.screenshot(sec_tab, os.path.join(a.artefacts, "section_live.png"))
+    if not shown:
+        fail("live section page: revision %d (%d history points) not shown within 30 s without a reload; shows %s"
+             % (s["revision"], n_revs2, live.eval(sec_tab, "[window.rfSameDocument, document.getElementById('revision')"
+                                                           ".textContent, %s]" % points_js)))
+    map_version2 = live.wait_for(map_tab, "window.rfSameDocument === true && document.body.dataset.dataVersion !== '%s'"
+                                 " && document.body.dataset.sectionsDrawn === '%d' && document.body.dataset.dataVersion"
+                                 % (map_version1, len(sections)), 30)
+    t_map = time.time() - t_api
+    if not map_version2:
+        fail("live map: data version still %s 30 s after the new revision (no reload)" % map_version1)
+    print("live pages (no reload): section page showed revision %d -> %d, history points %d -> %d, %.1f s after "
+          "fleet-web had it; map data version %s -> %s after %.1f s"
+          % (rev1, s["revision"], n_revs1, n_revs2, t_sec, map_version1, map_version2, t_map))
+    live.close()
     history = get(base + "api/section/history?" + q)
     revs = [r["revision"] for r in history["revisions"]]
     if revs != list(range(1, s["revision"] + 1)) or history["source"] != "profile-store" or len(revs) < 2:
@@ -231,6 +280,22 @@ def run(a, work, procs):
           % (sid, consensus, points, iri.group(1) if iri else None, want))
     if consensus < 1 or points != len(revs) or not iri or iri.group(1) != want:
         fail("section page: %d profile paths, %d history points, IRI %s" % (consensus, points, iri and iri.group(1)))
+    # 2b. Its profile exports: every link the page rendered answers with its file.
+    downloads = get(base + "api/section/downloads?" + q)
+    links = re.findall(r'<a class="rf-download" data-kind="(\w+)" href="([^"]+)"', dom)
+    kinds = {}
+    for kind, href in links:
+        with urllib.request.urlopen(base + href.replace("&amp;", "&"), timeout=10) as resp:
+            body = resp.read().decode()
+        first = body.split("\n", 1)[0]
+        expect = "ERDFILEV2.00" if kind == "erd" else ("road_id,direction,interval_m" if kind == "iri" else "section_id,chainage_m,lat_deg")
+        if not first.startswith(expect):
+            fail("section page export %s (%s): first line %r" % (href, kind, first[:80]))
+        kinds[kind] = kinds.get(kind, 0) + 1
+    print("section page: %d export links (%s), each answered with its format" % (len(links), kinds))
+    if len(links) != len(downloads["section"]) + len(downloads["lane"]) or kinds != {"erd": 2, "iri": 6, "points": 2}:
+        fail("section page: %d export links %s, API lists %d + %d" % (len(links), kinds, len(downloads["section"]),
+                                                                      len(downloads["lane"])))
 
     # 3. The fleet page.
     r = chromium(a, profile_dir, base + "fleet.html", screenshot=os.path.join(a.artefacts, "fleet.png"))
@@ -260,6 +325,6 @@ def run(a, work, procs):
 if __name__ == "__main__":
     try:
         sys.exit(main())
-    except Fail as e:
+    except (Fail, cdp.CdpError) as e:
         print("FAIL:", e)
         sys.exit(1)

@@ -61,6 +61,7 @@ rf.live = async function (periodMs, refresh, withHealth) {
       if (v !== seen) {
         seen = v;
         await refresh();
+        document.body.dataset.dataVersion = v;  // what the page shows (the browser test watches it)
         rf.setStatus("updated " + new Date().toLocaleTimeString() + " (data version " + v + ")", false);
       }
     } catch (e) {
