@@ -366,48 +366,6 @@ TEST_F(ProfileStoreProcess, StoresListsShowsSurvivesRestartAndRepublishes) {
   EXPECT_EQ(stop_store(), 0);
 }
 
-// Figures, not assertions (run with --gtest_also_run_disabled_tests): 1000 sections of
-// 400 samples published to the real store; time until all are stored (health counter),
-// then `fleetctl sections --json` (one reply of ~6.5 MB) and `show` wall times.
-TEST_F(ProfileStoreProcess, DISABLED_IngestAndQueryFigures) {
-  constexpr int kMany = 1000;
-  const fs::path log = dir_ / "fleetctl.log";
-  start_store();
-  transport::Participant solver(dds_);
-  ASSERT_TRUE(wait_health(solver, "profiles_stored", 0, 20s));
-  transport::Publisher<fleet::SectionProfile> pub(solver, transport::topics::kSectionProfiles);
-  ASSERT_TRUE(pub.wait_for_matched(1, 10s));
-  std::vector<fleet::SectionProfile> v;
-  for (int i = 0; i < kMany; ++i) {
-    auto s = make_section(i, 1);
-    std::vector<double> z(400);
-    for (std::size_t k = 0; k < z.size(); ++k) z[k] = 1e-3 * std::sin(0.05 * static_cast<double>(k) + i);
-    s.elevations_m(z);
-    s.pass_spread_m(std::vector<double>(400, 1e-4));
-    v.push_back(s);
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  for (const auto& s : v) ASSERT_TRUE(pub.write(s));
-  const auto t1 = std::chrono::steady_clock::now();
-  ASSERT_TRUE(wait_health(solver, "revisions", kMany, 120s));
-  const auto t2 = std::chrono::steady_clock::now();
-  auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-  std::printf("publish %d sections: %.3f s; all stored after %.3f s (%.0f sections/s; health period 0.5 s)\n", kMany,
-              secs(t0, t1), secs(t0, t2), kMany / secs(t0, t2));
-  for (int rep = 0; rep < 3; ++rep) {
-    const auto a = std::chrono::steady_clock::now();
-    const auto r = fleetctl({"sections", "--json"}, log);
-    const auto b = std::chrono::steady_clock::now();
-    ASSERT_EQ(r.rc, 0);
-    const auto c = std::chrono::steady_clock::now();
-    const auto r2 = fleetctl({"show", "R1/fwd/500", "--json"}, log);
-    const auto d = std::chrono::steady_clock::now();
-    ASSERT_EQ(r2.rc, 0);
-    std::printf("fleetctl sections --json (%zu sections): %.3f s; show: %.3f s\n", json::parse(r.out).size(),
-                secs(a, b), secs(c, d));
-  }
-}
-
 // Configuration errors stop the store at once with exit 3 (bad configuration) and a message
 // naming the key or file; a store file that cannot be opened is a runtime failure (exit 1).
 TEST_F(ProfileStoreProcess, BadConfigurationIsAClearError) {
