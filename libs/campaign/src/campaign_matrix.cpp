@@ -128,15 +128,14 @@ CampaignMatrixSpec load_campaign_matrix(const std::filesystem::path& path) {
   const YAML::Node root = load_yaml_file(path);
   const YAML::Node node = root["campaign_matrix"];
   if (!node || !node.IsMap()) throw std::runtime_error(source + ": expected a map 'campaign_matrix:'");
-  static const std::set<std::string> known{
-      "families", "vehicles", "passes_per_vehicle", "reverse_probability", "road_classes", "road_length_m",
-      "turn_deg", "network_probability", "second_road_length_m", "branch_road_length_m", "section_length_m",
-      "speed_modes", "speed_mps", "min_speed_band_mps", "stop_and_go_speed_mps", "snr_power_ratios",
-      "sample_rates_hz", "gnss_rates_hz", "gauss_markov_probability", "gnss_sigma_m", "gnss_tau_s",
-      "gnss_speed_error_mps", "tuning_seeds", "heldout_seeds"};
-  for (const auto& kv : node)
-    if (!known.count(kv.first.as<std::string>()))
-      throw std::runtime_error(source + ": campaign_matrix: unknown key '" + kv.first.as<std::string>() + "'");
+  reject_unknown_keys(node,
+                      {"families", "vehicles", "passes_per_vehicle", "reverse_probability", "road_classes",
+                       "road_length_m", "turn_deg", "network_probability", "second_road_length_m",
+                       "branch_road_length_m", "section_length_m", "speed_modes", "speed_mps", "min_speed_band_mps",
+                       "stop_and_go_speed_mps", "snr_power_ratios", "sample_rates_hz", "gnss_rates_hz",
+                       "gauss_markov_probability", "gnss_sigma_m", "gnss_tau_s", "gnss_speed_error_mps",
+                       "tuning_seeds", "heldout_seeds"},
+                      source, "campaign_matrix");
   const Reader r(node, source);
   CampaignMatrixSpec m;
   m.families = r.weights("families", m.families, [](const std::string& s) { return parse_fleet_family(s); });

@@ -247,7 +247,8 @@ TEST(CampaignMatrix, ProjectConfigLoadsWithDisjointSeeds) {
     load_campaign_matrix(bad);
     ADD_FAILURE();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown key 'vehicle'"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind(bad.string() + ":2: campaign_matrix.vehicle: unknown key (expected families, vehicles,", 0), 0u)
+        << e.what();
   }
   fs::remove(bad);
 }

@@ -182,17 +182,14 @@ ScenarioConfig load_scenario_config(const std::filesystem::path& path) {
   const std::string source = path.string();
   const YAML::Node root = load_yaml_file(path);
   const YAML::Node node = root["scenario"] ? root["scenario"] : root;
-  static const std::vector<std::string> known{
-      "road_id", "road_length_m", "turn_deg", "origin_lat_deg", "origin_lon_deg", "heading_deg", "section_length_m",
-      "road_class", "model", "vehicles", "passes_per_vehicle", "reverse_passes_per_vehicle", "parameter_spread", "wheelbase_m", "speed_min_mps", "speed_max_mps",
-      "sample_rate_hz", "gps_rate_hz", "gps_error_m", "gps_speed_error_mps", "snr_power_ratio", "max_start_offset_m",
-      "start_utc_date", "seed", "drive_seed", "deteriorated_sections", "deterioration_factor", "potholes_per_section",
-      "pothole_depth_m"};
-  for (const auto& kv : node) {
-    const auto key = kv.first.as<std::string>();
-    if (std::find(known.begin(), known.end(), key) == known.end())
-      throw std::runtime_error(source + ": unknown key '" + key + "'");
-  }
+  reject_unknown_keys(node,
+                      {"road_id", "road_length_m", "turn_deg", "origin_lat_deg", "origin_lon_deg", "heading_deg",
+                       "section_length_m", "road_class", "model", "vehicles", "passes_per_vehicle",
+                       "reverse_passes_per_vehicle", "parameter_spread", "wheelbase_m", "speed_min_mps",
+                       "speed_max_mps", "sample_rate_hz", "gps_rate_hz", "gps_error_m", "gps_speed_error_mps",
+                       "snr_power_ratio", "max_start_offset_m", "start_utc_date", "seed", "drive_seed",
+                       "deteriorated_sections", "deterioration_factor", "potholes_per_section", "pothole_depth_m"},
+                      source, root["scenario"] ? "scenario" : "");
   ScenarioConfig c;
   std::string road_class = to_string(c.road_class), model = std::string(to_string(c.model)), snr = "100";
   read_field(node, "road_id", c.road_id, source);

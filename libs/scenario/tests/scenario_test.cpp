@@ -84,7 +84,15 @@ TEST(Scenario, ConfigErrorsNameTheKey) {
     load_scenario_config(path);
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("colour"), std::string::npos);
+    EXPECT_EQ(std::string(e.what()).rfind(path.string() + ":3: scenario.colour: unknown key (expected road_id, road_length_m,", 0), 0u)
+        << e.what();
+  }
+  std::ofstream(path) << "vehicles: 4\nseeds: 2\n";  // keys at the top level, no scenario: map
+  try {
+    load_scenario_config(path);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(path.string() + ":2: seeds: unknown key (expected road_id,", 0), 0u) << e.what();
   }
   std::ofstream(path) << "scenario:\n  vehicles: 4\n  road_class: Q\n";
   EXPECT_THROW(load_scenario_config(path), std::runtime_error);
