@@ -15,36 +15,12 @@
 #     fleetctl-admin can (status 0);
 #  5. clean shutdown: every service exits 0 on SIGTERM.
 # Prints the probes' figures.
-set -euo pipefail
-while [[ $# -gt 0 ]]; do
-  case $1 in
-    --fleetctl) fleetctl=$2 ;; --solver) solver=$2 ;; --agent) agent=$2 ;; --store) store=$2 ;;
-    --probe) probe=$2 ;; --source-dir) src=$2 ;; *) echo "unknown argument $1"; exit 2 ;;
-  esac
-  shift 2
-done
-for arg in fleetctl solver agent store probe; do
-  [[ -x ${!arg:-} ]] || { echo "run_security.sh: --$arg: executable missing or not found"; exit 2; }
-done
-[[ -d ${src:-} ]] || { echo "run_security.sh: --source-dir: directory missing or not found"; exit 2; }
+source "$(dirname "$0")/../harness.sh"
+harness_init security 53 "fleetctl solver agent store probe" "" "$@"
+harness_log_lines=12
 command -v openssl > /dev/null || { echo "run_security.sh: openssl missing (tools/setup.sh installs it)"; exit 2; }
-export ROADFLEET_DDS_DOMAIN=$(( ($$ + 53) % 230 ))
 export ROADFLEET_DDS_PROFILE=rf_participant_udp_loopback
 unset ROADFLEET_DDS_SECURITY_ROLE
-work=$(mktemp -d /tmp/rf_security.XXXXXX)
-pids=()
-keep=1
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  if [[ $keep == 0 ]]; then rm -rf "$work"; else echo "logs kept in $work"; fi
-}
-trap cleanup EXIT
-fail() { { echo "FAIL: $*"; for f in "$work"/*.log; do echo "== $f"; grep -v "partly covered" "$f" | tail -n 12; done; } >&2; exit 1; }
-stop() {  # stop PID NAME: SIGTERM, wait, require exit 0
-  kill -TERM "$1"; local rc=0; wait "$1" || rc=$?
-  [[ $rc == 0 ]] || fail "$2 exited with $rc after SIGTERM"
-}
 field() { sed -n "s/.*\b$1=\([0-9]*\).*/\1/p" <<< "$2"; }  # field NAME LINE
 probe() {  # probe LOG ARGS...: the probe's result line (Fast DDS logs to stdout too: kept in LOG)
   local log=$1; shift

@@ -10,34 +10,9 @@
 #     campaign: correlation 0.93-0.97, IRI error 4-6 %);
 #  4. a Cyclone DDS late joiner receives fleet/section_profiles with the values fleetctl shows;
 #  5. clean shutdown: every process exits 0 on SIGTERM.
-set -euo pipefail
-while [[ $# -gt 0 ]]; do
-  case $1 in
-    --fleetctl) fleetctl=$2 ;; --solver) solver=$2 ;; --agent) agent=$2 ;; --store) store=$2 ;;
-    --cyclone) cyclone=$2 ;; --source-dir) src=$2 ;; *) echo "unknown argument $1"; exit 2 ;;
-  esac
-  shift 2
-done
 # Every part is required (built by tests/services/e2e/CMakeLists.txt): a missing one fails.
-for arg in fleetctl solver agent store cyclone; do
-  [[ -x ${!arg:-} ]] || { echo "run_e2e.sh: --$arg: executable missing or not found"; exit 2; }
-done
-[[ -d ${src:-} ]] || { echo "run_e2e.sh: --source-dir: directory missing or not found"; exit 2; }
-export ROADFLEET_DDS_DOMAIN=$(( ($$ + 31) % 230 ))
-work=$(mktemp -d /tmp/rf_e2e.XXXXXX)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  if [[ ${keep:-0} == 0 ]]; then rm -rf "$work"; else echo "logs kept in $work"; fi
-}
-trap cleanup EXIT
-keep=1
-fail() { echo "FAIL: $*"; for f in "$work"/*.log; do echo "== $f"; grep -v "partly covered" "$f" | tail -n 15; done; exit 1; }
-stop() {  # stop PID NAME: SIGTERM, wait, require exit 0
-  kill -TERM "$1"; local rc=0; wait "$1" || rc=$?
-  [[ $rc == 0 ]] || fail "$2 exited with $rc after SIGTERM"
-}
+source "$(dirname "$0")/../../harness.sh"
+harness_init e2e 31 "fleetctl solver agent store cyclone" "" "$@"
 wait_log() {  # wait_log FILE PATTERN SECONDS
   for _ in $(seq 1 $(( $3 * 10 ))); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done
   fail "'$2' not seen in $1 within $3 s"

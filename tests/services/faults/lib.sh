@@ -1,38 +1,19 @@
 # Shared by the fault tests (sourced): arguments, a private DDS domain, a work dir,
 # service configs written there, start/stop helpers and log-based waits.
 #   --fleetctl --solver --agent --store EXE   --source-dir REPO
-set -euo pipefail
-while [[ $# -gt 0 ]]; do
-  case $1 in
-    --fleetctl) fleetctl=$2 ;; --solver) solver=$2 ;; --agent) agent=$2 ;; --store) store=$2 ;;
-    --source-dir) src=$2 ;; *) echo "unknown argument $1"; exit 2 ;;
-  esac
-  shift 2
-done
-for arg in fleetctl solver agent store; do
-  [[ -x ${!arg:-} ]] || { echo "$0: --$arg: executable missing or not found"; exit 2; }
-done
-[[ -d ${src:-} ]] || { echo "$0: --source-dir: directory missing or not found"; exit 2; }
-src=$(cd "$src" && pwd)
+source "$(dirname "${BASH_SOURCE[0]}")/../../harness.sh"
+harness_init faults "${domain_salt:-57}" "fleetctl solver agent store" "" "$@"
+harness_log_lines=12
 here=$src/tests/services/faults
-# A private domain per run (parallel sessions and tests must not cross-talk).
-export ROADFLEET_DDS_DOMAIN=$(( ($$ + ${domain_salt:-57}) % 230 ))
-work=$(mktemp -d /tmp/rf_faults.XXXXXX)
 declare -A pid_of=()
 mounts=()
-keep=1
-cleanup() {
+cleanup() {  # the harness's cleanup for processes by name and the test mounts
   for n in "${!pid_of[@]}"; do kill -KILL "${pid_of[$n]}" 2>/dev/null || true; done
   for n in "${!pid_of[@]}"; do wait "${pid_of[$n]}" 2>/dev/null || true; done
   for m in "${mounts[@]}"; do umount "$m" 2>/dev/null || umount -l "$m" 2>/dev/null || true; done
-  if [[ $keep == 0 ]]; then rm -rf "$work"; else echo "logs kept in $work"; fi
+  if [[ $keep == 0 && $keep_always == 0 ]]; then rm -rf "$work"; else echo "logs kept in $work"; fi
 }
 trap cleanup EXIT
-fail() {
-  echo "FAIL: $*"
-  for f in "$work"/*.log; do [[ -f $f ]] && { echo "== $f"; grep -v "partly covered" "$f" | tail -n 12; }; done
-  exit 1
-}
 log() { echo "[$(date +%H:%M:%S)] $*"; }
 
 # Service YAMLs in the work dir: short resend interval, chunked passes (a kill mid-pass

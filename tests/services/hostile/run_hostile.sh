@@ -3,35 +3,9 @@
 # the cases): profile-store and fleet-solver on a unique loopback domain with small limits
 # (so that the caps are reached quickly), the hostile participant, then a clean shutdown.
 # Usage: run_hostile.sh --fleetctl F --solver S --store P --hostile H --source-dir DIR [--keep]
-set -euo pipefail
-keep_always=0
-while [[ $# -gt 0 ]]; do
-  case $1 in
-    --fleetctl) fleetctl=$2 ;; --solver) solver=$2 ;; --store) store=$2 ;; --hostile) hostile=$2 ;;
-    --source-dir) src=$2 ;; --keep) keep_always=1; shift; continue ;; *) echo "unknown argument $1"; exit 2 ;;
-  esac
-  shift 2
-done
-for arg in fleetctl solver store hostile; do
-  [[ -x ${!arg:-} ]] || { echo "run_hostile.sh: --$arg: executable missing or not found"; exit 2; }
-done
-[[ -d ${src:-} ]] || { echo "run_hostile.sh: --source-dir: directory missing or not found"; exit 2; }
-src=$(cd "$src" && pwd)
-export ROADFLEET_DDS_DOMAIN=$(( ($$ + 71) % 230 ))
-work=$(mktemp -d /tmp/rf_hostile.XXXXXX)
-pids=()
-keep=1
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  if [[ $keep == 0 && $keep_always == 0 ]]; then rm -rf "$work"; else echo "logs kept in $work"; fi
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*"; for f in "$work"/*.log; do echo "== $f"; tail -n 20 "$f"; done; exit 1; }
-stop() {  # stop PID NAME: SIGTERM, wait, require exit 0
-  kill -TERM "$1"; local rc=0; wait "$1" || rc=$?
-  [[ $rc == 0 ]] || fail "$2 exited with $rc after SIGTERM"
-}
+source "$(dirname "$0")/../../harness.sh"
+harness_init hostile 71 "fleetctl solver store hostile" "" "$@"
+harness_log_lines=20
 echo "domain $ROADFLEET_DDS_DOMAIN, work dir $work"
 "$fleetctl" simulate --out "$work/sc" --config "$src/tests/services/e2e/small_scenario.yaml" > "$work/simulate.log" 2>&1
 pass=$(ls "$work"/sc/passes/*.csv | head -n 1)

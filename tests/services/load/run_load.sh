@@ -13,32 +13,9 @@
 #     pitch rate, chainage of each pass's section segments).
 # Usage: run_load.sh --fleetctl F --solver S --store P --agents A --source-dir DIR
 #          [--vehicles 100] [--processes 4] [--rate 1] [--duration-s 180] [--keep]
-set -euo pipefail
-vehicles=100 processes=4 rate=1 duration=180 keep_always=0
-while [[ $# -gt 0 ]]; do
-  case $1 in
-    --fleetctl) fleetctl=$2 ;; --solver) solver=$2 ;; --store) store=$2 ;; --agents) agents=$2 ;;
-    --source-dir) src=$2 ;; --vehicles) vehicles=$2 ;; --processes) processes=$2 ;; --rate) rate=$2 ;;
-    --duration-s) duration=$2 ;; --keep) keep_always=1; shift; continue ;; *) echo "unknown argument $1"; exit 2 ;;
-  esac
-  shift 2
-done
-for arg in fleetctl solver store agents; do
-  [[ -x ${!arg:-} ]] || { echo "run_load.sh: --$arg: executable missing or not found"; exit 2; }
-done
-[[ -d ${src:-} ]] || { echo "run_load.sh: --source-dir: directory missing or not found"; exit 2; }
-src=$(cd "$src" && pwd)
-export ROADFLEET_DDS_DOMAIN=$(( ($$ + 113) % 230 ))
-work=$(mktemp -d /tmp/rf_load.XXXXXX)
-pids=()
-keep=1
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  if [[ $keep == 0 && $keep_always == 0 ]]; then rm -rf "$work"; else echo "logs kept in $work"; fi
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*"; for f in "$work"/*.log; do echo "== $f"; tail -n 15 "$f"; done; exit 1; }
+vehicles=100 processes=4 rate=1 duration=180
+source "$(dirname "$0")/../../harness.sh"
+harness_init load 113 "fleetctl solver store agents" "vehicles processes rate duration-s=duration" "$@"
 rss() { awk '/^VmRSS:/ { printf "%.1f", $2 / 1024 }' "/proc/$1/status" 2>/dev/null || echo -1; }
 
 # The fleet: N half-cars, one pass each over a 300 m road (3 sections), 500 Hz, 1 Hz GPS.
