@@ -7,8 +7,8 @@
 namespace roadfleet::fleet_web {
 
 SectionRevision revision_of(const SectionProfileRecord& r) {
-  return {r.revision, r.updated_unix_ns, r.iri_m_per_km, r.pass_spread_rms_m, r.iso8608_class, r.n_vehicles,
-          r.n_passes};
+  return {r.revision,          r.updated_unix_ns, r.iri_m_per_km, r.iri_low_m_per_km, r.iri_high_m_per_km,
+          r.pass_spread_rms_m, r.iso8608_class,   r.n_vehicles,   r.n_passes};
 }
 
 FleetView::FleetView(std::optional<RoadNetwork> network) : network_(std::move(network)) {}

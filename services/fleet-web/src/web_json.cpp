@@ -154,6 +154,8 @@ json revision_json(const SectionRevision& r) {
   return {{"revision", r.revision},
           {"updated_unix_ns", r.updated_unix_ns},
           {"iri_m_per_km", finite_or_null(r.iri_m_per_km)},
+          {"iri_low_m_per_km", finite_or_null(r.iri_low_m_per_km)},
+          {"iri_high_m_per_km", finite_or_null(r.iri_high_m_per_km)},
           {"pass_spread_rms_m", r.pass_spread_rms_m},
           {"iso8608_class", r.iso8608_class},
           {"n_vehicles", r.n_vehicles},

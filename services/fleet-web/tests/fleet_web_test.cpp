@@ -248,6 +248,7 @@ TEST_F(WebServerTest, HistoryFromTheStoreCachedPerRevisionElseSeenHere) {
   EXPECT_EQ(h["source"], "profile-store");
   ASSERT_EQ(h["revisions"].size(), 2u);
   EXPECT_DOUBLE_EQ(h["revisions"][0]["iri_m_per_km"].get<double>(), 2.0);
+  EXPECT_TRUE(h["revisions"][0]["iri_low_m_per_km"].is_null());  // the store's record carries none
   get_json("/api/section/history?id=R1/fwd/1");
   EXPECT_EQ(history_calls_, 1);  // same latest revision: cached
   view_->put(profile("R1", "fwd", 1, 3.3, 3));
@@ -258,8 +259,17 @@ TEST_F(WebServerTest, HistoryFromTheStoreCachedPerRevisionElseSeenHere) {
   h = get_json("/api/section/history?id=R1/rev/1");
   EXPECT_EQ(h["source"], "fleet-web");
   EXPECT_NE(h["note"].get<std::string>().find("no reply"), std::string::npos);
-  EXPECT_EQ(h["revisions"].size(), 1u);
+  ASSERT_EQ(h["revisions"].size(), 1u);
   EXPECT_EQ(server_->history_queries_failed(), 1u);
+  // The interval of a revision seen here reaches the history plot's bars.
+  auto with_interval = profile("R1", "rev", 1, 5.5, 2);
+  with_interval.iri_low_m_per_km(4.9);
+  with_interval.iri_high_m_per_km(6.1);
+  view_->put(with_interval);
+  h = get_json("/api/section/history?id=R1/rev/1");
+  ASSERT_EQ(h["revisions"].size(), 2u);
+  EXPECT_DOUBLE_EQ(h["revisions"][1]["iri_low_m_per_km"].get<double>(), 4.9);
+  EXPECT_DOUBLE_EQ(h["revisions"][1]["iri_high_m_per_km"].get<double>(), 6.1);
 }
 
 TEST_F(WebServerTest, VersionVehiclesAndStaticFiles) {

@@ -10,6 +10,7 @@
 // copies. version() grows by one with every accepted section or calibration,
 // health_version() with every health sample, so pages poll them to know when to fetch again.
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -28,6 +29,9 @@ struct SectionRevision {
   std::uint32_t revision = 0;
   std::int64_t updated_unix_ns = 0;
   double iri_m_per_km = 0.0;
+  /// The IRI's 90 % interval; NaN: not carried by this revision.
+  double iri_low_m_per_km = std::numeric_limits<double>::quiet_NaN();
+  double iri_high_m_per_km = std::numeric_limits<double>::quiet_NaN();
   double pass_spread_rms_m = 0.0;
   std::string iso8608_class;
   std::uint32_t n_vehicles = 0;
