@@ -205,11 +205,20 @@ def run(a, work, procs, browsers):
         time.sleep(0.2)
     else:
         fail("the re-solved revision of %s did not reach fleet-web" % sid)
-    t_api = time.time()
+    # The solver may publish once more right after (a solve queued meanwhile): wait until the
+    # revision held no change for 3 s; t_api is when fleet-web got the last one.
+    t_api, stable = time.time(), 0
+    while stable < 6:
+        time.sleep(0.5)
+        s2 = get(base + "api/section?" + q)
+        if s2["revision"] != s["revision"]:
+            s, t_api, stable = s2, time.time(), 0
+        else:
+            stable += 1
     n_revs2 = len(get(base + "api/section/history?" + q)["revisions"])
     shown = live.wait_for(sec_tab, "window.rfSameDocument === true && document.getElementById('revision').textContent"
                           " === '%d' && %s === %d" % (s["revision"], points_js, n_revs2), 30)
-    t_sec = time.time() - t_api
+    t_sec = float(live.eval(sec_tab, "document.body.dataset.refreshedUnixMs")) / 1000 - t_api
     live.screenshot(sec_tab, os.path.join(a.artefacts, "section_live.png"))
     if not shown:
         fail("live section page: revision %d (%d history points) not shown within 30 s without a reload; shows %s"
@@ -218,11 +227,11 @@ def run(a, work, procs, browsers):
     map_version2 = live.wait_for(map_tab, "window.rfSameDocument === true && document.body.dataset.dataVersion !== '%s'"
                                  " && document.body.dataset.sectionsDrawn === '%d' && document.body.dataset.dataVersion"
                                  % (map_version1, len(sections)), 30)
-    t_map = time.time() - t_api
+    t_map = float(live.eval(map_tab, "document.body.dataset.refreshedUnixMs")) / 1000 - t_api
     if not map_version2:
         fail("live map: data version still %s 30 s after the new revision (no reload)" % map_version1)
-    print("live pages (no reload): section page showed revision %d -> %d, history points %d -> %d, %.1f s after "
-          "fleet-web had it; map data version %s -> %s after %.1f s"
+    print("live pages (no reload): section page showed revision %d -> %d, history points %d -> %d, drawn %.1f s after "
+          "the test saw fleet-web have it (0.5 s polling); map data version %s -> %s, drawn after %.1f s"
           % (rev1, s["revision"], n_revs1, n_revs2, t_sec, map_version1, map_version2, t_map))
     live.close()
     history = get(base + "api/section/history?" + q)

@@ -61,7 +61,9 @@ rf.live = async function (periodMs, refresh, withHealth) {
       if (v !== seen) {
         seen = v;
         await refresh();
-        document.body.dataset.dataVersion = v;  // what the page shows (the browser test watches it)
+        // What the page shows and when it was drawn (the browser test watches them).
+        document.body.dataset.dataVersion = v;
+        document.body.dataset.refreshedUnixMs = Date.now();
         rf.setStatus("updated " + new Date().toLocaleTimeString() + " (data version " + v + ")", false);
       }
     } catch (e) {
