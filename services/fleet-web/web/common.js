@@ -61,6 +61,9 @@ rf.live = async function (periodMs, refresh, withHealth) {
       if (v !== seen) {
         seen = v;
         await refresh();
+        // What the page shows and when it was drawn (the browser test watches them).
+        document.body.dataset.dataVersion = v;
+        document.body.dataset.refreshedUnixMs = Date.now();
         rf.setStatus("updated " + new Date().toLocaleTimeString() + " (data version " + v + ")", false);
       }
     } catch (e) {
