@@ -97,6 +97,7 @@ struct Diagnosis {
   bool truth_templates = false;  ///< the true half-cars are the search's start templates
   double snr = kNaN;             ///< replaces the drawn SNR (inf: noise-free)
   double gnss_sigma_m = kNaN;    ///< replaces the drawn GNSS error
+  double refine_min_band_snr = kNaN;  ///< replaces calibration_refine_min_band_snr (D22)
 };
 
 CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, const PipelineConfig& given_config,
@@ -115,6 +116,7 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
     run.generate_s = std::chrono::duration<double>(t1 - t0).count();
 
     PipelineConfig config = given_config;
+    if (!std::isnan(diagnosis.refine_min_band_snr)) config.calibration_refine_min_band_snr = diagnosis.refine_min_band_snr;
     CalibrationBook book = make_calibration_book(config);
     if (diagnosis.known_vehicles) add_known_vehicles(campaign.vehicles, book, config);
     if (diagnosis.truth_templates) {
@@ -526,6 +528,8 @@ int main(int argc, char** argv) {
   app.add_flag("--truth-templates", a.diagnosis.truth_templates,
                "diagnosis: the true half-cars replace the search's start templates");
   app.add_option("--snr", a.diagnosis.snr, "diagnosis: replace every campaign's SNR (inf: noise-free)");
+  app.add_option("--refine-min-band-snr", a.diagnosis.refine_min_band_snr,
+                 "replaces the pipeline's calibration_refine_min_band_snr (D22; 50 switches the continuation on)");
   app.add_option("--gnss-sigma", a.diagnosis.gnss_sigma_m, "diagnosis: replace every campaign's GNSS error (m)");
   app.add_flag("--check", a.check, "exit 1 unless sections were solved and the figures are finite");
   app.add_option("--max-median-error", a.max_median_error, "--check: limit on the median IRI error (fraction)");
