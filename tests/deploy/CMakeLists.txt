@@ -7,7 +7,7 @@ set(_deploy_args --fleetctl $<TARGET_FILE:fleetctl> --solver $<TARGET_FILE:fleet
 # Only the LAN profile is a test so far: with the cellular profile (multihost_test.sh
 # --profile cellular) the depot's fleet-solver is never matched through the discovery server
 # across namespaces (README "Deploying"); the cellular profile is tested in process
-# (TransportNetwork.CellularProfileCarriesDataThroughTheDiscoveryServer).
+# (TransportNetwork.DISABLED_CellularProfileCarriesDataThroughTheDiscoveryServer, disabled: see README).
 add_test(NAME deploy.multihost_lan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh --profile lan ${_deploy_args})
 set_tests_properties(deploy.multihost_lan PROPERTIES LABELS "deploy;services" TIMEOUT 900 SKIP_RETURN_CODE 77
                      RUN_SERIAL TRUE)

@@ -78,7 +78,9 @@ TEST(FleetConsensus, ContinuesOnTheProfileBandOnlyWhenThePassesAreClean) {
   EXPECT_GT(snr_clean, 10 * kRefineMinBandSnr);
 
   FleetConsensusOptions o;
+  EXPECT_EQ(o.refine_min_band_snr, 0.0) << "off by default (D22)";
   o.consensus.half_car_initial = fleet[0];
+  o.refine_min_band_snr = kRefineMinBandSnr;
   const ConsensusResult r_noisy = solve_fleet_consensus(noisy, o);
   const ConsensusResult r_clean = solve_fleet_consensus(clean, o);
   EXPECT_EQ(r_noisy.stop_reason.find("continued on the profile band"), std::string::npos) << r_noisy.stop_reason;

@@ -18,7 +18,7 @@
 // then the consensus profile is computed with those parameters at
 // profile_shortest_wavelength_m.
 //
-// Noise-adaptive refinement (docs/decisions.md D22). Where the sensors are clean, the
+// Noise-adaptive refinement (docs/decisions.md D22; off by default, see there). Where the sensors are clean, the
 // calibration band is too long: the 1.5 m band leaves the search a shallow valley along
 // which every vehicle's unsprung mass and tyre stiffness grow together (wheel hop kept,
 // the tyre-deflection term of Eq. 31 shrunk), and a search from the templates settles
@@ -44,7 +44,8 @@ namespace roadfleet {
 
 /// Default shortest wavelength of the calibration band (see above).
 inline constexpr double kCalibrationShortestWavelength_m = 1.5;
-/// Default band SNR above which the search continues on the profile band (see above).
+/// Band SNR above which the search continues on the profile band when switched on (see
+/// above); off by default (0), as measured on the held-out seeds (docs/decisions.md D22).
 inline constexpr double kRefineMinBandSnr = 50.0;
 
 struct FleetConsensusOptions {
@@ -57,8 +58,8 @@ struct FleetConsensusOptions {
   /// 0 calibrates on the profile band.
   double calibration_shortest_wavelength_m = kCalibrationShortestWavelength_m;
   /// Half-car, improved mode: continue the search on the profile band when the passes'
-  /// median band SNR there (median_band_snr) is at least this; 0: never.
-  double refine_min_band_snr = kRefineMinBandSnr;
+  /// median band SNR there (median_band_snr) is at least this; 0 (default): never.
+  double refine_min_band_snr = 0.0;
   /// Speed that sets the band limits (cut-off = kBandLimitSpeedMargin x speed / shortest
   /// wavelength); 0: the passes' highest speed from their chainage (max_speed_mps).
   double max_speed_mps = 0.0;

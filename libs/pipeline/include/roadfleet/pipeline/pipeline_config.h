@@ -77,7 +77,7 @@ struct PipelineConfig {
   /// Half-car search continued on the profile band when the passes' median band SNR
   /// is at least this (consensus/fleet_consensus.h, D22; kRefineMinBandSnr is the value
   /// measured there); 0, the default: never (it overshoots on near-nominal fleets).
-  double calibration_refine_min_band_snr = 0.0;
+  double calibration_refine_min_band_snr = FleetConsensusOptions{}.refine_min_band_snr;
   double settle_time_s = 0.3;         ///< InverseOptions::settle_time_s
   /// remove_drift cut-off (drift_removal.h): 100 m keeps the IRI band 1.3-30 m (gain 0.9999 at 30 m).
   double drift_cutoff_wavelength_m = kDriftCutoffWavelength_m;
