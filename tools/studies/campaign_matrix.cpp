@@ -38,7 +38,6 @@
 #include "roadfleet/campaign/campaign_matrix.h"
 #include "roadfleet/pipeline/evaluation.h"
 #include "roadfleet/pipeline/known_vehicles.h"
-#include "roadfleet/roughness/iri.h"
 #include "roadfleet/pipeline/pipeline_config.h"
 #include "roadfleet/pipeline/section_solver.h"
 
@@ -194,16 +193,8 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
         row.datum_bound_m = s.gnss.sigma_m / std::sqrt(static_cast<double>(std::max<std::size_t>(1, r.n_passes)));
         row.datum_ratio = std::abs(row.offset_m) / row.datum_bound_m;
         double sum = 0;
-        for (const auto& p : r.pass_profiles_m) {
-          std::vector<double> d(p.size()), e(p.size());
-          const bool rev = r.section.direction == TravelDirection::reverse;
-          for (std::size_t j = 0; j < p.size(); ++j) {
-            const std::size_t k = rev ? p.size() - 1 - j : j;
-            d[j] = rev ? r.chainage_m.back() - r.chainage_m[k] : r.chainage_m[k] - r.chainage_m.front();
-            e[j] = p[k];
-          }
-          sum += iri_m_per_km(d, e);
-        }
+        for (const auto& p : r.pass_profiles_m)
+          sum += iri_in_direction(r.chainage_m, p, r.section.direction == TravelDirection::reverse);
         if (!r.pass_profiles_m.empty()) row.iri_pass_mean = sum / static_cast<double>(r.pass_profiles_m.size());
         ++run.solved;
         run.solved_expected += is_expected;

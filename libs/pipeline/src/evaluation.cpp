@@ -19,17 +19,6 @@ namespace roadfleet {
 
 namespace {
 
-double iri_in_direction(std::span<const double> chainage_m, std::span<const double> elevation_m, bool reverse) {
-  const std::size_t n = chainage_m.size();
-  std::vector<double> d(n), e(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    const std::size_t k = reverse ? n - 1 - j : j;
-    d[j] = reverse ? chainage_m.back() - chainage_m[k] : chainage_m[k] - chainage_m.front();
-    e[j] = elevation_m[k];
-  }
-  return iri_m_per_km(d, e);
-}
-
 std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> out;
   std::string f;
@@ -51,6 +40,17 @@ double parse_number(const std::string& s, const std::string& where) {
 }
 
 }  // namespace
+
+double iri_in_direction(std::span<const double> chainage_m, std::span<const double> elevation_m, bool reverse) {
+  const std::size_t n = chainage_m.size();
+  std::vector<double> d(n), e(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t k = reverse ? n - 1 - j : j;
+    d[j] = reverse ? chainage_m.back() - chainage_m[k] : chainage_m[k] - chainage_m.front();
+    e[j] = elevation_m[k];
+  }
+  return iri_m_per_km(d, e);
+}
 
 SectionEvaluation evaluate_profile(const std::string& section_id, std::span<const double> chainage_m,
                                    std::span<const double> elevation_m, const RoadProfile& truth, bool reverse) {

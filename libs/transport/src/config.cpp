@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "roadfleet/transport/names.h"
@@ -34,18 +35,24 @@ std::string scalar(const YAML::Node& parent, const char* key, const std::string&
   return s;
 }
 
-int parse_domain(const std::string& text, const std::string& origin, const YAML::Node& node,
-                 const std::string& field) {
+// The integer `text` is, if it is one in [lo, hi]; else nullopt.
+std::optional<int> integer_in(const std::string& text, long lo, long hi) {
   std::size_t used = 0;
   long v = -1;
   try {
     v = std::stol(text, &used);
   } catch (const std::exception&) {
-    used = 0;
+    return std::nullopt;
   }
-  if (used != text.size() || v < 0 || v > kMaxDomainId)
-    fail(origin, node, field, "must be an integer in 0.." + std::to_string(kMaxDomainId) + " (got '" + text + "')");
+  if (used != text.size() || v < lo || v > hi) return std::nullopt;
   return static_cast<int>(v);
+}
+
+int parse_domain(const std::string& text, const std::string& origin, const YAML::Node& node,
+                 const std::string& field) {
+  const auto v = integer_in(text, 0, kMaxDomainId);
+  if (!v) fail(origin, node, field, "must be an integer in 0.." + std::to_string(kMaxDomainId) + " (got '" + text + "')");
+  return *v;
 }
 
 bool parse_bool(const std::string& text, const std::string& origin, const YAML::Node& node, const std::string& field) {
@@ -54,16 +61,7 @@ bool parse_bool(const std::string& text, const std::string& origin, const YAML::
   fail(origin, node, field, "must be true or false (got '" + text + "')");
 }
 
-int to_port(const std::string& text) {  // -1 unless an integer in 1..65535
-  std::size_t used = 0;
-  long v = -1;
-  try {
-    v = std::stol(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  return used == text.size() && v >= 1 && v <= 65535 ? static_cast<int>(v) : -1;
-}
+int to_port(const std::string& text) { return integer_in(text, 1, 65535).value_or(-1); }  // -1 unless 1..65535
 
 int parse_port(const std::string& text, const std::string& origin, const YAML::Node& node, const std::string& field) {
   const int port = to_port(text);

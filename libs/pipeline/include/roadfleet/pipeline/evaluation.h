@@ -52,6 +52,10 @@ struct EvaluationSummary {
 /// One section: estimate (chainage increasing, uniform spacing) vs truth; the IRI of both
 /// over the estimate's chainage range, in the direction of travel (`reverse`: towards
 /// lower chainage), with default IriOptions.
+/// IRI of a profile on increasing chainage, in the direction of travel (reverse: from the
+/// last sample to the first).
+double iri_in_direction(std::span<const double> chainage_m, std::span<const double> elevation_m, bool reverse);
+
 SectionEvaluation evaluate_profile(const std::string& section_id, std::span<const double> chainage_m,
                                    std::span<const double> elevation_m, const RoadProfile& truth,
                                    bool reverse = false);
