@@ -10,7 +10,9 @@ scenario: {road_length_m: 400, max_start_offset_m: 40, vehicles: 3, passes_per_v
 YAML
 "$fleetctl" simulate --out "$dir/s" --config "$dir/scenario.yaml"
 pass=$(ls "$dir/s/passes"/*.csv | head -1)
-"$fleetctl" invert --pass "$pass" --vehicle "$dir/s/truth/vehicles.yaml" --out "$dir/profile.csv"
+"$fleetctl" invert --pass "$pass" --vehicle "$dir/s/truth/vehicles.yaml" --out "$dir/profile.csv" > "$dir/invert.log" 2>&1
+# default band limit from the pass's own noise floor (inverse/noise_floor.h)
+grep -q "shortest wavelength kept" "$dir/invert.log" || { echo "no band choice logged: $(cat "$dir/invert.log")"; exit 1; }
 head -1 "$dir/profile.csv" | grep -qx 't_s,distance_m,axle1_elevation_m,axle2_elevation_m'
 rows=$(($(wc -l < "$dir/profile.csv") - 1))
 samples=$(grep -vc '^#' "$pass")
@@ -33,6 +35,12 @@ rc=$?
 set -e
 [ $rc -eq 3 ] || { echo "bad pass: exit $rc, expected 3"; exit 1; }
 echo "$msg" | grep -q "bad.csv:1" || { echo "message does not name file and line: $msg"; exit 1; }
+set +e
+msg=$("$fleetctl" invert --pass "$pass" --vehicle "$dir/s/truth/vehicles.yaml" --out "$dir/x.csv" --shortest-wavelength fast 2>&1)
+rc=$?
+set -e
+[ $rc -eq 3 ] || { echo "bad --shortest-wavelength: exit $rc, expected 3"; exit 1; }
+echo "$msg" | grep -q "shortest-wavelength.*'fast'" || { echo "message does not name the option: $msg"; exit 1; }
 set +e
 "$fleetctl" invert --pass "$pass" >/dev/null 2>&1
 rc=$?

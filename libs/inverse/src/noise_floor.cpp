@@ -36,4 +36,25 @@ BandSnr band_snr(std::span<const double> signal, double dt_s, double f_lo_hz, do
   return r;
 }
 
+CleanBand clean_shortest_wavelength(std::span<const std::span<const double>> signals, double dt_s, double speed_mps,
+                                    double min_band_snr) {
+  if (!(dt_s > 0) || !(speed_mps > 0))
+    throw std::invalid_argument("clean_shortest_wavelength: dt_s and speed_mps must be > 0");
+  if (std::all_of(signals.begin(), signals.end(), [](const auto& s) { return s.empty(); }))
+    throw std::invalid_argument("clean_shortest_wavelength: no signal");
+  for (const double w : kShortestWavelengthCandidates_m) {
+    const double f_lo = speed_mps / (1.2 * w), f_hi = speed_mps / w;
+    if (!(f_hi < kNoiseBandLowFraction / dt_s)) continue;
+    double lowest = std::numeric_limits<double>::infinity();
+    try {
+      for (const auto& s : signals)
+        if (!s.empty()) lowest = std::min(lowest, band_snr(s, dt_s, f_lo, f_hi).snr);
+    } catch (const std::invalid_argument&) {
+      continue;  // too short to resolve this band
+    }
+    if (lowest >= min_band_snr) return {w, lowest, true};
+  }
+  return {};
+}
+
 }  // namespace roadfleet

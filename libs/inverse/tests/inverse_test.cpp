@@ -3,6 +3,7 @@
 // unknown moving start, drift removal, sensor noise).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -14,6 +15,7 @@
 #include "roadfleet/inverse/drift_removal.h"
 #include "roadfleet/inverse/invert_half_car.h"
 #include "roadfleet/inverse/invert_sprung_mass.h"
+#include "roadfleet/inverse/noise_floor.h"
 #include "roadfleet/roughness/iri.h"
 #include "roadfleet/signal/band_pass.h"
 #include "roadfleet/signal/resample.h"
@@ -213,6 +215,43 @@ TEST(InverseVsExactModel, SprungMassAtSnr100) {
   const auto acc = accuracy_on_grid(road, pass.chainage, invert_sprung_mass(kFigure3, accel, pass.dt, opt));
   std::printf("sprung mass SNR 100 with band limit: band error %.4f, IRI error %.4f\n", acc.band_error, acc.iri_error);
   EXPECT_LE(acc.band_error, 0.25);
+}
+
+// fleetctl invert's default band limit (noise_floor.h): from the pass's own noise floor.
+TEST(InverseVsExactModel, BandLimitFromTheNoiseFloorKeepsWhatIsClean) {
+  const TestRoad road(7);
+  const auto pass = record_exact(road, &kTable1, nullptr, 6000, 2000, 20.0);
+  for (const double snr : {double(INFINITY), 1000.0, 100.0, 10.0}) {
+    std::mt19937_64 rng(13);
+    const auto accel = std::isfinite(snr) ? add_measurement_noise(pass.accel, snr, rng) : pass.accel;
+    const auto rate = std::isfinite(snr) ? add_measurement_noise(pass.pitch_rate, snr, rng) : pass.pitch_rate;
+    const std::array<std::span<const double>, 2> signals{accel, rate};
+    const CleanBand clean = clean_shortest_wavelength(signals, pass.dt, 20.0);
+    const auto error_at = [&](double shortest) {
+      InverseOptions opt;
+      opt.band_limit_cutoff_hz = shortest > 0 ? band_limit_cutoff_hz(22.0, shortest) : 0.0;
+      return accuracy_on_grid(road, pass.chainage, invert_half_car(kTable1, accel, rate, pass.dt, opt).axle1_m).band_error;
+    };
+    double best = INFINITY;
+    std::printf("SNR %g: chosen %.1f m (band SNR %.1f); band error (0.5-30 m) by shortest wavelength:", snr,
+                clean.shortest_wavelength_m, clean.band_snr);
+    for (const double w : kShortestWavelengthCandidates_m) {
+      const double e = error_at(w);
+      best = std::min(best, e);
+      std::printf(" %.1f m %.4f;", w, e);
+    }
+    const double chosen = error_at(clean.shortest_wavelength_m), unfiltered = error_at(0.0);
+    std::printf(" chosen %.4f; no band limit %.4f\n", chosen, unfiltered);
+    if (!std::isfinite(snr)) {
+      // Clean data keep 0.5-1 m: the error is the inverse's own (no band limit at all),
+      // where the fixed 1 m default loses that band.
+      EXPECT_TRUE(clean.measured);
+      EXPECT_EQ(clean.shortest_wavelength_m, kShortestWavelengthCandidates_m.front());
+      EXPECT_LE(chosen, 1.05 * unfiltered);
+      EXPECT_GT(error_at(kShortestWavelength_m), 2.5 * chosen);
+    }
+    EXPECT_LE(chosen, 1.25 * best) << "SNR " << snr;
+  }
 }
 
 TEST(Inverse, RejectsMismatchedInput) {

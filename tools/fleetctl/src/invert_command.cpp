@@ -1,5 +1,8 @@
 // fleetctl invert: direct-integration inverse of one pass with known vehicle parameters.
+#include <array>
 #include <cmath>
+#include <optional>
+#include <span>
 #include <cstdio>
 #include <fstream>
 
@@ -9,8 +12,10 @@
 #include "roadfleet/inverse/band_limit.h"
 #include "roadfleet/inverse/invert_half_car.h"
 #include "roadfleet/inverse/invert_sprung_mass.h"
+#include "roadfleet/inverse/noise_floor.h"
 #include "roadfleet/passfile/pass_csv.h"
 #include "roadfleet/passfile/pass_kinematics.h"
+#include "roadfleet/signal/statistics.h"
 #include "roadfleet/vehicle/vehicle_yaml.h"
 
 namespace fleetctl {
@@ -18,8 +23,22 @@ namespace {
 
 struct InvertArgs {
   std::string pass_file, vehicle_file, out_file;
-  double shortest_wavelength_m = roadfleet::kShortestWavelength_m;
+  std::string shortest_wavelength = "auto";
 };
+
+/// --shortest-wavelength: "auto" (nullopt) or metres >= 0.
+std::optional<double> parse_shortest_wavelength(const std::string& text) {
+  if (text == "auto") return std::nullopt;
+  std::size_t used = 0;
+  double w = -1;
+  try {
+    w = std::stod(text, &used);
+  } catch (const std::exception&) {
+  }
+  if (used != text.size() || !(w >= 0))
+    throw InputError("--shortest-wavelength: expected 'auto' or a wavelength in metres >= 0, got '" + text + "'");
+  return w;
+}
 
 const roadfleet::Vehicle& pick_vehicle(const std::vector<roadfleet::Vehicle>& fleet, const roadfleet::Pass& pass,
                                        const std::string& file) {
@@ -52,11 +71,26 @@ void run_invert(const InvertArgs& args) {
                      " but the pass is " + std::string(to_string(pass.model)));
   const std::vector<double> speed = speed_at_samples(pass);
   const std::vector<double> distance = distance_from_speed(pass);
-  InverseOptions options;
-  if (args.shortest_wavelength_m > 0)
-    options.band_limit_cutoff_hz =
-        band_limit_cutoff_hz(*std::max_element(speed.begin(), speed.end()), args.shortest_wavelength_m);
   const double dt = pass.sample_interval_s();
+  std::optional<double> shortest_m = parse_shortest_wavelength(args.shortest_wavelength);
+  if (!shortest_m) {  // from the pass's own noise floor (inverse/noise_floor.h)
+    std::vector<double> moving;
+    for (double v : speed)
+      if (v > 0.5) moving.push_back(v);
+    if (moving.empty()) throw InputError(args.pass_file + ": the vehicle does not move (speed <= 0.5 m/s throughout)");
+    const std::array<std::span<const double>, 2> signals{pass.accel_z_mps2, pass.pitch_rate_radps};
+    const CleanBand clean = clean_shortest_wavelength(signals, dt, median(moving));
+    shortest_m = clean.shortest_wavelength_m;
+    if (clean.measured)
+      spdlog::info("{}: shortest wavelength kept {} m (band SNR {:.1f} there, from the pass's noise floor)",
+                   args.pass_file, clean.shortest_wavelength_m, clean.band_snr);
+    else
+      spdlog::warn("{}: no band clean down to {} m (noisy sensor, or too short to judge); {} m kept", args.pass_file,
+                   kShortestWavelengthCandidates_m.back(), clean.shortest_wavelength_m);
+  }
+  InverseOptions options;
+  if (*shortest_m > 0)
+    options.band_limit_cutoff_hz = band_limit_cutoff_hz(*std::max_element(speed.begin(), speed.end()), *shortest_m);
   AxleProfiles profiles;
   if (const auto* hc = std::get_if<HalfCarParameters>(&vehicle.parameters)) {
     profiles = invert_half_car(*hc, pass.accel_z_mps2, pass.pitch_rate_radps, dt, options);
@@ -93,8 +127,9 @@ void add_invert_command(CLI::App& app) {
                   "axle's from 0 at the first sample (speed integrated), axle 2 is the road one wheelbase\n"
                   "behind (empty for a sprung mass); empty while the inverse settles")
       ->required();
-  cmd->add_option("--shortest-wavelength", args->shortest_wavelength_m,
-                  "band limit of the measured signals in metres of road (0: none)")
+  cmd->add_option("--shortest-wavelength", args->shortest_wavelength,
+                  "band limit of the measured signals in metres of road (0: none); auto: the shortest\n"
+                  "wavelength whose band stands above the pass's own noise floor (0.3-2 m)")
       ->capture_default_str();
   cmd->callback([args] { run_invert(*args); });
 }

@@ -12,6 +12,7 @@
 // decides whether the short-wavelength end of a band can be trusted for calibration
 // (consensus/fleet_consensus.h), independent of what the recorder calls its SNR
 // (Eq. 34-35 spreads the noise over the whole sampled band).
+#include <array>
 #include <span>
 
 namespace roadfleet {
@@ -28,5 +29,36 @@ struct BandSnr {
 /// Throws std::invalid_argument unless dt_s > 0, 0 < f_lo < f_hi < kNoiseBandLowFraction / dt_s
 /// and the signal has at least 256 samples.
 BandSnr band_snr(std::span<const double> signal, double dt_s, double f_lo_hz, double f_hi_hz);
+
+// The band limit of one pass from its own noise floor (fleetctl invert's default).
+//
+// The inverse is linear and time-invariant, so it maps the measured signal and its noise
+// through the same transfer function: the profile's signal-to-noise ratio at a wavelength
+// is the measured signal's at the matching frequency v / wavelength. A band is worth
+// keeping while its content stands above the noise; past that the band limit should cut.
+// So the shortest kept wavelength is the shortest candidate whose band [w, 1.2 w] has a
+// band_snr of at least kCleanBandMinSnr in every measured signal (body acceleration and,
+// for a half-car, pitch rate). Noise-free data keep the shortest candidate, 0.3 m (below
+// it the tyre patch averages the road away); a noisy sensor falls back towards 2 m.
+// Measured on the exact model (libs/inverse/tests, Table 1 half-car at 20 m/s): see there.
+
+/// Candidate shortest wavelengths, shortest first.
+inline constexpr std::array<double, 6> kShortestWavelengthCandidates_m{0.3, 0.5, 0.7, 1.0, 1.5, 2.0};
+/// Band SNR a candidate's band must reach in every signal (see above).
+inline constexpr double kCleanBandMinSnr = 3.0;
+
+struct CleanBand {
+  double shortest_wavelength_m = kShortestWavelengthCandidates_m.back();
+  /// Lowest band_snr over the signals at the chosen wavelength (0 if no candidate could
+  /// be measured: band above the noise band at this speed, or signals too short).
+  double band_snr = 0.0;
+  bool measured = false;  ///< false: no candidate qualified; the longest is returned
+};
+
+/// The shortest candidate wavelength whose band is clean in every signal, at speed_mps.
+/// Candidates whose band lies above kNoiseBandLowFraction of the sample rate cannot be
+/// judged and are skipped. Throws std::invalid_argument unless dt_s > 0 and speed_mps > 0.
+CleanBand clean_shortest_wavelength(std::span<const std::span<const double>> signals, double dt_s, double speed_mps,
+                                    double min_band_snr = kCleanBandMinSnr);
 
 }  // namespace roadfleet
