@@ -204,13 +204,27 @@ struct GroupMap {
   std::vector<int> slot;  // vehicle -> free index or -1
   std::vector<HalfCarParameters> fixed;
   int free = 0;
+  int stride = NG;  // entries per free vehicle in x: the groups, then (LM with shifts) the shift
 
   void to_params(const double* x, HalfCarParameters* out) const {
     for (std::size_t v = 0; v < slot.size(); ++v)
       out[v] = slot[v] < 0 ? fixed[v]
-                           : half_car_from_groups(Eigen::Map<const Eigen::VectorXd>(x + NG * slot[v], NG), L[v], ms);
+                           : half_car_from_groups(Eigen::Map<const Eigen::VectorXd>(x + stride * slot[v], NG), L[v], ms);
   }
 };
+
+// Each vehicle's two profiles per pass (columns 2 p, 2 p + 1) moved by its shift.
+void shift_profiles(const FleetData& d, std::span<const double> shift_m, Eigen::MatrixXd& profiles) {
+  if (shift_m.empty()) return;
+  for (std::size_t pi = 0; pi < d.passes.size(); ++pi) {
+    const double sh = shift_m[d.passes[pi].vehicle];
+    if (sh == 0.0) continue;
+    for (const auto c : {2 * pi, 2 * pi + 1}) {
+      const auto col = static_cast<Eigen::Index>(c);
+      profiles.col(col) = shifted_on_grid(profiles.col(col), d.spacing_m, sh);
+    }
+  }
+}
 
 // Levenberg-Marquardt on the spread residuals E = R - mean(R) (G x P, R detrended).
 // With D_p = dR_p / dtheta_w for the profiles p of vehicle w (forward differences) and
@@ -225,14 +239,26 @@ struct LmOutcome {
   std::string stop;
 };
 
+// With shifts (map.stride = NG + 1) each free vehicle's block has one more unknown, its
+// shift s_v: dR_p / ds_v = d/ds r_p(x + s) for its passes, by a difference of the shifted
+// profile (the cubic interpolant is C1), entering J^T J and J^T E like a group.
 LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Eigen::VectorXd x, int max_iter,
-                              bool normalised) {
+                              bool normalised, double max_shift_m) {
   const FleetData& d = obj.data();
   const std::size_t V = d.vehicle_count(), Gs = d.grid_size;
   const auto G = static_cast<Eigen::Index>(Gs);
   const auto P = static_cast<double>(d.profile_count());
-  const int n = map.free * NG;
+  const int NB = map.stride;
+  const bool shifts = NB > NG;
+  const int n = map.free * NB;
+  const bool gauge = shifts && map.free == static_cast<int>(V);  // no anchor: hold the mean shift at 0
+  std::vector<double> passes_of(V, 0.0);
+  for (const auto& p : d.passes) passes_of[p.vehicle] += 1.0;
   std::vector<HalfCarParameters> params(V);
+  std::vector<double> shift(V, 0.0);
+  const auto shifts_of = [&](const Eigen::VectorXd& th) {
+    for (std::size_t v = 0; v < V; ++v) shift[v] = shifts && map.slot[v] >= 0 ? th(NB * map.slot[v] + NG) : 0.0;
+  };
   LmOutcome out;
   // Minimises J = S / (P N), N = |mean|^2 (the normalised objective, so noise cannot
   // pull the profiles towards zero): gradient (J^T E - (S / N) M^T mean / P) / (P N),
@@ -241,6 +267,7 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
   auto residual = [&](const Eigen::VectorXd& th, Eigen::MatrixXd& R, Eigen::VectorXd& mu) {
     map.to_params(th.data(), params.data());
     R = obj.profiles(params);
+    if (shifts) shifts_of(th), shift_profiles(d, shift, R);
     obj.detrend_columns(R);
     ++out.evaluations;
     mu = R.rowwise().mean();
@@ -251,7 +278,7 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
   Eigen::MatrixXd E, Etry;
   double S = residual(x, E, mean);
   double lambda = 1e-3;
-  const double h = 1e-6;
+  const double h = 1e-6, h_shift = 1e-4;
   std::vector<double> bf(Gs * FleetObjective::kLanes), br(Gs * FleetObjective::kLanes);
   Eigen::MatrixXd A(n, n);
   Eigen::VectorXd g(n);
@@ -262,22 +289,23 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
     A.setZero();
     g.setZero();
     map.to_params(x.data(), params.data());
+    shifts_of(x);
     for (std::size_t v = 0; v < V; ++v) {
       const int s = map.slot[v];
       if (s < 0) continue;
-      M[v] = Eigen::MatrixXd::Zero(G, NG);
+      M[v] = Eigen::MatrixXd::Zero(G, NB);
       // Lanes: 0 = base, 1..NG = perturbed groups, in blocks of kLanes.
       std::array<HalfCarParameters, NG + 1> lanes;
       lanes[0] = params[v];
       for (int i = 0; i < NG; ++i) {
-        Eigen::Matrix<double, NG, 1> gr = x.segment<NG>(NG * s);
+        Eigen::Matrix<double, NG, 1> gr = x.segment<NG>(NB * s);
         gr(i) += h;
         lanes[i + 1] = half_car_from_groups(gr, map.L[v], map.ms);
       }
       for (std::size_t pi = 0; pi < d.passes.size(); ++pi) {
         if (d.passes[pi].vehicle != v) continue;
         Eigen::MatrixXd base(G, 2);
-        std::array<Eigen::MatrixXd, 2> Dax{Eigen::MatrixXd(G, NG), Eigen::MatrixXd(G, NG)};
+        std::array<Eigen::MatrixXd, 2> Dax{Eigen::MatrixXd(G, NB), Eigen::MatrixXd(G, NB)};
         constexpr int K = FleetObjective::kLanes;
         for (int b0 = 0; b0 < NG + 1; b0 += K) {
           const int nl = std::min(K, NG + 1 - b0);
@@ -298,13 +326,21 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
           }
         }
         for (int axle = 0; axle < 2; ++axle) {
-          Dax[axle].colwise() -= base.col(axle);
-          Dax[axle] /= h;
-          obj.detrend_columns(Dax[axle]);
+          auto& D = Dax[axle];
+          if (shifts) {
+            const double sh = shift[v];
+            const Eigen::VectorXd b = base.col(axle);
+            base.col(axle) = shifted_on_grid(b, d.spacing_m, sh);
+            for (int i = 0; i < NG; ++i) D.col(i) = shifted_on_grid(D.col(i), d.spacing_m, sh);
+            D.col(NG) = (shifted_on_grid(b, d.spacing_m, sh + h_shift) - base.col(axle)) / h_shift;
+          }
+          D.leftCols(NG).colwise() -= base.col(axle);
+          D.leftCols(NG) /= h;
+          obj.detrend_columns(D);
           const auto col = static_cast<Eigen::Index>(2 * pi + axle);
-          A.block(NG * s, NG * s, NG, NG) += Dax[axle].transpose() * Dax[axle];
-          g.segment(NG * s, NG) += Dax[axle].transpose() * E.col(col);
-          M[v] += Dax[axle];
+          A.block(NB * s, NB * s, NB, NB) += D.transpose() * D;
+          g.segment(NB * s, NB) += D.transpose() * E.col(col);
+          M[v] += D;
         }
       }
     }
@@ -312,13 +348,13 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
       if (map.slot[v] < 0) continue;
       for (std::size_t w = 0; w < V; ++w) {
         if (map.slot[w] < 0) continue;
-        A.block(NG * map.slot[v], NG * map.slot[w], NG, NG) -= M[v].transpose() * M[w] / P;
+        A.block(NB * map.slot[v], NB * map.slot[w], NB, NB) -= M[v].transpose() * M[w] / P;
       }
     }
     if (normalised) {  // S / N = current ratio; g <- g - (S/N) M^T mean / P
       const double ratio = S;
       for (std::size_t v = 0; v < V; ++v)
-        if (map.slot[v] >= 0) g.segment(NG * map.slot[v], NG) -= ratio * M[v].transpose() * mean / P;
+        if (map.slot[v] >= 0) g.segment(NB * map.slot[v], NB) -= ratio * M[v].transpose() * mean / P;
     }
     bool accepted = false;
     for (int tries = 0; tries < 12 && !accepted; ++tries) {
@@ -326,7 +362,18 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
       Ad.diagonal() += lambda * (A.diagonal().array() + 1e-12 * A.diagonal().maxCoeff()).matrix();
       const Eigen::VectorXd step = Ad.ldlt().solve(-g);
       Eigen::VectorXd xt = x + step;
-      for (int v = 0; v < map.free; ++v) xt(NG * v + NG - 1) = std::clamp(xt(NG * v + NG - 1), 0.05, 0.95);
+      for (int v = 0; v < map.free; ++v) xt(NB * v + NG - 1) = std::clamp(xt(NB * v + NG - 1), 0.05, 0.95);
+      if (shifts) {
+        double mean_shift = 0.0, weight = 0.0;
+        for (std::size_t v = 0; v < V; ++v)
+          if (map.slot[v] >= 0) {
+            double& sv = xt(NB * map.slot[v] + NG);
+            sv = std::clamp(sv, -max_shift_m, max_shift_m);
+            mean_shift += passes_of[v] * sv, weight += passes_of[v];
+          }
+        if (gauge && weight > 0)
+          for (int v = 0; v < map.free; ++v) xt(NB * v + NG) -= mean_shift / weight;
+      }
       const double St = residual(xt, Etry, mean_try);
       if (std::isfinite(St) && St < S) {
         const double rel = (S - St) / S;
@@ -367,9 +414,7 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const ConsensusOpti
   std::vector<HalfCarParameters> best(V);
   if (map.free == 0) {
     map.to_params(nullptr, best.data());
-    r = statistics(obj, obj.profiles(best));
-    r.half_car = best;
-    return r;
+    return evaluate_consensus(obj, best);
   }
   const int n = map.free * NG;
   const auto g0 = half_car_groups(o.half_car_initial);
@@ -429,9 +474,18 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const ConsensusOpti
     stop = "cross-entropy: " + std::string(to_string(res.stop_reason)) + "; ";
   }
   int iterations = 0;
+  std::vector<double> shift(V, 0.0);
   if (o.refine == HalfCarRefine::LevenbergMarquardt) {
-    const auto lm = levenberg_marquardt(obj, map, x, o.refine_max_iterations, o.objective.normalise);
-    x = lm.x;
+    GroupMap lm_map = map;
+    lm_map.stride = o.search_vehicle_shift ? NG + 1 : NG;
+    Eigen::VectorXd xl = Eigen::VectorXd::Zero(map.free * lm_map.stride);
+    for (int s = 0; s < map.free; ++s) xl.segment<NG>(lm_map.stride * s) = x.segment<NG>(NG * s);
+    const auto lm = levenberg_marquardt(obj, lm_map, xl, o.refine_max_iterations, o.objective.normalise,
+                                        o.max_vehicle_shift_m);
+    for (int s = 0; s < map.free; ++s) x.segment<NG>(NG * s) = lm.x.segment<NG>(lm_map.stride * s);
+    if (o.search_vehicle_shift)
+      for (std::size_t v = 0; v < V; ++v)
+        if (map.slot[v] >= 0) shift[v] = lm.x(lm_map.stride * map.slot[v] + NG);
     iterations = lm.iterations;
     evaluations += lm.evaluations;
     stop += "levenberg-marquardt: " + lm.stop;
@@ -450,8 +504,7 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const ConsensusOpti
     stop += "nelder-mead: " + std::string(to_string(res.stop_reason));
   }
   map.to_params(x.data(), best.data());
-  r = statistics(obj, obj.profiles(best));
-  r.half_car = best;
+  r = evaluate_consensus(obj, best, shift);
   r.generations = generations;
   r.evaluations = evaluations;
   r.refine_iterations = iterations;
@@ -487,9 +540,36 @@ HalfCarParameters half_car_from_groups(const Eigen::Ref<const Eigen::VectorXd>& 
   return p;
 }
 
-ConsensusResult evaluate_consensus(const FleetObjective& obj, std::span<const HalfCarParameters> v) {
-  ConsensusResult r = statistics(obj, obj.profiles(v));
+Eigen::VectorXd shifted_on_grid(const Eigen::Ref<const Eigen::VectorXd>& y, double spacing_m, double shift_m) {
+  const Eigen::Index n = y.size();
+  Eigen::VectorXd out(n);
+  if (n == 0) return out;
+  const auto at = [&](Eigen::Index i) { return y(std::clamp<Eigen::Index>(i, 0, n - 1)); };
+  const double steps = shift_m / spacing_m;
+  const auto whole = static_cast<Eigen::Index>(std::floor(steps));
+  const double t = steps - static_cast<double>(whole);
+  // Catmull-Rom weights of y[i-1], y[i], y[i+1], y[i+2] at fraction t
+  const double t2 = t * t, t3 = t2 * t;
+  const double w0 = 0.5 * (-t3 + 2 * t2 - t), w1 = 0.5 * (3 * t3 - 5 * t2 + 2), w2 = 0.5 * (-3 * t3 + 4 * t2 + t),
+               w3 = 0.5 * (t3 - t2);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const Eigen::Index i = j + whole;
+    out(j) = i < 0 ? y(0) : i >= n - 1 ? y(n - 1) : w0 * at(i - 1) + w1 * at(i) + w2 * at(i + 1) + w3 * at(i + 2);
+  }
+  return out;
+}
+
+ConsensusResult evaluate_consensus(const FleetObjective& obj, std::span<const HalfCarParameters> v,
+                                   std::span<const double> shift_m) {
+  const FleetData& d = obj.data();
+  if (!shift_m.empty() && shift_m.size() != d.vehicle_count())
+    throw std::invalid_argument("evaluate_consensus: one shift per vehicle needed");
+  Eigen::MatrixXd profiles = obj.profiles(v);
+  shift_profiles(d, shift_m, profiles);
+  ConsensusResult r = statistics(obj, std::move(profiles));
   r.half_car.assign(v.begin(), v.end());
+  r.vehicle_shift_m.assign(d.vehicle_count(), 0.0);
+  if (!shift_m.empty()) r.vehicle_shift_m.assign(shift_m.begin(), shift_m.end());
   return r;
 }
 

@@ -18,7 +18,7 @@ ConsensusResult solve_consensus_two_band(const FleetData& profile_data, const Fl
   const ConsensusResult calibrated = solve_consensus(calibration_data, options);
   const FleetObjective objective(profile_data, options.objective);
   ConsensusResult r = profile_data.model == VehicleModel::half_car
-                          ? evaluate_consensus(objective, calibrated.half_car)
+                          ? evaluate_consensus(objective, calibrated.half_car, calibrated.vehicle_shift_m)
                           : evaluate_consensus(objective, calibrated.m_over_k_s2);
   r.sprung = calibrated.sprung;
   r.generations = calibrated.generations;
@@ -69,19 +69,23 @@ double median_band_snr(std::span<const FleetPassInput> passes, double shortest_w
 ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, const FleetConsensusOptions& o) {
   const FleetData profile_data =
       prepare_fleet_data(passes, fleet_data_options(passes, o, o.profile_shortest_wavelength_m));
+  const bool improved_half_car =
+      profile_data.model == VehicleModel::half_car && o.consensus.mode == ConsensusMode::Improved;
+  const bool refinable = improved_half_car && o.refine_min_band_snr > 0;
+  const bool shift_gated = improved_half_car && o.consensus.search_vehicle_shift && o.shift_min_band_snr > 0;
+  const double snr = refinable || shift_gated ? median_band_snr(passes, o.profile_shortest_wavelength_m) : 0.0;
+  ConsensusOptions consensus = o.consensus;
+  if (shift_gated && !(snr >= o.shift_min_band_snr)) consensus.search_vehicle_shift = false;
   if (!(o.calibration_shortest_wavelength_m > 0) ||
       o.calibration_shortest_wavelength_m == o.profile_shortest_wavelength_m)
-    return solve_consensus(profile_data, o.consensus);
+    return solve_consensus(profile_data, consensus);
   const FleetData calibration_data =
       prepare_fleet_data(passes, fleet_data_options(passes, o, o.calibration_shortest_wavelength_m));
-  const bool refinable = profile_data.model == VehicleModel::half_car &&
-                         o.consensus.mode == ConsensusMode::Improved && o.refine_min_band_snr > 0;
-  const double snr = refinable ? median_band_snr(passes, o.profile_shortest_wavelength_m) : 0.0;
   if (!refinable || !(snr >= o.refine_min_band_snr))
-    return solve_consensus_two_band(profile_data, calibration_data, o.consensus);
+    return solve_consensus_two_band(profile_data, calibration_data, consensus);
   // Clean passes: continue on the profile band from the calibration band's result.
-  const ConsensusResult calibrated = solve_consensus(calibration_data, o.consensus);
-  ConsensusOptions refine = o.consensus;
+  const ConsensusResult calibrated = solve_consensus(calibration_data, consensus);
+  ConsensusOptions refine = consensus;
   refine.half_car_start.assign(calibrated.half_car.begin(), calibrated.half_car.end());
   refine.half_car_start_templates.clear();
   ConsensusResult r = solve_consensus(profile_data, refine);

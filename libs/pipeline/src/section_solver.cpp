@@ -249,6 +249,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     fco.profile_shortest_wavelength_m = config.shortest_wavelength_m;
     fco.calibration_shortest_wavelength_m = config.calibration_shortest_wavelength_m;
     fco.refine_min_band_snr = config.calibration_refine_min_band_snr;
+    fco.shift_min_band_snr = config.vehicle_shift_min_band_snr;
     fco.max_speed_mps = vmax;
     const FleetDataOptions profile_band = fleet_data_options(inputs, fco, fco.profile_shortest_wavelength_m);
 
@@ -287,6 +288,13 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       }
       cr = solve_fleet_consensus(inputs, fco);
       r.status = SectionStatus::solved;
+      // The shift each vehicle's profiles were moved by in the search (consensus.h) is
+      // part of its passes' registration.
+      if (!cr.vehicle_shift_m.empty())
+        for (std::size_t p = 0; p < segs.size(); ++p) {
+          const auto v = std::find(el.vehicle_ids.begin(), el.vehicle_ids.end(), segs[p].vehicle_id) - el.vehicle_ids.begin();
+          r.alignments[p].offset_m += cr.vehicle_shift_m[static_cast<std::size_t>(v)];
+        }
       for (std::size_t v = 0; v < r.n_vehicles; ++v) {
         if (el.calibrated[v]) continue;
         VehicleCalibration vc;

@@ -26,6 +26,20 @@
 //     residuals (Jacobian by forward differences, one vehicle at a time, normal
 //     equations assembled from per-vehicle blocks — the fleet-mean coupling is rank
 //     V, see consensus.cpp) or Nelder-Mead on J. Anchored vehicles are held fixed.
+//     With search_vehicle_shift the LM also moves each free vehicle's profiles along the
+//     road by a shift s_v (both axles, every pass of the vehicle: r(x) -> r(x + s_v)).
+//     Why: the passes are registered to each other (pipeline/section_alignment.h) with
+//     the parameters known before the search, and a vehicle's parameter error shifts the
+//     phase of its profiles; the registration takes that as an offset, common to the
+//     vehicle's passes (measured on a campaign with perfect GNSS: cars -7 to -16 cm,
+//     trucks +4 to +12 cm with the nominal vehicle). With the offsets frozen, the true
+//     parameters no longer make the profiles agree (J at the truth 0.0028, at the
+//     search's minimum 0.0015, noise-free) and the minimum lies where the short
+//     wavelengths are damped: IRI 6-9 % low on mixed fleets. Searching s_v with the
+//     parameters gives the registration back the freedom the frozen offsets took away.
+//     A common shift of all vehicles changes nothing but the datum, so the mean shift is
+//     held at 0 when no vehicle is anchored. Profiles are shifted by cubic (Catmull-Rom)
+//     interpolation on the grid, the grid's ends held constant.
 #include <Eigen/Core>
 #include <optional>
 #include <string>
@@ -88,6 +102,9 @@ struct ConsensusOptions {
   /// absent: half_car_initial and the templates). Used by the band continuation.
   std::vector<std::optional<HalfCarParameters>> half_car_start;
   HalfCarRefine refine = HalfCarRefine::LevenbergMarquardt;
+  /// LM only: search a shift along the road per free vehicle with its parameters (see above).
+  bool search_vehicle_shift = true;
+  double max_vehicle_shift_m = 0.5;   ///< |s_v| bound
   int refine_max_iterations = 100;     ///< LM iterations
   NelderMeadOptions nelder_mead{};
 
@@ -106,6 +123,10 @@ struct ConsensusResult {
   std::vector<SprungMassParameters> sprung;
   /// Half-car: parameters per vehicle (improved: ms = reference_ms_kg, the rest scaled).
   std::vector<HalfCarParameters> half_car;
+  /// Half-car: per vehicle, the shift s_v its profiles were moved by (r(x) -> r(x + s_v),
+  /// i.e. its chainage c -> c - s_v); zeros unless search_vehicle_shift. consensus_m,
+  /// spread_m and profiles are those of the shifted profiles.
+  std::vector<double> vehicle_shift_m;
 
   std::vector<double> grid_m;
   /// Mean of all (detrended) profiles, after remove_drift (drift_removal.h).
@@ -133,8 +154,14 @@ Eigen::Matrix<double, kHalfCarGroupCount, 1> half_car_groups(const HalfCarParame
 HalfCarParameters half_car_from_groups(const Eigen::Ref<const Eigen::VectorXd>& groups, double wheelbase_m,
                                        double ms_kg);
 
-/// The consensus result's profile statistics from per-vehicle parameters (no search).
-ConsensusResult evaluate_consensus(const FleetObjective& objective, std::span<const HalfCarParameters> per_vehicle);
+/// A profile on a grid of spacing_m moved along the road: out(x_j) = in(x_j + shift_m),
+/// cubic (Catmull-Rom) interpolation, the ends held constant.
+Eigen::VectorXd shifted_on_grid(const Eigen::Ref<const Eigen::VectorXd>& profile, double spacing_m, double shift_m);
+
+/// The consensus result's profile statistics from per-vehicle parameters (no search);
+/// half-car: each vehicle's profiles shifted by shift_m (per vehicle, empty: none).
+ConsensusResult evaluate_consensus(const FleetObjective& objective, std::span<const HalfCarParameters> per_vehicle,
+                                   std::span<const double> shift_m = {});
 ConsensusResult evaluate_consensus(const FleetObjective& objective, std::span<const double> m_over_k_per_vehicle);
 
 }  // namespace roadfleet

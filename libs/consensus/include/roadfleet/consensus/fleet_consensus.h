@@ -60,6 +60,12 @@ struct FleetConsensusOptions {
   /// Half-car, improved mode: continue the search on the profile band when the passes'
   /// median band SNR there (median_band_snr) is at least this; 0 (default): never.
   double refine_min_band_snr = 0.0;
+  /// Half-car, improved mode: the search moves each vehicle's profiles along the road
+  /// (ConsensusOptions::search_vehicle_shift, consensus.h) only where the passes' median
+  /// band SNR on the profile band is at least this: with noisy sensors the shift is one
+  /// more freedom for the noise (tuning seeds at recorder SNR 10, band SNR 0.4-62: IRI
+  /// bias -5 % -> -18 % and +9 %). 0: wherever search_vehicle_shift is set.
+  double shift_min_band_snr = kRefineMinBandSnr;
   /// Speed that sets the band limits (cut-off = kBandLimitSpeedMargin x speed / shortest
   /// wavelength); 0: the passes' highest speed from their chainage (max_speed_mps).
   double max_speed_mps = 0.0;

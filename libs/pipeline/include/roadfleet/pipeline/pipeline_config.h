@@ -78,6 +78,10 @@ struct PipelineConfig {
   /// is at least this (consensus/fleet_consensus.h, D22; kRefineMinBandSnr is the value
   /// measured there); 0, the default: never (it overshoots on near-nominal fleets).
   double calibration_refine_min_band_snr = FleetConsensusOptions{}.refine_min_band_snr;
+  /// Each vehicle's profiles shifted along the road in the half-car search where the
+  /// passes' median band SNR is at least this (consensus.h search_vehicle_shift,
+  /// fleet_consensus.h; D27); 0: always (consensus.search_vehicle_shift false: never).
+  double vehicle_shift_min_band_snr = FleetConsensusOptions{}.shift_min_band_snr;
   double settle_time_s = 0.3;         ///< InverseOptions::settle_time_s
   /// remove_drift cut-off (drift_removal.h): 100 m keeps the IRI band 1.3-30 m (gain 0.9999 at 30 m).
   double drift_cutoff_wavelength_m = kDriftCutoffWavelength_m;
