@@ -556,7 +556,11 @@
     </data_reader>
 
     <!-- ================= fleet/health: reliable, transient-local, keep-last 1, keyed by service_id ================= -->
-    <!-- Transient-local so that fleetctl sees the last status of every live service at once. -->
+    <!-- Transient-local so that fleetctl sees the last status of every live service at once.
+         Liveliness AUTOMATIC with a 2 s lease (asserted every 0.5 s): a service whose process
+         died (SIGKILL, power) is "not alive" to every health reader within 2 s; the
+         fleet-solvers and profile-stores share their work among the live ones of their
+         kind by it (services/common peer_watch.h, docs/decisions.md D26). -->
     <data_writer profile_name="rf_health_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -571,6 +575,11 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>2</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
+        </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>

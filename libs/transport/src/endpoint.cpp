@@ -57,6 +57,18 @@ struct MatchCounter {
   }
 };
 
+WriterId writer_id(const fdds::InstanceHandle_t& h) {
+  static const char* digits = "0123456789abcdef";
+  WriterId id;
+  if (!h.isDefined()) return id;
+  id.reserve(32);
+  for (std::size_t i = 0; i < 16; ++i) {
+    id.push_back(digits[h.value[i] >> 4]);
+    id.push_back(digits[h.value[i] & 0xF]);
+  }
+  return id;
+}
+
 eprosima::fastrtps::Duration_t to_duration(std::chrono::milliseconds ms) {
   const auto sec = static_cast<int32_t>(ms.count() / 1000);
   const auto nsec = static_cast<uint32_t>((ms.count() % 1000) * 1000000);
@@ -152,6 +164,8 @@ bool WriterCore::wait_for_acknowledgments(std::chrono::milliseconds timeout) con
   return impl_->writer->wait_for_acknowledgments(to_duration(timeout)) == ReturnCode_t::RETCODE_OK;
 }
 
+WriterId WriterCore::id() const { return writer_id(impl_->writer->get_instance_handle()); }
+
 fdds::DataWriter* WriterCore::native() const { return impl_->writer; }
 
 // ---------------------------------------------------------------- reader
@@ -163,7 +177,8 @@ struct ReaderCore::Impl : fdds::DataReaderListener {
   std::string topic_name;
   fdds::TypeSupport type;
   void* buffer = nullptr;  // one reusable sample, only touched on the listener thread
-  std::function<void(const void*)> on_sample;
+  std::function<void(const void*, const WriterId&)> on_sample;
+  std::function<void(const WriterId&, bool)> on_writer;
   MatchCounter matched;
   std::atomic<std::size_t> received{0};
   std::atomic<std::size_t> disposed{0};
@@ -172,6 +187,23 @@ struct ReaderCore::Impl : fdds::DataReaderListener {
 
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& info) override {
     matched.set(info.current_count);
+    if (info.current_count_change != 0) writer_event(info.last_publication_handle, info.current_count_change > 0);
+  }
+
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& info) override {
+    if (info.alive_count_change > 0) writer_event(info.last_publication_handle, true);
+    if (info.not_alive_count_change > 0) writer_event(info.last_publication_handle, false);
+  }
+
+  void writer_event(const fdds::InstanceHandle_t& handle, bool alive) {
+    if (!on_writer) return;
+    std::lock_guard lock(callback_mutex);
+    if (!this->alive) return;
+    try {
+      on_writer(writer_id(handle), alive);
+    } catch (const std::exception& e) {
+      spdlog::error("DDS writer callback on topic '{}' threw: {}", topic_name, e.what());
+    }
   }
 
   void on_data_available(fdds::DataReader* r) override {
@@ -185,7 +217,7 @@ struct ReaderCore::Impl : fdds::DataReaderListener {
       }
       ++received;
       try {
-        on_sample(buffer);
+        on_sample(buffer, writer_id(info.publication_handle));
       } catch (const std::exception& e) {
         spdlog::error("DDS callback on topic '{}' threw: {}", topic_name, e.what());
       } catch (...) {
@@ -203,11 +235,13 @@ struct ReaderCore::Impl : fdds::DataReaderListener {
 };
 
 ReaderCore::ReaderCore(const Participant& participant, std::string_view topic, std::string_view profile,
-                       fdds::TopicDataType* type, std::function<void(const void*)> on_sample)
+                       fdds::TopicDataType* type, std::function<void(const void*, const WriterId&)> on_sample,
+                       std::function<void(const WriterId&, bool)> on_writer)
     : impl_(std::make_unique<Impl>()) {
   impl_->state = participant.state();
   impl_->topic_name = std::string(topic);
   impl_->on_sample = std::move(on_sample);
+  impl_->on_writer = std::move(on_writer);
   impl_->topic = impl_->state->acquire_topic(impl_->topic_name, type);
   impl_->type = impl_->state->participant->find_type(impl_->topic->get_type_name());
   impl_->buffer = impl_->type.create_data();

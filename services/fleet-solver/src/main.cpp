@@ -7,8 +7,11 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "roadfleet/fleet_solver/ack_gate.h"
+#include "roadfleet/fleet_solver/section_share.h"
 #include "roadfleet/fleet_solver/solver_core.h"
 #include "roadfleet/pipeline/pipeline_config.h"
+#include "roadfleet/services/peer_watch.h"
 #include "roadfleet/services/service_main.h"
 #include "roadfleet/transport/endpoint.h"
 #include "roadfleet/vehicle/vehicle_yaml.h"
@@ -30,13 +33,14 @@ int main(int argc, char** argv) {
   PipelineConfig pcfg;
   std::vector<Vehicle> known;
   SolverSettings settings;
+  ShareBy share_by = ShareBy::kRoad;
   auto configure = [&] {
     const ServiceContext ctx = load_service_context(config_file, "fleet_solver");
     keep_freed_memory_for_reuse();
     ctx.check_keys({"service_id", "roads", "pipeline_config", "vehicles", "state_db", "debounce_s",
                     "pass_window_days", "max_section_passes", "chunk_timeout_s", "min_rate_hz", "max_rate_hz", "max_samples",
                     "max_chunk_samples", "max_partial_passes", "max_partial_passes_per_vehicle", "max_partial_bytes",
-                    "max_queued_bytes", "max_pending_resolves", "revision_sync_s"});
+                    "max_queued_bytes", "max_pending_resolves", "revision_sync_s", "share_by"});
     if (roads.empty()) roads = ctx.get_path("roads");
     if (roads.empty()) throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.roads: missing (or --roads)");
     net = load_road_network(roads);
@@ -71,6 +75,11 @@ int main(int argc, char** argv) {
     settings.revision_sync_s = ctx.get_double("revision_sync_s", 3.0);
     if (!(settings.revision_sync_s >= 0 && settings.revision_sync_s <= 600))
       throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.revision_sync_s: expected seconds in [0, 600]");
+    try {  // several fleet-solvers share the sections (docs/decisions.md D26)
+      share_by = parse_share_by(ctx.get_string("share_by", "road"));
+    } catch (const std::invalid_argument& e) {
+      throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.share_by: " + e.what());
+    }
     return ServiceIdentity{settings.solver_id, "fleet-solver", ctx.dds, ctx.health_period};
   };
 
@@ -81,11 +90,16 @@ int main(int argc, char** argv) {
     transport::Publisher<fleet::VehicleCalibration> calibrations(participant, transport::topics::kVehicleCalibrations);
     transport::Publisher<fleet::QueryReply> replies(participant, transport::topics::kQueryReplies);
     std::mutex write_mu;
-    SolverOutputs outs;
-    outs.ack = [&](const fleet::PassAck& a) {
+    // The sections and acks that are ours among the live fleet-solvers (D26).
+    SectionShare share(settings.solver_id, share_by);
+    if (share_by != ShareBy::kNone)
+      settings.owns_section = [&share](const std::string& sid) { return share.owns_section(sid); };
+    AckGate gate(share, [&](const fleet::PassAck& a) {
       std::lock_guard lk(write_mu);
       if (!acks.write(a)) spdlog::warn("ack {}: write failed", a.pass_id());
-    };
+    });
+    SolverOutputs outs;
+    outs.ack = [&](const fleet::PassAck& a) { gate.offer(a); };
     outs.profile = [&](const fleet::SectionProfile& p) {
       std::lock_guard lk(write_mu);
       if (!profiles.write(p)) spdlog::warn("profile {}: write failed", p.section_id());
@@ -110,16 +124,45 @@ int main(int argc, char** argv) {
         participant, transport::topics::kVehicleCalibrations,
         [&](const fleet::VehicleCalibration& c) { core.on_calibration_seen(c); });
     core.publish_calibrations();
+    // The other solvers' acks: an ack held here for a pass that is theirs is dropped once seen.
+    transport::Subscriber<fleet::PassAck> seen_acks(participant, transport::topics::kPassAcks,
+                                                    [&](const fleet::PassAck& a) {
+                                                      if (a.solver_id() != settings.solver_id) gate.seen(a.pass_id());
+                                                    });
+    // The live fleet-solvers: fleet/health writers of that kind, alive by DDS liveliness.
+    std::optional<PeerWatch> peers;
+    if (share_by != ShareBy::kNone)
+      peers.emplace(participant, "fleet-solver", settings.solver_id, [&](const std::vector<std::string>& members) {
+        share.set_members(members);
+        gate.members_changed();
+        core.on_share_changed();
+      });
     transport::Subscriber<fleet::Pass> passes(participant, transport::topics::kPasses,
                                               [&](const fleet::Pass& p) { core.on_chunk(p); });
     // Admin commands (resolve) have their own topic: access control grants them to fleetctl-admin only.
+    // Only the section's owner re-solves it and replies.
     transport::Subscriber<fleet::Query> queries(participant, transport::topics::kAdminQueries,
-                                                [&](const fleet::Query& q) { core.on_query(q); });
+                                                [&](const fleet::Query& q) {
+                                                  if (share.owns_section(argument(q, query_arg::kSectionId).value_or("")))
+                                                    core.on_query(q);
+                                                });
     auto& health = rt.health();
     health.set_state("running");
     bool degraded = false;
-    while (!rt.shutdown().wait_for(std::chrono::milliseconds(500))) {
+    // Acks wait for revision_sync_s too, while the other solvers are discovered (ack_gate.h).
+    const auto release_at = std::chrono::steady_clock::now() +
+                            std::chrono::milliseconds(share_by == ShareBy::kNone ? 0 : static_cast<long long>(
+                                                                                            settings.revision_sync_s * 1000));
+    bool released = false;
+    while (!rt.shutdown().wait_for(std::chrono::milliseconds(released ? 500 : 100))) {
+      if (!released && std::chrono::steady_clock::now() >= release_at) {
+        released = true;
+        gate.release();
+      }
       for (const auto& [name, value] : core.stats().health_counters()) health.set(name, value);
+      health.set("share_members", static_cast<double>(share.members().size()));
+      health.set("acks_held", static_cast<double>(gate.held()));
+      health.set("acks_written", static_cast<double>(gate.written()));
       if (core.degraded() != degraded) {  // storage trouble: passes are not acked until it clears
         degraded = !degraded;
         health.set_state(degraded ? "degraded" : "running");

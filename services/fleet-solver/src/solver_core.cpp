@@ -1,6 +1,7 @@
 #include "roadfleet/fleet_solver/solver_core.h"
 
 #include "roadfleet/fleet_solver/section_passes.h"
+#include "roadfleet/fleet_solver/section_share.h"
 
 #include <algorithm>
 #include <sstream>
@@ -400,6 +401,11 @@ void SolverCore::solve_loop() {
       std::string best;
       std::size_t best_n = 0;
       for (auto it = dirty_.begin(); it != dirty_.end();) {
+        if (settings_.owns_section && !settings_.owns_section(it->first)) {  // another solver's (D26)
+          foreign_.insert(it->first);
+          it = dirty_.erase(it);
+          continue;
+        }
         const auto due = it->second + debounce;
         if (due > now) {
           next_due = std::min(next_due, due);
@@ -460,9 +466,19 @@ void SolverCore::solve_one(const Request& req) {
     if (auto it = segments_.find(req.section_id); it != segments_.end()) segs = it->second;
   }
   segs = select_section_passes(std::move(segs), settings_.pass_window_days, settings_.max_section_passes);
+  std::string digest;
   if (!segs.empty()) {  // the samples of the passes used, from the state DB (D24)
     std::vector<std::string> ids;
     for (const auto& s : segs) ids.push_back(s.pass_id);
+    digest = pass_set_digest(ids);
+    if (!req.query) {  // taken over from another solver that published these passes already (D26)
+      std::lock_guard lk(mu_);
+      if (const auto it = solved_elsewhere_.find(req.section_id); it != solved_elsewhere_.end() && it->second == digest) {
+        spdlog::info("section {}: another fleet-solver published it from the same {} passes; not solved again",
+                     req.section_id, ids.size());
+        return;
+      }
+    }
     std::lock_guard dl(db_mu_);
     segs = state_.load_segments(req.section_id, ids);
   }
@@ -520,7 +536,8 @@ void SolverCore::solve_one(const Request& req) {
     spdlog::info("section {}: {} ({} passes, {} vehicles), IRI {:.2f} m/km, class {}, revision {}, {:.2f} s",
                  req.section_id, to_string(result.status), result.n_passes, result.n_vehicles, result.iri_m_per_km,
                  to_string(result.iso_class), revision, result.solve_seconds);
-    const fleet::SectionProfile profile = to_dds(result, revision, now_ns);
+    fleet::SectionProfile profile = to_dds(result, revision, now_ns);
+    profile.passes_digest(digest);
     if (out_.profile) out_.profile(profile);
     if (req.query) {
       fleet::QueryReply r = make_reply(*req.query, QueryStatus::kOk);
@@ -562,7 +579,9 @@ void SolverCore::on_profile_seen(const fleet::SectionProfile& p) {
     std::lock_guard lk(mu_);
     const auto pub = published_.find(sid);
     if (pub != published_.end() && pub->second == stamp) return;  // our own sample
-    seen_.insert(sid);
+    const bool first_seen = seen_.insert(sid).second;
+    // Another solver's solve (the store's republication carries no digest): not ours to repeat (D26).
+    if (!p.passes_digest().empty()) solved_elsewhere_[sid] = p.passes_digest();
     std::uint32_t& own = revisions_[sid];
     bool solve_again = false;
     if (pub != published_.end()) {
@@ -580,7 +599,7 @@ void SolverCore::on_profile_seen(const fleet::SectionProfile& p) {
       raise_to = own;
       ++stats_.revisions_learned;
       spdlog::info("section {}: revision {} learned from fleet/section_profiles", sid, own);
-    } else if (stamp.first < own && segments_.count(sid)) {
+    } else if (stamp.first < own && first_seen && segments_.count(sid)) {
       // Our last solve before a restart never reached the store: again, above its revision.
       spdlog::warn("section {}: the store has revision {}, our revision {} never reached it; solving again", sid,
                    stamp.first, own);
@@ -625,9 +644,33 @@ void SolverCore::on_calibration_seen(const fleet::VehicleCalibration& c) {
     } else if (stamp.first > own) {
       own = stamp.first;
       ++stats_.revisions_learned;
+      // Another solver's (or, after a lost state DB, the store's) newer calibration: into the
+      // book, as if solved here, so sections solved here use it (D26). Operator-known vehicles stay.
+      std::lock_guard bl(book_mu_);
+      const auto* k = book_.find(vid);
+      if (!k || !k->known) {
+        try {
+          book_.set(from_dds(c));
+          if (const auto model = parse_vehicle_model(c.model())) models_[vid] = *model;
+          for (const auto& s : waiting_) dirty_.emplace(s, Clock::now() - std::chrono::hours(1));
+          waiting_.clear();
+        } catch (const std::exception& e) {
+          spdlog::warn("calibration of {} from fleet/vehicle_calibrations not taken: {}", vid, e.what());
+        }
+      }
     }
   }
+  cv_.notify_all();
   if (again && out_.calibration) out_.calibration(*again);
+}
+
+void SolverCore::on_share_changed() {
+  {
+    std::lock_guard lk(mu_);
+    for (const auto& s : foreign_) dirty_.emplace(s, Clock::now() - std::chrono::hours(1));
+    foreign_.clear();
+  }
+  cv_.notify_all();
 }
 
 bool SolverCore::degraded() const {

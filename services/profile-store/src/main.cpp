@@ -14,6 +14,8 @@
 //     db_path: ../../var/profile-store.sqlite     # required
 //     roads: ""                     # GeoJSON road network: section bounding boxes for bbox queries
 //     republish_on_start: true
+//     share_queries: true           # several stores: each answers the queries rendezvous hashing of
+//                                   # the correlation id gives it among the live stores (D26)
 //     max_profile_samples, max_vehicle_ids, max_parameters, max_id_bytes, max_reply_bytes,
 //     max_queued: what the store accepts from the network (store_core.h StoreLimits)
 // Exit codes (service_main.h): 0 clean shutdown, 1 runtime failure (also a store file
@@ -21,7 +23,12 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
+#include <optional>
+
 #include "roadfleet/profile_store/store_core.h"
+#include "roadfleet/services/peer_watch.h"
+#include "roadfleet/services/rendezvous.h"
 #include "roadfleet/services/service_main.h"
 #include "roadfleet/transport/endpoint.h"
 
@@ -42,11 +49,12 @@ int main(int argc, char** argv) {
 
   std::optional<RoadNetwork> network;
   bool republish_on_start = true;
+  bool share_queries = true;
   profile_store::StoreLimits limits;
   auto configure = [&] {
     ServiceContext ctx = load_service_context(config_file, "profile_store");
     ctx.check_keys({"service_id", "db_path", "roads", "republish_on_start", "max_profile_samples", "max_vehicle_ids",
-                    "max_parameters", "max_id_bytes", "max_reply_bytes", "max_queued"});
+                    "max_parameters", "max_id_bytes", "max_reply_bytes", "max_queued", "share_queries"});
     const auto positive = [&](const char* key, std::size_t fallback) {
       const long long v = ctx.get_int(key, static_cast<long long>(fallback));
       if (v <= 0) throw ServiceConfigError(ctx.config_path.string() + ": profile_store." + key + ": must be > 0");
@@ -68,6 +76,7 @@ int main(int argc, char** argv) {
     if (db.empty()) throw ServiceConfigError(ctx.config_path.string() + ": profile_store.db_path: missing (or give --db)");
     if (roads_file.empty()) roads_file = ctx.get_path("roads");
     republish_on_start = ctx.get_bool("republish_on_start", true);
+    share_queries = ctx.get_bool("share_queries", true);
     if (!roads_file.empty()) {
       try {
         network = load_road_network(roads_file);
@@ -110,14 +119,28 @@ int main(int argc, char** argv) {
                                                              [&](const fleet::SectionProfile& s) { core.push(s); });
     transport::Subscriber<fleet::VehicleCalibration> calibrations_in(
         participant, transport::topics::kVehicleCalibrations, [&](const fleet::VehicleCalibration& c) { core.push(c); });
-    transport::Subscriber<fleet::Query> queries_in(participant, transport::topics::kQueries,
-                                                   [&](const fleet::Query& q) { core.push(q); });
+    // Replicas (D26): every store holds every revision; each answers the queries whose
+    // correlation id hashes to it among the live stores (fleet/health liveliness).
+    std::optional<PeerWatch> peers;
+    if (share_queries) peers.emplace(participant, "profile-store", service_id);
+    std::atomic<std::uint64_t> queries_left{0};
+    transport::Subscriber<fleet::Query> queries_in(participant, transport::topics::kQueries, [&](const fleet::Query& q) {
+      if (peers && rendezvous_owner(q.correlation_id(), peers->peers().members()) != service_id) {
+        ++queries_left;  // another store's
+        return;
+      }
+      core.push(q);
+    });
     health.set_state("running");
     spdlog::info("{}: running on DDS domain {} ({})", service_id, rt.identity().dds.domain_id,
                  rt.identity().dds.participant_profile);
     bool degraded = false;
     while (!rt.shutdown().requested()) {
       if (core.process_next(200ms) || core.degraded() != degraded) report();
+      if (peers) {
+        health.set("share_members", static_cast<double>(peers->peers().members().size()));
+        health.set("queries_left_to_others", static_cast<double>(queries_left.load()));
+      }
       if (core.degraded() != degraded) {  // samples the file refused wait in memory (store_core.h)
         degraded = !degraded;
         health.set_state(degraded ? "degraded" : "running");

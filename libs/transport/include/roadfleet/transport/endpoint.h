@@ -33,6 +33,10 @@ struct InstanceHandle {
   bool valid = false;
 };
 
+/// A DataWriter's identity as a reader sees it: its GUID in hex (32 digits). The same
+/// writer has the same id in every participant (the RTPS GUID).
+using WriterId = std::string;
+
 namespace detail {
 
 /// Untyped writer core (implemented in endpoint.cpp); samples are passed as void*.
@@ -53,6 +57,7 @@ class WriterCore {
   std::size_t matched() const;
   bool wait_for_matched(std::size_t n, std::chrono::milliseconds timeout) const;
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const;
+  WriterId id() const;
   eprosima::fastdds::dds::DataWriter* native() const;
 
  private:
@@ -60,11 +65,13 @@ class WriterCore {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Untyped reader core; `on_sample` gets a pointer to the deserialized sample.
+/// Untyped reader core; `on_sample` gets a pointer to the deserialized sample and the
+/// writer that sent it (WriterId); `on_writer` (optional) hears writers come and go.
 class ReaderCore {
  public:
   ReaderCore(const Participant& participant, std::string_view topic, std::string_view profile,
-             eprosima::fastdds::dds::TopicDataType* type, std::function<void(const void*)> on_sample);
+             eprosima::fastdds::dds::TopicDataType* type, std::function<void(const void*, const WriterId&)> on_sample,
+             std::function<void(const WriterId&, bool alive)> on_writer = {});
   ~ReaderCore();
   ReaderCore(const ReaderCore&) = delete;
   ReaderCore& operator=(const ReaderCore&) = delete;
@@ -113,6 +120,8 @@ class Publisher {
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const {
     return core_.wait_for_acknowledgments(timeout);
   }
+  /// This writer's id, as readers see it (WatchingSubscriber).
+  WriterId id() const { return core_.id(); }
   eprosima::fastdds::dds::DataWriter* native() const { return core_.native(); }
 
  private:
@@ -130,7 +139,7 @@ class Subscriber {
   Subscriber(const Participant& participant, std::string_view topic, std::string_view reader_profile,
              Callback on_sample)
       : core_(participant, topic, reader_profile, detail::make_type(static_cast<const T*>(nullptr)),
-              [cb = std::move(on_sample)](const void* p) { cb(*static_cast<const T*>(p)); }) {}
+              [cb = std::move(on_sample)](const void* p, const WriterId&) { cb(*static_cast<const T*>(p)); }) {}
 
   std::size_t matched() const { return core_.matched(); }
   bool wait_for_matched(std::size_t n, std::chrono::milliseconds timeout) const {
@@ -140,6 +149,31 @@ class Subscriber {
   std::size_t received() const { return core_.received(); }
   /// Samples without data seen (instance disposed or unregistered by all writers).
   std::size_t disposed() const { return core_.disposed(); }
+  eprosima::fastdds::dds::DataReader* native() const { return core_.native(); }
+
+ private:
+  detail::ReaderCore core_;
+};
+
+/// A DataReader that also says which writer sent each sample and when a writer comes or
+/// goes: `on_writer(id, false)` when the writer is unmatched (it left, or its participant's
+/// lease expired) or its liveliness is lost (the profile's liveliness lease: a killed
+/// process), `on_writer(id, true)` when it is matched or alive again. Both run on the
+/// listener thread. What services build membership on (services/common peer_watch.h).
+template <class T>
+class WatchingSubscriber {
+ public:
+  using Callback = std::function<void(const T&, const WriterId&)>;
+  using WriterCallback = std::function<void(const WriterId&, bool alive)>;
+
+  WatchingSubscriber(const Participant& participant, const TopicSpec& spec, Callback on_sample,
+                     WriterCallback on_writer)
+      : core_(participant, spec.name, spec.reader_profile, detail::make_type(static_cast<const T*>(nullptr)),
+              [cb = std::move(on_sample)](const void* p, const WriterId& w) { cb(*static_cast<const T*>(p), w); },
+              std::move(on_writer)) {}
+
+  std::size_t matched() const { return core_.matched(); }
+  std::size_t received() const { return core_.received(); }
   eprosima::fastdds::dds::DataReader* native() const { return core_.native(); }
 
  private:

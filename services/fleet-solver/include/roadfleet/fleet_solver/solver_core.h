@@ -88,6 +88,10 @@ struct SolverSettings {
   /// Seconds after start before the first section is published, so that the store's
   /// transient-local revisions are known first (0: at once; the service default is 3).
   double revision_sync_s = 0.0;
+  /// Several fleet-solvers (docs/decisions.md D26, section_share.h): true for a section this
+  /// solver solves; empty: every section. A dirty section that is not ours is set aside
+  /// (its passes stay stored) until on_share_changed.
+  std::function<bool(const std::string& section_id)> owns_section;
 };
 
 /// Where results go (DDS writers in the service, vectors in tests). Called from the
@@ -148,6 +152,9 @@ class SolverCore {
   void on_calibration_seen(const fleet::VehicleCalibration& calibration);
   /// True while the last state DB write failed (fleet/health "degraded").
   bool degraded() const;
+  /// The live fleet-solvers changed (D26): the sections set aside are looked at again,
+  /// those now ours solved unless another solver published them from the same passes.
+  void on_share_changed();
 
   /// True when nothing is queued, due, dirty-and-solvable or running, within `timeout`.
   bool wait_idle(std::chrono::milliseconds timeout);
@@ -187,6 +194,8 @@ class SolverCore {
   std::map<std::string, std::vector<PassSegment>> segments_;      // by section: headers (no samples), in the window
   std::map<std::string, std::chrono::steady_clock::time_point> dirty_;  // section -> last change
   std::set<std::string> waiting_;   // dirty but not solvable yet (too few vehicles)
+  std::set<std::string> foreign_;   // dirty but another solver's (settings_.owns_section, D26)
+  std::map<std::string, std::string> solved_elsewhere_;  // section -> passes_digest another solver published
   std::deque<Request> requests_;    // resolve queries
   std::map<std::string, VehicleModel, std::less<>> models_;
   std::map<std::string, std::uint32_t> revisions_;
