@@ -24,4 +24,8 @@ fleet_solver:
   max_partial_bytes: 268435456   # 256 MiB of chunk payload held for reassembly
   max_queued_bytes: 268435456    # chunk payload waiting for the ingest thread; beyond, DDS flow control holds the agents
   max_pending_resolves: 16       # resolve queries waiting; more are answered "busy"
+  share_by: road                 # several fleet-solvers on one domain share the sections (D26): each solves the
+                                 # roads ("road") or sections ("section") rendezvous hashing gives it among the live
+                                 # fleet-solvers (fleet/health liveliness) and acks its share of the passes;
+                                 # "none" (the default when absent): this solver solves and acks everything
   revision_sync_s: 3              # listen to the store's section revisions this long before publishing (revisions never go back)

@@ -35,8 +35,12 @@ TEST(Rendezvous, KeysSpreadEvenlyAndOnlyTheDeadMembersKeysMove) {
   for (const auto& key : k) {
     const std::string before = rendezvous_owner(key, three), after = rendezvous_owner(key, two);
     ++count[before];
-    if (before == "fleet-solver-2") ++of_dead, EXPECT_NE(after, before);
-    else if (after != before) ++moved;
+    if (before == "fleet-solver-2") {
+      ++of_dead;
+      EXPECT_NE(after, before);
+    } else if (after != before) {
+      ++moved;
+    }
   }
   EXPECT_EQ(moved, 0);  // a survivor's keys stay where they are
   for (const auto& [m, n] : count) EXPECT_NEAR(n, 1000, 100) << m;  // 3000 keys over 3: within 10 %

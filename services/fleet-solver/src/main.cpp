@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   PipelineConfig pcfg;
   std::vector<Vehicle> known;
   SolverSettings settings;
-  ShareBy share_by = ShareBy::kRoad;
+  ShareBy share_by = ShareBy::kNone;
   auto configure = [&] {
     const ServiceContext ctx = load_service_context(config_file, "fleet_solver");
     keep_freed_memory_for_reuse();
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
     if (!(settings.revision_sync_s >= 0 && settings.revision_sync_s <= 600))
       throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.revision_sync_s: expected seconds in [0, 600]");
     try {  // several fleet-solvers share the sections (docs/decisions.md D26)
-      share_by = parse_share_by(ctx.get_string("share_by", "road"));
+      share_by = parse_share_by(ctx.get_string("share_by", "none"));
     } catch (const std::invalid_argument& e) {
       throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.share_by: " + e.what());
     }
@@ -96,7 +96,8 @@ int main(int argc, char** argv) {
       settings.owns_section = [&share](const std::string& sid) { return share.owns_section(sid); };
     AckGate gate(share, [&](const fleet::PassAck& a) {
       std::lock_guard lk(write_mu);
-      if (!acks.write(a)) spdlog::warn("ack {}: write failed", a.pass_id());
+      if (acks.write(a)) spdlog::info("pass {}: ack written ({})", a.pass_id(), a.accepted() ? "accepted" : "rejected");
+      else spdlog::warn("ack {}: write failed", a.pass_id());
     });
     SolverOutputs outs;
     outs.ack = [&](const fleet::PassAck& a) { gate.offer(a); };

@@ -533,9 +533,9 @@ void SolverCore::solve_one(const Request& req) {
     degraded_ = false;
   }
   if (result.has_profile()) {
-    spdlog::info("section {}: {} ({} passes, {} vehicles), IRI {:.2f} m/km, class {}, revision {}, {:.2f} s",
+    spdlog::info("section {}: {} ({} passes, {} vehicles), IRI {:.2f} m/km, class {}, revision {}, {:.2f} s, passes {}",
                  req.section_id, to_string(result.status), result.n_passes, result.n_vehicles, result.iri_m_per_km,
-                 to_string(result.iso_class), revision, result.solve_seconds);
+                 to_string(result.iso_class), revision, result.solve_seconds, digest);
     fleet::SectionProfile profile = to_dds(result, revision, now_ns);
     profile.passes_digest(digest);
     if (out_.profile) out_.profile(profile);
@@ -626,12 +626,23 @@ void SolverCore::on_calibration_seen(const fleet::VehicleCalibration& c) {
   const std::string& vid = c.vehicle_id();
   const Stamp stamp{c.revision(), c.updated_unix_ns()};
   std::optional<fleet::VehicleCalibration> again;
+  bool adopt = false;
   {
     std::lock_guard lk(mu_);
     const auto pub = published_calibrations_.find(vid);
     if (pub != published_calibrations_.end() && pub->second == stamp) return;  // our own sample
     std::uint32_t& own = calibration_revisions_[vid];
-    if (pub != published_calibrations_.end() && stamp.first >= pub->second.first) {
+    if (settings_.owns_section) {
+      // Several solvers (D26): any solver may calibrate a vehicle. The newest (revision, time)
+      // wins on every solver alike, and is taken into the book; no republication (two solvers
+      // would outbid each other for ever).
+      const bool newer = pub == published_calibrations_.end() ? stamp.first > own : stamp > pub->second;
+      if (newer && stamp.first >= own) {
+        own = stamp.first;
+        ++stats_.revisions_learned;
+        adopt = true;
+      }
+    } else if (pub != published_calibrations_.end() && stamp.first >= pub->second.first) {
       // Ours was ignored as stale: publish the book's calibration again above the store's.
       own = std::max(own, stamp.first) + 1;
       std::lock_guard bl(book_mu_);
@@ -644,8 +655,10 @@ void SolverCore::on_calibration_seen(const fleet::VehicleCalibration& c) {
     } else if (stamp.first > own) {
       own = stamp.first;
       ++stats_.revisions_learned;
-      // Another solver's (or, after a lost state DB, the store's) newer calibration: into the
-      // book, as if solved here, so sections solved here use it (D26). Operator-known vehicles stay.
+    }
+    if (adopt) {
+      // Another solver's newer calibration: into the book, as if solved here, so that the
+      // sections solved here use it (D26). Operator-known vehicles stay.
       std::lock_guard bl(book_mu_);
       const auto* k = book_.find(vid);
       if (!k || !k->known) {

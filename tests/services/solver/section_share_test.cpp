@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <deque>
 #include <map>
 #include <memory>
 #include <set>
@@ -39,7 +40,7 @@ TEST(SectionShare, RoadOfSection) {
 TEST(SectionShare, EverySectionHasExactlyOneOwnerAmongTheLiveSolvers) {
   const std::vector<std::string> ids{"fleet-solver-1", "fleet-solver-2", "fleet-solver-3"};
   for (const ShareBy by : {ShareBy::kRoad, ShareBy::kSection}) {
-    std::vector<SectionShare> solvers;
+    std::deque<SectionShare> solvers;
     for (const auto& id : ids) solvers.emplace_back(id, by);
     for (auto& s : solvers) s.set_members(ids);
     std::map<std::string, int> per_solver;
@@ -75,7 +76,7 @@ TEST(SectionShare, PassSetDigestIgnoresOrderAndSeesEveryPass) {
 
 TEST(AckGate, OneAckPerPassAndTheDeadOwnersAcksTakenOver) {
   const std::vector<std::string> ids{"s1", "s2", "s3"};
-  std::vector<SectionShare> shares;
+  std::deque<SectionShare> shares;
   for (const auto& id : ids) shares.emplace_back(id, ShareBy::kRoad);
   for (auto& s : shares) s.set_members(ids);
   std::map<std::string, int> written;  // pass -> acks written by all solvers

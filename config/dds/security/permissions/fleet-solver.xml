@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="utf-8"?>
-<!-- roadfleet DDS Security permissions of role 'fleet-solver': reads passes and admin commands (resolve), writes acks, section profiles, calibrations, replies and health; reads the stored profiles and calibrations (state learned from the store).
+<!-- roadfleet DDS Security permissions of role 'fleet-solver': reads passes and admin commands (resolve), writes acks, section profiles, calibrations, replies and health; reads the stored profiles and calibrations (state learned from the store), the other solvers' acks and everyone's health (the live solvers sharing the work, docs/decisions.md D26).
      Template: tools/security/make_certs.sh fills in the role certificate's subject and the
      validity and signs it with the permissions CA. Anything
      not allowed here is denied (default DENY): a new topic needs an entry in the roles that use it. -->
@@ -26,6 +26,8 @@
             <topic>fleet/admin_queries</topic>
             <topic>fleet/section_profiles</topic>
             <topic>fleet/vehicle_calibrations</topic>
+            <topic>fleet/pass_acks</topic>
+            <topic>fleet/health</topic>
           </topics>
         </subscribe>
       </allow_rule>

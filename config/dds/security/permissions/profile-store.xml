@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="utf-8"?>
-<!-- roadfleet DDS Security permissions of role 'profile-store': reads the solver's profiles and calibrations and the read queries, republishes the stored state, writes replies and health.
+<!-- roadfleet DDS Security permissions of role 'profile-store': reads the solver's profiles and calibrations and the read queries, republishes the stored state, writes replies and health; reads health (the live stores sharing the queries, docs/decisions.md D26).
      Template: tools/security/make_certs.sh fills in the role certificate's subject and the
      validity and signs it with the permissions CA. Anything
      not allowed here is denied (default DENY): a new topic needs an entry in the roles that use it. -->
@@ -24,6 +24,7 @@
             <topic>fleet/section_profiles</topic>
             <topic>fleet/vehicle_calibrations</topic>
             <topic>fleet/queries</topic>
+            <topic>fleet/health</topic>
           </topics>
         </subscribe>
       </allow_rule>

@@ -1,0 +1,111 @@
+#!/usr/bin/env python3
+"""Checks a scale-out run (run_scaleout.sh) and prints its figures.
+
+check_scaleout.py WORK --tol REL --kill-time UNIX_S
+  WORK holds sc/passes/*.csv, agent-<vehicle>.sqlite, solver-<i>.log, store-<i>.sqlite,
+  sections.json (fleetctl sections of the surviving store) and ref/sections.csv (the
+  offline fleetctl solve of the same passes).
+"""
+import argparse, collections, csv, glob, json, os, re, sqlite3, sys
+
+ap = argparse.ArgumentParser()
+ap.add_argument("work")
+ap.add_argument("--tol", type=float, default=0.05)
+ap.add_argument("--kill-time", type=float, default=0.0)
+a = ap.parse_args()
+W = a.work
+problems = []
+
+
+def check(cond, what):
+    if not cond:
+        problems.append(what)
+    return cond
+
+
+def ro(path):
+    return sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+
+
+source = {}
+for f in sorted(glob.glob(os.path.join(W, "sc/passes/*.csv"))):
+    hdr = dict(l[1:].strip().split("=", 1) for l in open(f) if l.startswith("#") and "=" in l)
+    source[f"{hdr['vehicle_id']}@{hdr['start_utc']}"] = hdr["vehicle_id"]
+print(f"source: {len(source)} passes of {len(set(source.values()))} vehicles")
+
+# 1. Every pass accepted in its agent's spool.
+states = collections.Counter()
+for v in sorted(set(source.values())):
+    rows = dict(ro(os.path.join(W, f"agent-{v}.sqlite")).execute("SELECT pass_id, state FROM spool").fetchall())
+    for pid, vv in source.items():
+        if vv == v:
+            states[rows.get(pid, "missing")] += 1
+print(f"spools: {dict(states)}")
+check(states.get("accepted", 0) == len(source), f"spools: {dict(states)}, expected {len(source)} accepted")
+
+# 2. Acks: exactly one written per pass over all solvers (the killed one's log included).
+logs = {os.path.basename(f)[:-4]: open(f).read() for f in sorted(glob.glob(os.path.join(W, "solver-*.log")))}
+acks = collections.Counter()
+acks_by = collections.Counter()
+for name, text in logs.items():
+    for m in re.finditer(r"pass (\S+): ack written \((\w+)\)", text):
+        acks[m.group(1)] += 1
+        acks_by[name] += 1
+print(f"acks written: {sum(acks.values())} for {len(acks)} passes ({dict(sorted(acks_by.items()))})")
+check(set(acks) == set(source), f"acked passes {sorted(set(acks) ^ set(source))} differ from the source")
+twice = {p: n for p, n in acks.items() if n != 1}
+check(not twice, f"passes acked more than once: {twice}")
+
+# 3. Solves: never the same section from the same pass set twice, never one revision twice.
+solve_re = re.compile(r"section (\S+): (\S+) \((\d+) passes, (\d+) vehicles\), IRI (\S+) m/km.*revision (\d+), \S+ s, passes (\w+)")
+solves = []  # (solver, section, status, n_passes, revision, digest)
+for name, text in logs.items():
+    for m in solve_re.finditer(text):
+        solves.append((name, m.group(1), m.group(2), int(m.group(3)), int(m.group(6)), m.group(7)))
+by_digest = collections.Counter((s[1], s[5]) for s in solves)
+by_rev = collections.Counter((s[1], s[4]) for s in solves)
+per_solver = collections.Counter(s[0] for s in solves)
+print(f"solves published: {len(solves)} ({dict(sorted(per_solver.items()))}), "
+      f"{len(set(s[1] for s in solves))} sections")
+check(all(n == 1 for n in by_digest.values()),
+      f"sections published twice from the same passes: {sorted(k for k, n in by_digest.items() if n > 1)}")
+check(all(n == 1 for n in by_rev.values()),
+      f"section revisions published twice: {sorted(k for k, n in by_rev.items() if n > 1)}")
+skipped = sum(len(re.findall(r"another fleet-solver published it from the same", t)) for t in logs.values())
+taken = [s for s in solves if s[0] != "solver-2" and s[1] in {x[1] for x in solves if x[0] == "solver-2"}]
+print(f"sections solver-2 had published that another solver published later: "
+      f"{len(set(s[1] for s in taken))}; take-overs not re-solved (same passes published already): {skipped}")
+for name, text in logs.items():
+    for line in re.findall(r"\[\d{4}-\d\d-\d\d (\d\d:\d\d:\d\d\.\d+)\].*fleet-solver members now: (.*)", text):
+        print(f"  {name} at {line[0]}: members {line[1]}")
+
+# 4. Result equals the single-instance (offline) solve.
+ref = {r["section_id"]: r for r in csv.DictReader(open(os.path.join(W, "ref/sections.csv")))
+       if r.get("status") in ("solved", "calibrated_fast_path")}
+got = {s["section_id"]: s for s in json.load(open(os.path.join(W, "sections.json")))}
+print(f"sections: service {len(got)}, offline solve {len(ref)} with a profile")
+check(set(got) == set(ref), f"sections differ: service only {sorted(set(got) - set(ref))}, "
+      f"offline only {sorted(set(ref) - set(got))}")
+worst = 0.0
+for sid in sorted(set(got) & set(ref)):
+    g, r = got[sid], ref[sid]
+    gi, ri = float(g["iri_m_per_km"]), float(r["iri_m_per_km"])
+    rel = abs(gi - ri) / ri
+    worst = max(worst, rel)
+    print(f"  {sid}: service IRI {gi:.4f} m/km ({g['n_passes']} passes, revision {g['revision']}), "
+          f"offline {ri:.4f} ({r['n_passes']} passes), {100 * rel:+.3f} %")
+    check(int(g["n_passes"]) == int(r["n_passes"]), f"{sid}: {g['n_passes']} passes, offline {r['n_passes']}")
+    check(rel <= a.tol, f"{sid}: IRI {gi} vs offline {ri} ({100 * rel:.2f} % > {100 * a.tol:.1f} %)")
+print(f"worst IRI difference to the offline solve: {100 * worst:.3f} % (tolerance {100 * a.tol:.1f} %)")
+
+# 5. Replicas: the restarted store holds the latest revision of every section the other holds.
+def latest(db):
+    return dict(ro(db).execute("SELECT section_id, latest_revision FROM sections").fetchall())
+s1, s2 = latest(os.path.join(W, "store-1.sqlite")), latest(os.path.join(W, "store-2.sqlite"))
+print(f"stores: profile-store-1 {len(s1)} sections, profile-store-2 {len(s2)}; same latest revisions: {s1 == s2}")
+check(s1 == s2, f"stores differ: {sorted(set(s1.items()) ^ set(s2.items()))}")
+
+if problems:
+    print("PROBLEMS:\n  " + "\n  ".join(problems))
+    sys.exit(1)
+print("all checks hold")
