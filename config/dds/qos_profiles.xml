@@ -263,9 +263,13 @@
       </rtps>
     </participant>
 
-    <!-- ================= fleet/passes: reliable, keep-all, volatile, ~1 MB samples ================= -->
+    <!-- ================= fleet/passes: reliable, keep-all, transient-local, ~1 MB samples ================= -->
     <!-- Unkeyed: one instance. Keep-all blocks write() up to max_blocking_time when 16 passes
-         are unacknowledged. Asynchronous publication sends fragments from a thread. -->
+         are unacknowledged. Asynchronous publication sends fragments from a thread.
+         Transient-local (docs/decisions.md D26): every fleet-solver stores every pass, and a
+         solver whose reader matches an agent after one solver acked a pass (the agent resends
+         only unacked passes) still gets it from the agent's history, which keeps the last 16
+         samples (acknowledged ones are dropped only to make room). -->
     <data_writer profile_name="rf_passes_writer">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
@@ -283,7 +287,7 @@
           <kind>RELIABLE</kind>
           <max_blocking_time><sec>10</sec></max_blocking_time>
         </reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -305,7 +309,7 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
@@ -557,10 +561,14 @@
 
     <!-- ================= fleet/health: reliable, transient-local, keep-last 1, keyed by service_id ================= -->
     <!-- Transient-local so that fleetctl sees the last status of every live service at once.
-         Liveliness AUTOMATIC with a 2 s lease (asserted every 0.5 s): a service whose process
-         died (SIGKILL, power) is "not alive" to every health reader within 2 s; the
-         fleet-solvers and profile-stores share their work among the live ones of their
-         kind by it (services/common peer_watch.h, docs/decisions.md D26). -->
+         Liveliness MANUAL_BY_TOPIC with a 2 s lease: the service's HealthPublisher asserts it
+         every 0.5 s (and with every sample), so a service whose process died (SIGKILL, power)
+         is "not alive" to every health reader within 2 s; the fleet-solvers and
+         profile-stores share their work among the live ones of their kind by it
+         (services/common peer_watch.h, docs/decisions.md D26). Not AUTOMATIC: in Fast DDS 2.9
+         any live AUTOMATIC writer of a domain kept every remote AUTOMATIC writer alive
+         (Fast-DDS #4373, fixed in 2.10+ by PR #4501): a killed store was noticed only when
+         its participant's 10 s lease ran out. -->
     <data_writer profile_name="rf_health_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -576,14 +584,15 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <liveliness>
-          <kind>AUTOMATIC</kind>
+          <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>2</sec><nanosec>0</nanosec></lease_duration>
-          <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
+    <!-- The reader asks for the same kind and lease: Fast DDS 2.9 watches a writer's
+         liveliness only for readers with a finite lease. -->
     <data_reader profile_name="rf_health_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -597,6 +606,10 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>2</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>

@@ -164,6 +164,8 @@ bool WriterCore::wait_for_acknowledgments(std::chrono::milliseconds timeout) con
   return impl_->writer->wait_for_acknowledgments(to_duration(timeout)) == ReturnCode_t::RETCODE_OK;
 }
 
+bool WriterCore::assert_liveliness() { return impl_->writer->assert_liveliness() == ReturnCode_t::RETCODE_OK; }
+
 WriterId WriterCore::id() const { return writer_id(impl_->writer->get_instance_handle()); }
 
 fdds::DataWriter* WriterCore::native() const { return impl_->writer; }
@@ -196,6 +198,7 @@ struct ReaderCore::Impl : fdds::DataReaderListener {
   }
 
   void writer_event(const fdds::InstanceHandle_t& handle, bool alive) {
+    spdlog::debug("DDS topic '{}': writer {} {}", topic_name, writer_id(handle), alive ? "alive" : "gone");
     if (!on_writer) return;
     std::lock_guard lock(callback_mutex);
     if (!this->alive) return;

@@ -1,5 +1,6 @@
 #include "roadfleet/services/service_main.h"
 
+#include <algorithm>
 #include <malloc.h>
 
 #include <unistd.h>
@@ -187,12 +188,23 @@ void HealthPublisher::publish_now() {
 }
 
 void HealthPublisher::run() {
+  // Liveliness (rf_health_writer, MANUAL_BY_TOPIC, 2 s lease) is asserted every 0.5 s between
+  // samples, whatever the period: the other services tell a dead one by it (docs/decisions.md D26).
+  constexpr auto kAssertEvery = std::chrono::milliseconds(500);
   std::unique_lock lk(mu_);
+  auto next = std::chrono::steady_clock::now();
   while (!stop_) {
-    lk.unlock();
-    publish_now();
-    lk.lock();
-    cv_.wait_for(lk, period_, [this] { return stop_; });
+    if (std::chrono::steady_clock::now() >= next) {
+      lk.unlock();
+      publish_now();
+      lk.lock();
+      next = std::chrono::steady_clock::now() + period_;
+    } else {
+      lk.unlock();
+      pub_.assert_liveliness();
+      lk.lock();
+    }
+    cv_.wait_until(lk, std::min(next, std::chrono::steady_clock::now() + kAssertEvery), [this] { return stop_; });
   }
 }
 

@@ -4,8 +4,20 @@
 
 namespace roadfleet::services {
 
-AckGate::AckGate(const SectionShare& share, Write write, std::size_t remember, std::size_t max_held)
-    : share_(share), write_(std::move(write)), remember_(remember), max_held_(max_held) {}
+AckGate::AckGate(const SectionShare& share, Write write, std::chrono::milliseconds repeat_after, std::size_t remember,
+                 std::size_t max_held)
+    : share_(share), write_(std::move(write)), repeat_after_(repeat_after), remember_(remember), max_held_(max_held) {}
+
+void AckGate::note_written_locked(const std::string& pass_id) {
+  ++written_;
+  if (written_at_.insert_or_assign(pass_id, std::chrono::steady_clock::now()).second) {
+    written_order_.push_back(pass_id);
+    while (written_order_.size() > remember_) {
+      written_at_.erase(written_order_.front());
+      written_order_.pop_front();
+    }
+  }
+}
 
 void AckGate::offer(const fleet::PassAck& ack) {
   {
@@ -27,7 +39,12 @@ void AckGate::offer(const fleet::PassAck& ack) {
       }
       return;
     }
-    ++written_;
+    if (const auto it = written_at_.find(ack.pass_id());
+        it != written_at_.end() && std::chrono::steady_clock::now() - it->second < repeat_after_) {
+      ++repeats_suppressed_;  // a resend of a pass whose ack is on its way
+      return;
+    }
+    note_written_locked(ack.pass_id());
   }
   write_(ack);
 }
@@ -68,7 +85,7 @@ void AckGate::flush_owned() {
       }
     }
     if (held_.empty()) held_order_.clear();
-    written_ += out.size();
+    for (const auto& a : out) note_written_locked(a.pass_id());
   }
   for (const auto& a : out) write_(a);
 }
@@ -76,6 +93,11 @@ void AckGate::flush_owned() {
 std::size_t AckGate::held() const {
   std::lock_guard lk(mu_);
   return held_.size();
+}
+
+std::size_t AckGate::repeats_suppressed() const {
+  std::lock_guard lk(mu_);
+  return repeats_suppressed_;
 }
 
 std::size_t AckGate::written() const {

@@ -94,11 +94,16 @@ int main(int argc, char** argv) {
     SectionShare share(settings.solver_id, share_by);
     if (share_by != ShareBy::kNone)
       settings.owns_section = [&share](const std::string& sid) { return share.owns_section(sid); };
-    AckGate gate(share, [&](const fleet::PassAck& a) {
-      std::lock_guard lk(write_mu);
-      if (acks.write(a)) spdlog::info("pass {}: ack written ({})", a.pass_id(), a.accepted() ? "accepted" : "rejected");
-      else spdlog::warn("ack {}: write failed", a.pass_id());
-    });
+    // Alone (share_by none), every resend is acked again: a resend then means a reconnect.
+    const auto repeat_after = share_by == ShareBy::kNone ? std::chrono::milliseconds(0) : std::chrono::seconds(5);
+    AckGate gate(
+        share,
+        [&](const fleet::PassAck& a) {
+          std::lock_guard lk(write_mu);
+          if (acks.write(a)) spdlog::info("pass {}: ack written ({})", a.pass_id(), a.accepted() ? "accepted" : "rejected");
+          else spdlog::warn("ack {}: write failed", a.pass_id());
+        },
+        repeat_after);
     SolverOutputs outs;
     outs.ack = [&](const fleet::PassAck& a) { gate.offer(a); };
     outs.profile = [&](const fleet::SectionProfile& p) {
@@ -164,6 +169,7 @@ int main(int argc, char** argv) {
       health.set("share_members", static_cast<double>(share.members().size()));
       health.set("acks_held", static_cast<double>(gate.held()));
       health.set("acks_written", static_cast<double>(gate.written()));
+      health.set("ack_repeats_suppressed", static_cast<double>(gate.repeats_suppressed()));
       if (core.degraded() != degraded) {  // storage trouble: passes are not acked until it clears
         degraded = !degraded;
         health.set_state(degraded ? "degraded" : "running");

@@ -5,13 +5,22 @@
 # are SIGKILLed. Checks (check_scaleout.py): every pass accepted in its spool and acked by
 # exactly one solver ("ack written" lines over all solver logs); no section published twice
 # from the same pass set (the pass-set digest in the solve log lines) nor under one revision
-# twice; the sections and IRIs of the surviving store equal the offline `fleetctl solve` of
-# the same passes (same sections, same pass counts, IRI within SCALEOUT_IRI_TOL, default
-# 0.05 relative); both stores answered queries while both were alive; the killed store,
-# restarted, catches up with the latest revision of every section. Prints the figures.
+# twice; the surviving store's sections equal the offline `fleetctl solve` of the same
+# passes (same sections and pass counts; with known vehicles the same IRI to the 6 digits
+# the offline CSV prints and the same elevations within 1e-11 m, else IRI within
+# SCALEOUT_IRI_TOL, default 0.05 relative); both stores answered queries while both were
+# alive; the killed store, restarted, catches up with the latest revision of every section.
+# Prints the figures.
 domain_salt=89
 source "$(dirname "$0")/../faults/lib.sh"
 here_so=$src/tests/services/scaleout
+# Known vehicles (default): every section takes the calibrated fast path, whose result does
+# not depend on which solver solves what when, so the service must equal the offline solve.
+# SCALEOUT_KNOWN=0: the vehicles are calibrated by the consensus as passes arrive (the result
+# then depends on what was solved before what, also with one solver). SCALEOUT_SINGLE=1: one
+# solver and one store, no kills (the single-instance service, for comparison).
+known=${SCALEOUT_KNOWN:-1}
+single=${SCALEOUT_SINGLE:-0}
 tol=${SCALEOUT_IRI_TOL:-0.05}
 log "domain $ROADFLEET_DDS_DOMAIN, work dir $work"
 write_configs  # agent.yaml (and single-instance files not used here)
@@ -39,6 +48,7 @@ fleet_solver:
   chunk_timeout_s: 30
   revision_sync_s: 3
   share_by: section
+$([[ $known == 1 ]] && echo "  vehicles: $work/sc/truth/vehicles.yaml")
 Y
 done
 simulate "$here_so/scaleout_scenario.yaml"
@@ -46,7 +56,7 @@ simulate "$here_so/scaleout_scenario.yaml"
 mkdir -p "$work/wave1"
 for v in veh-01 veh-02 veh-03 veh-04; do
   f=$(grep -l "^# vehicle_id=$v\$" "$work"/sc/passes/*.csv | while read -r p; do
-        echo "$(grep -m1 '^# start_utc=' "$p") $p"; done | sort | head -1 | cut -d' ' -f2)
+        echo "$(grep -m1 '^# start_utc=' "$p")|$p"; done | sort | head -1 | cut -d'|' -f2)
   cp "$f" "$work/wave1/"
 done
 log "$(ls "$work"/sc/passes | wc -l) passes, wave 1: $(ls "$work"/wave1 | wc -l)"
@@ -55,40 +65,66 @@ start_store_i() { start "store-$1" "$work/store-$1.log" -- "$store" --config "$w
 start_solver_i() {
   start "solver-$1" "$work/solver-$1.log" -- "$solver" --config "$work/solver-$1.yaml" --roads "$work/sc/roads.geojson"
 }
+if [[ $single == 1 ]]; then solvers=(1) stores=(1); else solvers=(1 2 3) stores=(1 2); fi
 t0=$(date +%s.%N)
-start_store_i 1; start_store_i 2
-for i in 1 2 3; do start_solver_i "$i"; done
-wait_until 60 "three solvers and two stores seeing each other" health_is \
-  "all(c(f'fleet-solver-{i}', 'share_members') == 3 for i in (1, 2, 3)) and all(c(f'profile-store-{i}', 'share_members') == 2 for i in (1, 2))"
-log "3 solvers and 2 stores see each other"
+for i in "${stores[@]}"; do start_store_i "$i"; done
+for i in "${solvers[@]}"; do start_solver_i "$i"; done
+ns=${#solvers[@]} nst=${#stores[@]}
+wait_until 60 "$ns solver(s) and $nst store(s) seeing each other" health_is \
+  "all(c(f'fleet-solver-{i}', 'share_members') == $ns for i in range(1, $ns + 1)) and all(c(f'profile-store-{i}', 'share_members') == $nst for i in range(1, $nst + 1))"
+log "$ns solver(s) and $nst store(s) see each other"
 
-run_wave() {  # run_wave SOURCE: one agent per vehicle, each exits once all its passes are acked
-  for v in veh-01 veh-02 veh-03 veh-04; do start_agent "$v" "$1" --exit-when-done; done
+# A wave: one agent per vehicle. It is stopped once every pass of its source is accepted in
+# its spool and every solver's reader matched it (a solver that matches after a pass was
+# acked gets it from the agent's transient-local history, D26; a vehicle that leaves before
+# that leaves its passes with the solvers that had matched).
+run_wave() { for v in veh-01 veh-02 veh-03 veh-04; do start_agent "$v" "$1"; done; }
+wave_done() {  # wave_done SOURCE
+  python3 - "$work" "$1" <<'PY' || return 1
+import glob, os, sqlite3, sys
+W, src = sys.argv[1], sys.argv[2]
+for f in glob.glob(os.path.join(src, "*.csv")):
+    h = dict(l[1:].strip().split("=", 1) for l in open(f) if l.startswith("#") and "=" in l)
+    db = sqlite3.connect(f"file:{W}/agent-{h['vehicle_id']}.sqlite?mode=ro", uri=True)
+    r = db.execute("SELECT state FROM spool WHERE pass_id = ?", (f"{h['vehicle_id']}@{h['start_utc']}",)).fetchone()
+    if not r or r[0] != "accepted":
+        sys.exit(1)
+PY
+  for v in veh-01 veh-02 veh-03 veh-04; do
+    grep -q "$ns reader(s) of fleet/passes matched" <(sed -n '/---- start/h; //!H; ${x;p}' "$work/agent-$v.log") || return 1
+  done
 }
-wait_agents() {
-  for v in veh-01 veh-02 veh-03 veh-04; do wait_exit "$v"; [[ $rc == 0 ]] || fail "agent $v exited with $rc"; done
-}
+stop_agents() { for v in veh-01 veh-02 veh-03 veh-04; do stop "$v"; done; }
 run_wave "$work/wave1"
-wait_agents
+wait_until 60 "wave 1 accepted and seen by every solver" wave_done "$work/wave1"
+stop_agents
 log "wave 1 acked"
 wait_until 90 "a first profile in the stores" bash -c "'$fleetctl' sections --json --timeout 3 | grep -q section_id"
 # Both stores share the queries: ask a few times; each leaves some to the other.
-for _ in $(seq 1 12); do "$fleetctl" sections --json --timeout 5 > /dev/null || fail "fleetctl sections"; done
-health_is "all(c(f'profile-store-{i}', 'queries_left_to_others') > 0 for i in (1, 2))" ||
-  fail "the two stores did not share the queries: $(cat "$work/status.json")"
+for _ in $(seq 1 8); do "$fleetctl" sections --json --timeout 5 > /dev/null || fail "fleetctl sections"; done
+if [[ $single == 0 ]]; then
+  health_is "all(c(f'profile-store-{i}', 'queries_left_to_others') > 0 for i in (1, 2))" ||
+    fail "the two stores did not share the queries: $(cat "$work/status.json")"
+fi
 log "queries shared: $(python3 -c "import json; s={x['service_id']: x['counters'] for x in json.load(open('$work/status.json'))}; print(', '.join(f'{k} left {int(v[\"queries_left_to_others\"])}' for k, v in sorted(s.items()) if k.startswith('profile-store')))")"
 
 log "wave 2"
 run_wave "$work/sc/passes"
-sleep 2
+# mid-campaign: once every agent has matched every solver, its passes on their way
+wait_until 30 "wave-2 agents matching every solver" bash -c \
+  "for v in veh-01 veh-02 veh-03 veh-04; do sed -n '/---- start/h; //!H; \${x;p}' '$work'/agent-\$v.log | grep -q '$ns reader(s) of fleet/passes matched' || exit 1; done"
+sleep 0.5
 t_kill=$(date +%s.%N)
-log "SIGKILL fleet-solver-2 and profile-store-1"
-kill9 solver-2
-kill9 store-1
-wait_agents
+if [[ $single == 0 ]]; then
+  log "SIGKILL fleet-solver-2 and profile-store-1"
+  kill9 solver-2
+  kill9 store-1
+fi
+wait_until 120 "wave 2 accepted" wave_done "$work/sc/passes"
 log "wave 2 acked, $(python3 -c "print(f'{$(date +%s.%N) - $t_kill:.1f}')") s after the kills"
+stop_agents
 # Settled: the two solvers idle twice in a row, a debounce apart.
-idle() { health_is "all(c(f'fleet-solver-{i}', 'queue_length') == 0 for i in (1, 3))"; }
+idle() { health_is "all(c(f'fleet-solver-{i}', 'queue_length') == 0 for i in ($([[ $single == 1 ]] && echo 1, || echo 1, 3)))"; }
 wait_until 120 "the surviving solvers idle" idle
 sleep 3
 wait_until 120 "the surviving solvers idle (again)" idle
@@ -96,13 +132,16 @@ t_settled=$(date +%s.%N)
 log "settled $(python3 -c "print(f'{$t_settled - $t_kill:.1f}')") s after the kills"
 "$fleetctl" sections --json --timeout 10 > "$work/sections.json" || fail "fleetctl sections"
 # The killed store, restarted, catches up from the transient-local state.
-start_store_i 1
-wait_until 60 "profile-store-1 back" health_is "c('profile-store-1', 'share_members') == 2"
-sleep 4
+if [[ $single == 0 ]]; then
+  start_store_i 1
+  wait_until 60 "profile-store-1 back" health_is "c('profile-store-1', 'share_members') == 2"
+  sleep 4
+fi
 "$fleetctl" solve --roads "$work/sc/roads.geojson" --passes "$work/sc/passes" --out "$work/ref" --config "$src/config/pipeline.yaml" \
-  --no-progress > "$work/ref_solve.log" 2>&1 || fail "fleetctl solve"
-for n in solver-1 solver-3 store-1 store-2; do stop "$n"; done
-for v in veh-01 veh-02 veh-03 veh-04; do :; done
-python3 "$here_so/check_scaleout.py" "$work" --tol "$tol" --kill-time "$t_kill" || fail "checks"
+  $([[ $known == 1 ]] && echo --vehicles "$work/sc/truth/vehicles.yaml") --no-progress > "$work/ref_solve.log" 2>&1 ||
+  fail "fleetctl solve"
+for n in "${!pid_of[@]}"; do [[ $n == solver-* || $n == store-* ]] && stop "$n"; done
+python3 "$here_so/check_scaleout.py" "$work" --tol "$tol" $([[ $known == 1 ]] && echo --exact) --kill-time "$t_kill" ||
+  fail "checks"
 log "PASS: $(python3 -c "print(f'{$(date +%s.%N) - $t0:.0f}')") s"
 keep=0

@@ -110,6 +110,22 @@ TEST(AckGate, OneAckPerPassAndTheDeadOwnersAcksTakenOver) {
   for (int i = 0; i < 300; ++i) EXPECT_EQ(written[passes[i]], 1) << passes[i];
 }
 
+TEST(AckGate, AResendSoonAfterTheAckIsNotAckedAgainALaterOneIs) {
+  SectionShare share("s1", ShareBy::kRoad);
+  int n = 0;
+  AckGate soon(share, [&](const fleet::PassAck&) { ++n; }, std::chrono::seconds(60));
+  soon.release();
+  soon.offer(ack_of("p1", "s1"));
+  soon.offer(ack_of("p1", "s1"));  // the agent resent it when another solver matched
+  EXPECT_EQ(n, 1);
+  EXPECT_EQ(soon.repeats_suppressed(), 1u);
+  AckGate later(share, [&](const fleet::PassAck&) { ++n; }, std::chrono::milliseconds(0));
+  later.release();
+  later.offer(ack_of("p1", "s1"));
+  later.offer(ack_of("p1", "s1"));  // resent after the repeat window: the agent did not get it
+  EXPECT_EQ(n, 3);
+}
+
 TEST(AckGate, HoldsEverythingUntilReleased) {
   SectionShare share("s1", ShareBy::kRoad);
   int n = 0;

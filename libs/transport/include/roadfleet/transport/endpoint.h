@@ -57,6 +57,7 @@ class WriterCore {
   std::size_t matched() const;
   bool wait_for_matched(std::size_t n, std::chrono::milliseconds timeout) const;
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const;
+  bool assert_liveliness();
   WriterId id() const;
   eprosima::fastdds::dds::DataWriter* native() const;
 
@@ -120,6 +121,8 @@ class Publisher {
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const {
     return core_.wait_for_acknowledgments(timeout);
   }
+  /// Asserts the writer's liveliness (MANUAL_BY_TOPIC profiles: between samples).
+  bool assert_liveliness() { return core_.assert_liveliness(); }
   /// This writer's id, as readers see it (WatchingSubscriber).
   WriterId id() const { return core_.id(); }
   eprosima::fastdds::dds::DataWriter* native() const { return core_.native(); }
