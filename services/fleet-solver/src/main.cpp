@@ -159,7 +159,8 @@ int main(int argc, char** argv) {
     const auto release_at = std::chrono::steady_clock::now() +
                             std::chrono::milliseconds(share_by == ShareBy::kNone ? 0 : static_cast<long long>(
                                                                                             settings.revision_sync_s * 1000));
-    bool released = false;
+    bool released = share_by == ShareBy::kNone;
+    if (released) gate.release();
     while (!rt.shutdown().wait_for(std::chrono::milliseconds(released ? 500 : 100))) {
       if (!released && std::chrono::steady_clock::now() >= release_at) {
         released = true;

@@ -473,7 +473,8 @@ void SolverCore::solve_one(const Request& req) {
     digest = pass_set_digest(ids);
     if (!req.query) {  // taken over from another solver that published these passes already (D26)
       std::lock_guard lk(mu_);
-      if (const auto it = solved_elsewhere_.find(req.section_id); it != solved_elsewhere_.end() && it->second == digest) {
+      if (const auto it = solved_elsewhere_.find(req.section_id);
+          it != solved_elsewhere_.end() && it->second.second == digest) {
         spdlog::info("section {}: another fleet-solver published it from the same {} passes; not solved again",
                      req.section_id, ids.size());
         return;
@@ -580,8 +581,12 @@ void SolverCore::on_profile_seen(const fleet::SectionProfile& p) {
     const auto pub = published_.find(sid);
     if (pub != published_.end() && pub->second == stamp) return;  // our own sample
     const bool first_seen = seen_.insert(sid).second;
-    // Another solver's solve (the store's republication carries no digest): not ours to repeat (D26).
-    if (!p.passes_digest().empty()) solved_elsewhere_[sid] = p.passes_digest();
+    // Another solver's solve (the store's republication carries no digest): not ours to repeat
+    // (D26). The newest revision's digest counts (samples of different writers may cross).
+    if (!p.passes_digest().empty()) {
+      auto& [rev, digest] = solved_elsewhere_[sid];
+      if (stamp.first >= rev) rev = stamp.first, digest = p.passes_digest();
+    }
     std::uint32_t& own = revisions_[sid];
     bool solve_again = false;
     if (pub != published_.end()) {

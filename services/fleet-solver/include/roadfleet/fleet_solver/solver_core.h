@@ -195,7 +195,7 @@ class SolverCore {
   std::map<std::string, std::chrono::steady_clock::time_point> dirty_;  // section -> last change
   std::set<std::string> waiting_;   // dirty but not solvable yet (too few vehicles)
   std::set<std::string> foreign_;   // dirty but another solver's (settings_.owns_section, D26)
-  std::map<std::string, std::string> solved_elsewhere_;  // section -> passes_digest another solver published
+  std::map<std::string, std::pair<std::uint32_t, std::string>> solved_elsewhere_;  // section -> (revision, passes_digest) another solver published
   std::deque<Request> requests_;    // resolve queries
   std::map<std::string, VehicleModel, std::less<>> models_;
   std::map<std::string, std::uint32_t> revisions_;
