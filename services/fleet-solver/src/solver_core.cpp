@@ -583,7 +583,7 @@ void SolverCore::on_profile_seen(const fleet::SectionProfile& p) {
     const bool first_seen = seen_.insert(sid).second;
     // Another solver's solve (the store's republication carries no digest): not ours to repeat
     // (D26). The newest revision's digest counts (samples of different writers may cross).
-    if (!p.passes_digest().empty()) {
+    if (settings_.owns_section && !p.passes_digest().empty()) {  // only when solvers share (alone: no other)
       auto& [rev, digest] = solved_elsewhere_[sid];
       if (stamp.first >= rev) rev = stamp.first, digest = p.passes_digest();
     }
