@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <numbers>
 #include <random>
@@ -58,10 +59,23 @@ struct SpeedHistory {
   }
 };
 
+// Pass k starts at 08:00 + 10 k minutes of start_utc_date, on the following days past
+// midnight (a fleet of more than 96 passes used to get hour 24 and later, which no parser takes).
 std::string utc_at(const ScenarioConfig& c, std::size_t pass_index) {
-  const std::size_t minutes = 10 * pass_index;
+  int y = 0, mo = 0, d = 0;
+  char tail = 0;
+  if (std::sscanf(c.start_utc_date.c_str(), "%4d-%2d-%2d%c", &y, &mo, &d, &tail) != 3)
+    throw std::invalid_argument("scenario.start_utc_date: expected YYYY-MM-DD, got '" + c.start_utc_date + "'");
+  std::tm tm{};
+  tm.tm_year = y - 1900;
+  tm.tm_mon = mo - 1;
+  tm.tm_mday = d;
+  tm.tm_hour = 8;
+  const std::time_t t = timegm(&tm) + static_cast<std::time_t>(600 * pass_index);
+  std::tm out{};
+  gmtime_r(&t, &out);
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%sT%02zu:%02zu:00Z", c.start_utc_date.c_str(), 8 + minutes / 60, minutes % 60);
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &out);
   return buf;
 }
 

@@ -29,6 +29,22 @@ ScenarioConfig small_config() {
   return c;
 }
 
+TEST(Scenario, StartTimesRollOverToTheNextDay) {
+  // Pass k starts 10 k minutes after 08:00: pass 96 is the next day's midnight (it was
+  // "T24:00:00Z", which no parser takes, so fleets of more than 96 passes broke).
+  ScenarioConfig c = small_config();
+  c.road_length_m = 100;
+  c.max_start_offset_m = 5;
+  c.sample_rate_hz = 100;
+  c.vehicles = 98;
+  const Scenario s = simulate_scenario(c);
+  ASSERT_EQ(s.passes.size(), 98u);
+  EXPECT_EQ(s.passes[0].start_utc, c.start_utc_date + "T08:00:00Z");
+  EXPECT_EQ(s.passes[95].start_utc, c.start_utc_date + "T23:50:00Z");
+  EXPECT_EQ(s.passes[96].start_utc, "2026-12-02T00:00:00Z");
+  EXPECT_EQ(s.passes[97].start_utc, "2026-12-02T00:10:00Z");
+}
+
 TEST(Scenario, PassesLookLikeARecorder) {
   const Scenario s = simulate_scenario(small_config());
   ASSERT_EQ(s.passes.size(), 2u);

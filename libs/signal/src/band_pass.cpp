@@ -3,6 +3,8 @@
 #include <unsupported/Eigen/FFT>
 #include <cmath>
 #include <complex>
+#include <map>
+#include <set>
 #include <stdexcept>
 
 #include "roadfleet/signal/detrend.h"
@@ -19,6 +21,59 @@ bool smooth_size(std::size_t n) {  // only factors 2, 3, 5: Eigen's kissfft has 
   return n == 1;
 }
 
+// What one thread keeps between transforms (the results are bit for bit those of fresh
+// objects: the same twiddles, the same chirp, computed the same way, only not again):
+// Eigen's FFT object caches its plans (twiddles) per size; Bluestein keeps the chirp w and
+// the transform of its conjugate per (n, direction); the work vectors keep their capacity
+// (a fresh 1 MB vector is a fresh mmap, zeroed page by page: 20 % of the time in perf).
+// Bounded (a few MB per thread): past kMaxSizes FFT sizes the plans and chirps are dropped
+// and rebuilt, past kMaxChirps chirps the chirps.
+struct Chirp {
+  std::size_t len = 0;
+  std::vector<cd> w;   // e^(sign i pi t^2 / n)
+  std::vector<cd> fb;  // DFT of the conjugate chirp, wrapped to len
+};
+struct DftCache {
+  static constexpr std::size_t kMaxSizes = 8, kMaxChirps = 4;
+  Eigen::FFT<double> fft;
+  std::map<std::pair<std::size_t, bool>, Chirp> chirps;
+  std::set<std::size_t> fft_sizes;
+  std::vector<cd> a, fa, conv;
+  void note_size(std::size_t n) {
+    if (fft_sizes.insert(n).second && fft_sizes.size() > kMaxSizes) {
+      fft.impl().clear();
+      chirps.clear();
+      fft_sizes = {n};
+    }
+  }
+};
+
+DftCache& dft_cache() {
+  thread_local DftCache cache;
+  return cache;
+}
+
+const Chirp& chirp(DftCache& c, std::size_t n, bool inverse) {
+  auto [it, fresh] = c.chirps.try_emplace({n, inverse});
+  Chirp& ch = it->second;
+  if (!fresh) return ch;
+  std::size_t len = 1;
+  while (len < 2 * n - 1) len <<= 1;
+  ch.len = len;  // the caller noted len (DftCache::note_size) before: nothing clears ch below
+  const double sign = inverse ? 1.0 : -1.0;
+  ch.w.resize(n);  // t^2 reduced mod 2n in integers for precision
+  for (std::size_t t = 0; t < n; ++t) {
+    const auto t2 = static_cast<unsigned long long>(t) * t % (2ull * n);
+    const double a = sign * M_PI * static_cast<double>(t2) / static_cast<double>(n);
+    ch.w[t] = cd(std::cos(a), std::sin(a));
+  }
+  std::vector<cd> b(len, 0.0);
+  b[0] = std::conj(ch.w[0]);
+  for (std::size_t t = 1; t < n; ++t) b[t] = b[len - t] = std::conj(ch.w[t]);
+  c.fft.fwd(ch.fb, b);
+  return ch;
+}
+
 // DFT of any size. Eigen's kissfft falls back to an O(n p) DFT for a prime factor p, so a
 // profile of 3001 samples (even extension 6002 = 2 x 3001) cost ~100x a power of two:
 // the fleet-solver's fast path spent 97 % of its time there (perf, tools/bench). Sizes
@@ -26,36 +81,29 @@ bool smooth_size(std::size_t n) {  // only factors 2, 3, 5: Eigen's kissfft has 
 // round-off, on power-of-two FFTs: X_k = w*_k sum_j (x_j w*_j) w_(k-j), w_t = e^(i pi t^2 / n).
 std::vector<cd> dft(const std::vector<cd>& x, bool inverse) {
   const std::size_t n = x.size();
-  Eigen::FFT<double> fft;
+  DftCache& c = dft_cache();
   std::vector<cd> out;
   if (n < 64 || smooth_size(n)) {
+    c.note_size(n);
     if (inverse) {
-      fft.inv(out, x);
+      c.fft.inv(out, x);
     } else {
-      fft.fwd(out, x);
+      c.fft.fwd(out, x);
     }
     return out;
   }
   std::size_t len = 1;
   while (len < 2 * n - 1) len <<= 1;
-  const double sign = inverse ? 1.0 : -1.0;
-  std::vector<cd> w(n);  // e^(sign i pi t^2 / n), t^2 reduced mod 2n in integers for precision
-  for (std::size_t t = 0; t < n; ++t) {
-    const auto t2 = static_cast<unsigned long long>(t) * t % (2ull * n);
-    const double a = sign * M_PI * static_cast<double>(t2) / static_cast<double>(n);
-    w[t] = cd(std::cos(a), std::sin(a));
-  }
-  std::vector<cd> a(len, 0.0), b(len, 0.0);
-  for (std::size_t j = 0; j < n; ++j) a[j] = x[j] * w[j];
-  b[0] = std::conj(w[0]);
-  for (std::size_t t = 1; t < n; ++t) b[t] = b[len - t] = std::conj(w[t]);
-  std::vector<cd> fa, fb, conv;
-  fft.fwd(fa, a);
-  fft.fwd(fb, b);
-  for (std::size_t k = 0; k < len; ++k) fa[k] *= fb[k];
-  fft.inv(conv, fa);  // Eigen scales the inverse by 1/len
+  c.note_size(len);  // may drop the cache: before taking a reference into it
+  if (c.chirps.size() >= DftCache::kMaxChirps && !c.chirps.count({n, inverse})) c.chirps.clear();
+  const Chirp& ch = chirp(c, n, inverse);
+  c.a.assign(len, 0.0);
+  for (std::size_t j = 0; j < n; ++j) c.a[j] = x[j] * ch.w[j];
+  c.fft.fwd(c.fa, c.a);
+  for (std::size_t k = 0; k < len; ++k) c.fa[k] *= ch.fb[k];
+  c.fft.inv(c.conv, c.fa);  // Eigen scales the inverse by 1/len
   out.resize(n);
-  for (std::size_t k = 0; k < n; ++k) out[k] = conv[k] * w[k] / (inverse ? static_cast<double>(n) : 1.0);
+  for (std::size_t k = 0; k < n; ++k) out[k] = c.conv[k] * ch.w[k] / (inverse ? static_cast<double>(n) : 1.0);
   return out;
 }
 

@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
     ctx.check_keys({"service_id", "roads", "pipeline_config", "vehicles", "state_db", "debounce_s",
                     "pass_window_days", "max_section_passes", "chunk_timeout_s", "min_rate_hz", "max_rate_hz", "max_samples",
                     "max_chunk_samples", "max_partial_passes", "max_partial_passes_per_vehicle", "max_partial_bytes",
-                    "max_queued_bytes", "max_pending_resolves", "revision_sync_s"});
+                    "max_queued_bytes", "max_pending_resolves", "revision_sync_s", "solve_threads", "debounce_idle_s",
+                    "max_batch_passes"});
     if (roads.empty()) roads = ctx.get_path("roads");
     if (roads.empty()) throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.roads: missing (or --roads)");
     net = load_road_network(roads);
@@ -69,6 +70,14 @@ int main(int argc, char** argv) {
     settings.max_queued_bytes = positive("max_queued_bytes", 256LL << 20);
     settings.max_pending_resolves = positive("max_pending_resolves", 16);
     settings.revision_sync_s = ctx.get_double("revision_sync_s", 3.0);
+    // The fast service path (docs/decisions.md D25): solves on a pool, batched commits.
+    settings.debounce_idle_s = ctx.get_double("debounce_idle_s", 0.2);
+    const long long solve_threads = ctx.get_int("solve_threads", 0);
+    if (solve_threads < 0 || solve_threads > 256)
+      throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.solve_threads: expected 0 (one per hardware "
+                               "thread) to 256");
+    settings.solve_threads = static_cast<std::size_t>(solve_threads);
+    settings.max_batch_passes = positive("max_batch_passes", 64);
     if (!(settings.revision_sync_s >= 0 && settings.revision_sync_s <= 600))
       throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.revision_sync_s: expected seconds in [0, 600]");
     return ServiceIdentity{settings.solver_id, "fleet-solver", ctx.dds, ctx.health_period};

@@ -17,6 +17,16 @@ namespace roadfleet::services {
 namespace {
 using Clock = std::chrono::steady_clock;
 
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+}  // namespace
+
+std::size_t solver_threads(const SolverSettings& s) {
+  return s.solve_threads ? s.solve_threads : std::max(1u, std::thread::hardware_concurrency());
+}
+
+namespace {
+
 /// The segment without its samples: what the solver keeps in memory (D24). (Move-assigned
 /// empty vectors: `= {}` would keep the capacity, i.e. the samples' memory.)
 PassSegment header_only(PassSegment s) {
@@ -37,7 +47,8 @@ SolverCore::SolverCore(RoadNetwork network, PipelineConfig config, std::vector<V
       out_(std::move(outputs)),
       state_(settings_.state_db),
       reassembler_(settings_.partial_limits),
-      book_(make_calibration_book(config_)) {
+      book_(make_calibration_book(config_)),
+      pool_(solver_threads(settings_) - 1) {
   settings_.limits.min_fixes = std::max(settings_.limits.min_fixes, config_.map_matching.min_fixes);
   add_known_vehicles(known_vehicles, book_, config_);  // calibrations and wheelbases, as fleetctl solve
   for (const Vehicle& v : known_vehicles) models_[v.vehicle_id] = v.model();
@@ -45,7 +56,7 @@ SolverCore::SolverCore(RoadNetwork network, PipelineConfig config, std::vector<V
   sync_until_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                    std::chrono::duration<double>(std::max(0.0, settings_.revision_sync_s)));
   ingest_thread_ = std::thread([this] { ingest_loop(); });
-  solve_thread_ = std::thread([this] { solve_loop(); });
+  for (std::size_t i = 0; i < solver_threads(settings_); ++i) solve_threads_.emplace_back([this] { solve_loop(); });
 }
 
 SolverCore::~SolverCore() {
@@ -55,7 +66,7 @@ SolverCore::~SolverCore() {
   }
   cv_.notify_all();
   ingest_thread_.join();
-  solve_thread_.join();
+  for (auto& t : solve_threads_) t.join();
 }
 
 void SolverCore::restore() {
@@ -149,6 +160,7 @@ void SolverCore::on_chunk(const fleet::Pass& chunk) {
     if (stop_) return;
     chunks_.push_back(chunk);
     queued_bytes_ += bytes;
+    ingest_idle_since_.reset();
     ++stats_.chunks_received;
   }
   cv_.notify_all();
@@ -206,36 +218,82 @@ void SolverCore::ingest_loop() {
     }
     stats_.partial_passes = reassembler_.pending();
     stats_.partial_bytes = reassembler_.pending_bytes();
-    if (chunks_.empty()) continue;
-    fleet::Pass chunk = std::move(chunks_.front());
-    chunks_.pop_front();
-    queued_bytes_ -= std::min(queued_bytes_, chunk_payload_bytes(chunk));
-    cv_.notify_all();  // a listener may wait for queue space
-    ingest_busy_ = true;
-    lk.unlock();
-    try {
-      handle_chunk(chunk);
-    } catch (const sqlite::Error& e) {
-      // Storage trouble (disk full, read-only, I/O): the pass is not acked, so the agent
-      // keeps it and resends it; health reports "degraded" until a write succeeds.
-      spdlog::error("pass {}: not stored, not acked (the agent resends it): {}", chunk.pass_id(), e.what());
-      std::lock_guard dl(mu_);
-      ++stats_.storage_errors;
-      degraded_ = true;
-    } catch (const std::exception& e) {  // never crash on input
-      spdlog::error("pass {}: {}", chunk.pass_id(), e.what());
-      ack(chunk.pass_id(), chunk.vehicle_id(), false, std::string("internal error: ") + e.what());
+    if (chunks_.empty()) {
+      note_ingest_idle_locked();
+      continue;
     }
+    // Everything queued is one batch (at most max_batch_passes chunks): its passes are
+    // prepared on the pool, stored in one transaction, then acked. The chunks stay counted
+    // in queued_bytes_ until then, so the listeners' back-pressure holds meanwhile.
+    std::vector<fleet::Pass> batch;
+    std::size_t batch_bytes = 0;
+    while (!chunks_.empty() && batch.size() < settings_.max_batch_passes) {
+      batch_bytes += chunk_payload_bytes(chunks_.front());
+      batch.push_back(std::move(chunks_.front()));
+      chunks_.pop_front();
+    }
+    ingest_busy_ = true;
+    ingest_idle_since_.reset();
+    lk.unlock();
+    handle_chunks(batch);
+    batch.clear();
     lk.lock();
+    queued_bytes_ -= std::min(queued_bytes_, batch_bytes);
     stats_.partial_passes = reassembler_.pending();
     stats_.partial_bytes = reassembler_.pending_bytes();
     ingest_busy_ = false;
-    cv_.notify_all();
+    if (chunks_.empty()) note_ingest_idle_locked();
+    cv_.notify_all();  // listeners waiting for queue space, solves waiting for the ingest to go quiet
   }
 }
 
-void SolverCore::handle_chunk(const fleet::Pass& chunk) {
+void SolverCore::note_ingest_idle_locked() {
+  if (!ingest_idle_since_ && stats_.partial_passes == 0) ingest_idle_since_ = Clock::now();
+}
+
+// One complete pass of a batch, from the DDS sample to its verdict and what is stored.
+struct SolverCore::Incoming {
+  std::string id, vehicle_id, model;
+  fleet::Pass dds;
+  Pass pass;
+  std::string reason;  // empty: accepted so far
+  std::vector<PassSegment> segs;
+  std::string csv;
+  std::size_t n_sections = 0;
+  double convert_s = 0, match_s = 0, encode_s = 0;
+};
+
+void SolverCore::handle_chunks(std::vector<fleet::Pass>& chunks) {
+  std::vector<Incoming> batch;
+  std::set<std::string> ids;
+  for (auto& chunk : chunks) {
+    try {
+      if (ids.count(chunk.pass_id())) {  // the same id twice in a batch: the first is stored before the second is judged
+        store_and_ack(batch);
+        batch.clear();
+        ids.clear();
+      }
+      if (auto in = take_chunk(chunk)) {
+        ids.insert(in->id);
+        batch.push_back(std::move(*in));
+      }
+    } catch (const sqlite::Error& e) {  // the state DB cannot be read: not acked, the agent resends
+      spdlog::error("pass {}: not stored, not acked (the agent resends it): {}", chunk.pass_id().substr(0, 256),
+                    e.what());
+      std::lock_guard lk(mu_);
+      ++stats_.storage_errors;
+      degraded_ = true;
+    } catch (const std::exception& e) {  // never crash on input
+      spdlog::error("pass {}: {}", chunk.pass_id().substr(0, 256), e.what());
+      ack(chunk.pass_id(), chunk.vehicle_id(), false, std::string("internal error: ") + e.what());
+    }
+  }
+  store_and_ack(batch);
+}
+
+std::optional<SolverCore::Incoming> SolverCore::take_chunk(const fleet::Pass& chunk) {
   const std::string& id = chunk.pass_id();
+  const auto t0 = Clock::now();
   std::optional<PassReassembler::Complete> done;
   std::string reason;
   try {
@@ -244,11 +302,11 @@ void SolverCore::handle_chunk(const fleet::Pass& chunk) {
     spdlog::warn("pass {}: chunk {} refused: {}", id.substr(0, 256), chunk.chunk_index(), e.what());
     std::lock_guard lk(mu_);
     ++stats_.chunks_refused;
-    return;
+    return std::nullopt;
   } catch (const PassConvertError& e) {
     reason = std::string("chunk: ") + e.what();
   }
-  if (!done && reason.empty()) return;  // waiting for more chunks
+  if (!done && reason.empty()) return std::nullopt;  // waiting for more chunks
 
   // Seen before (the state DB, not memory: D24): the same content is acked again with the
   // stored verdict; other content under a known id is rejected and changes nothing (the
@@ -277,7 +335,7 @@ void SolverCore::handle_chunk(const fleet::Pass& chunk) {
         ++stats_.passes_duplicate;
       }
       ack(id, chunk.vehicle_id(), known->accepted, known->accepted ? "" : known->reason);
-      return;
+      return std::nullopt;
     }
     {
       std::lock_guard lk(mu_);
@@ -287,70 +345,151 @@ void SolverCore::handle_chunk(const fleet::Pass& chunk) {
     const std::string why = "pass_id: reused (already accepted) with other content: " + conflict;
     spdlog::warn("pass {} rejected: {}", id.substr(0, 256), why);
     ack(id, chunk.vehicle_id(), false, why);
+    return std::nullopt;
+  }
+  Incoming in;
+  in.id = id;
+  in.vehicle_id = chunk.vehicle_id();
+  in.model = chunk.model();
+  in.reason = reason;
+  if (in.reason.empty()) {
+    try {
+      in.pass = from_dds(done->pass);
+    } catch (const PassConvertError& e) {
+      in.reason = e.what();
+    }
+  }
+  if (in.reason.empty()) {
+    // In arrival order, with the models of the batch's earlier passes (store_and_ack puts
+    // back what a pass that is not stored set).
+    std::lock_guard lk(mu_);
+    in.reason = validate_pass(in.pass, settings_.limits, models_);
+    if (in.reason.empty()) {
+      batch_models_.try_emplace(in.pass.vehicle_id, find_model_locked(in.pass.vehicle_id));
+      models_[in.pass.vehicle_id] = in.pass.model;
+    }
+  }
+  in.convert_s = seconds_since(t0);
+  return in;
+}
+
+std::optional<VehicleModel> SolverCore::find_model_locked(const std::string& vehicle_id) const {
+  const auto it = models_.find(vehicle_id);
+  return it == models_.end() ? std::nullopt : std::optional<VehicleModel>(it->second);
+}
+
+void SolverCore::prepare(Incoming& in) {
+  // Map matching and the stored text: the CPU-heavy part, on the pool (worker_pool.h).
+  if (!in.reason.empty()) return;
+  auto t0 = Clock::now();
+  try {
+    std::vector<std::string> warnings;
+    in.segs = segment_pass(projector_, in.pass, config_, &warnings);
+    for (const auto& w : warnings) spdlog::debug("{}", w);
+    if (in.segs.empty()) in.reason = "map matching: the pass covers no section of the road network";
+  } catch (const std::exception& e) {
+    in.reason = std::string("map matching: ") + e.what();
+  }
+  in.match_s = seconds_since(t0);
+  if (!in.reason.empty()) {
+    in.segs.clear();
     return;
   }
+  for (auto& s : in.segs) s.pass_id = in.id;
+  in.n_sections = in.segs.size();
+  t0 = Clock::now();
+  try {
+    std::ostringstream os;
+    write_pass_csv(os, in.pass);
+    in.csv = os.str();
+  } catch (const std::exception& e) {
+    in.reason = std::string("internal error: ") + e.what();
+    in.segs.clear();
+  }
+  in.encode_s = seconds_since(t0);
+}
 
-  Pass pass;
-  std::vector<PassSegment> segs;
-  if (reason.empty()) {
-    try {
-      pass = from_dds(done->pass);
-    } catch (const PassConvertError& e) {
-      reason = e.what();
-    }
-  }
-  if (reason.empty()) {
-    std::lock_guard lk(mu_);
-    reason = validate_pass(pass, settings_.limits, models_);
-  }
-  if (reason.empty()) {
-    try {
-      std::vector<std::string> warnings;
-      segs = segment_pass(projector_, pass, config_, &warnings);
-      for (const auto& w : warnings) spdlog::debug("{}", w);
-      if (segs.empty()) reason = "map matching: the pass covers no section of the road network";
-    } catch (const std::exception& e) {
-      reason = std::string("map matching: ") + e.what();
-    }
-  }
-  const bool accepted = reason.empty();
-  if (!accepted) segs.clear();
-  const std::size_t n_sections = segs.size();
-  for (auto& s : segs) s.pass_id = id;
-  // Persist first (the pass, its segments with their samples), ack after commit: an acked pass survives a crash.
+void SolverCore::store_and_ack(std::vector<Incoming>& batch) {
+  if (batch.empty()) return;
   {
-    SolverStateDb::StoredPass stored{id, chunk.vehicle_id(), chunk.model(), accepted, reason, {}};
-    if (accepted) {
-      std::ostringstream os;
-      write_pass_csv(os, pass);
-      stored.csv = os.str();
-    }
+    std::vector<std::function<void()>> tasks;
+    for (auto& in : batch)
+      if (in.reason.empty()) tasks.emplace_back([this, &in] { prepare(in); });
+    pool_.run_all(std::move(tasks));
+  }
+  // Persist first (the passes, their segments with their samples; one transaction for the
+  // batch), ack after commit: an acked pass survives a crash.
+  std::vector<SolverStateDb::PassRecord> records;
+  records.reserve(batch.size());
+  for (auto& in : batch) {
+    SolverStateDb::StoredPass stored{in.id, in.vehicle_id, in.model, in.reason.empty(), in.reason, {}};
+    if (in.reason.empty()) stored.csv = std::move(in.csv);
+    records.push_back({std::move(stored), std::move(in.segs)});
+  }
+  double commit_s = 0;
+  bool committed = false;
+  try {
     std::lock_guard dl(db_mu_);
-    state_.record_pass(stored, unix_now_ns(), segs);
+    const auto t0 = Clock::now();
+    state_.record_passes(records, unix_now_ns());
+    commit_s = seconds_since(t0);
+    committed = true;
+  } catch (const sqlite::Error& e) {
+    // Storage trouble (disk full, read-only, I/O): the passes are not acked, so the agents
+    // keep them and resend them; health reports "degraded" until a write succeeds.
+    spdlog::error("{} passes (first {}): not stored, not acked (the agents resend them): {}", batch.size(),
+                  batch.front().id.substr(0, 256), e.what());
   }
   {
     std::lock_guard lk(mu_);
+    // The models validation assumed: those of the passes stored, else as before the batch.
+    for (const auto& [vehicle, before] : batch_models_) {
+      std::optional<VehicleModel> m = before;
+      for (const auto& in : batch)
+        if (committed && in.reason.empty() && in.pass.vehicle_id == vehicle) m = in.pass.model;
+      if (m) models_[vehicle] = *m;
+      else models_.erase(vehicle);
+    }
+    batch_models_.clear();
+    if (!committed) {
+      ++stats_.storage_errors;
+      degraded_ = true;
+      return;
+    }
     degraded_ = false;
-    ++stats_.passes_received;
-    if (accepted) {
+    ++stats_.commits;
+    stats_.commit_seconds_total += commit_s;
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      const Incoming& in = batch[i];
+      stats_.convert_seconds_total += in.convert_s;
+      stats_.match_seconds_total += in.match_s;
+      stats_.encode_seconds_total += in.encode_s;
+      ++stats_.passes_received;
+      if (!in.reason.empty()) {
+        ++stats_.passes_rejected;
+        continue;
+      }
       ++stats_.passes_accepted;
       ++stats_.stored_passes;
-      models_[pass.vehicle_id] = pass.model;
-      for (const auto& s : segs) {
+      for (const auto& s : records[i].segments) {
         dirty_[s.section_id] = Clock::now();
         waiting_.erase(s.section_id);
       }
-      add_headers_locked(std::move(segs));
-    } else {
-      ++stats_.passes_rejected;
+      add_headers_locked(std::move(records[i].segments));
     }
   }
   cv_.notify_all();
-  if (accepted)
-    spdlog::info("pass {} accepted ({} samples, {} sections)", id, pass.size(), n_sections);
-  else
-    spdlog::warn("pass {} rejected: {}", id.substr(0, 256), reason);
-  ack(id, chunk.vehicle_id(), accepted, reason);
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    const Incoming& in = batch[i];
+    if (in.reason.empty())
+      spdlog::info("pass {} accepted ({} samples, {} sections; convert {:.3f} s, match {:.3f} s, encode {:.3f} s, "
+                   "commit {:.3f} s for {} passes)",
+                   in.id, in.pass.size(), in.n_sections, in.convert_s, in.match_s, in.encode_s,
+                   commit_s, batch.size());
+    else
+      spdlog::warn("pass {} rejected: {}", in.id.substr(0, 256), in.reason);
+    ack(in.id, in.vehicle_id, in.reason.empty(), in.reason);
+  }
 }
 
 std::size_t SolverCore::distinct_vehicles_locked(const std::string& section_id) const {
@@ -361,19 +500,108 @@ std::size_t SolverCore::distinct_vehicles_locked(const std::string& section_id) 
   return v.size();
 }
 
-bool SolverCore::solvable_locked(const std::string& section_id) const {
+SolverCore::Footprint SolverCore::footprint_locked(const std::string& section_id) const {
+  Footprint f;
   auto it = segments_.find(section_id);
-  if (it == segments_.end() || it->second.empty()) return false;
+  if (it == segments_.end() || it->second.empty()) return f;
   std::lock_guard bl(book_mu_);
-  return decide_section_eligibility(it->second, book_, config_).path != SolvePath::not_enough;
+  const SectionEligibility el = decide_section_eligibility(it->second, book_, config_);
+  f.solvable = el.path != SolvePath::not_enough;
+  for (std::size_t v = 0; v < el.vehicle_ids.size(); ++v) {
+    f.reads.insert(el.vehicle_ids[v]);
+    // A consensus estimates its uncalibrated vehicles (merged into the book afterwards);
+    // the fast path and calibrated vehicles change nothing in the book.
+    if (el.path == SolvePath::consensus && !el.calibrated[v]) f.writes.insert(el.vehicle_ids[v]);
+  }
+  return f;
+}
+
+namespace {
+bool intersects(const std::set<std::string>& a, const std::set<std::string>& b) {
+  for (const auto& x : a)
+    if (b.count(x)) return true;
+  return false;
+}
+}  // namespace
+
+bool SolverCore::Footprint::conflicts(const Footprint& o) const {
+  return intersects(writes, o.reads) || intersects(o.writes, reads);
+}
+
+std::optional<SolverCore::Request> SolverCore::pick_locked(Clock::time_point now, Clock::time_point& next_due) {
+  // Solves run in parallel only when the order between them cannot matter: a section is
+  // taken when it shares no vehicle whose calibration one of them writes with any solve in
+  // flight or any section passed over ahead of it (the one-thread order, most distinct
+  // vehicles first; docs/decisions.md D25). The same section is never solved twice at once.
+  Footprint ahead;
+  const auto add = [&](const Footprint& f) {
+    ahead.reads.insert(f.reads.begin(), f.reads.end());
+    ahead.writes.insert(f.writes.begin(), f.writes.end());
+  };
+  for (const auto& [sid, f] : in_flight_) add(f);
+  for (auto it = requests_.begin(); it != requests_.end(); ++it) {
+    if (in_flight_.count(it->section_id)) continue;
+    Footprint f = footprint_locked(it->section_id);
+    if (f.conflicts(ahead)) {
+      add(f);
+      continue;
+    }
+    Request job = std::move(*it);
+    requests_.erase(it);
+    in_flight_.emplace(job.section_id, std::move(f));
+    return job;
+  }
+  // Due: debounce_s after the section's last new pass, or once the ingest has been quiet
+  // for debounce_idle_s (nothing queued or being reassembled: no pass is about to change
+  // it, so the end of a campaign does not wait for the debounce).
+  const auto debounce = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(settings_.debounce_s));
+  const auto idle_due =
+      ingest_idle_since_ ? *ingest_idle_since_ + std::chrono::duration_cast<Clock::duration>(
+                                                     std::chrono::duration<double>(settings_.debounce_idle_s))
+                         : Clock::time_point::max();
+  struct Due {
+    std::size_t vehicles;
+    std::string section_id;
+    Footprint footprint;
+  };
+  std::vector<Due> due;
+  for (auto it = dirty_.begin(); it != dirty_.end();) {
+    const auto at = std::min(it->second + debounce, idle_due);
+    if (at > now) {
+      next_due = std::min(next_due, at);
+      ++it;
+      continue;
+    }
+    if (const auto f = in_flight_.find(it->first); f != in_flight_.end()) {  // again after its solve
+      ++it;
+      continue;
+    }
+    Footprint f = footprint_locked(it->first);
+    if (!f.solvable) {
+      waiting_.insert(it->first);
+      it = dirty_.erase(it);
+      continue;
+    }
+    due.push_back({distinct_vehicles_locked(it->first), it->first, std::move(f)});
+    ++it;
+  }
+  std::stable_sort(due.begin(), due.end(), [](const Due& a, const Due& b) { return a.vehicles > b.vehicles; });
+  for (auto& d : due) {
+    if (d.footprint.conflicts(ahead)) {
+      add(d.footprint);
+      continue;
+    }
+    dirty_.erase(d.section_id);
+    in_flight_.emplace(d.section_id, std::move(d.footprint));
+    return Request{d.section_id, std::nullopt};
+  }
+  return std::nullopt;
 }
 
 void SolverCore::solve_loop() {
   std::unique_lock lk(mu_);
-  const auto debounce = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(settings_.debounce_s));
   while (true) {
     if (stop_) return;
-    std::optional<Request> job;
     if (const auto now = Clock::now(); now < sync_until_) {  // the store's revisions first
       cv_.wait_until(lk, sync_until_);
       continue;
@@ -391,43 +619,18 @@ void SolverCore::solve_loop() {
             ++stats_.revision_conflicts;
           }
     }
-    if (!requests_.empty()) {
-      job = std::move(requests_.front());
-      requests_.pop_front();
-    } else {
-      const auto now = Clock::now();
-      auto next_due = Clock::time_point::max();
-      std::string best;
-      std::size_t best_n = 0;
-      for (auto it = dirty_.begin(); it != dirty_.end();) {
-        const auto due = it->second + debounce;
-        if (due > now) {
-          next_due = std::min(next_due, due);
-          ++it;
-          continue;
-        }
-        if (!solvable_locked(it->first)) {
-          waiting_.insert(it->first);
-          it = dirty_.erase(it);
-          continue;
-        }
-        const std::size_t n = distinct_vehicles_locked(it->first);
-        if (best.empty() || n > best_n) best = it->first, best_n = n;
-        ++it;
-      }
-      if (!best.empty()) {
-        dirty_.erase(best);
-        job = Request{best, std::nullopt};
-      } else {
-        cv_.notify_all();  // maybe idle now
-        if (next_due == Clock::time_point::max())
-          cv_.wait(lk, [this] { return stop_ || !requests_.empty() || !dirty_.empty(); });
-        else
-          cv_.wait_until(lk, next_due);
-        continue;
-      }
+    auto next_due = Clock::time_point::max();
+    const std::size_t dirty_before = dirty_.size();
+    std::optional<Request> job = pick_locked(Clock::now(), next_due);
+    if (!job) {
+      if (dirty_.size() != dirty_before) cv_.notify_all();  // sections set aside (waiting): maybe idle now
+      // Woken by a new pass, request, finished solve or the ingest going quiet.
+      if (next_due == Clock::time_point::max()) cv_.wait(lk);
+      else cv_.wait_until(lk, next_due);
+      continue;
     }
-    solve_busy_ = true;
+    ++solves_busy_;
+    stats_.peak_solves_in_flight = std::max(stats_.peak_solves_in_flight, in_flight_.size());
     lk.unlock();
     try {
       solve_one(*job);
@@ -443,7 +646,8 @@ void SolverCore::solve_loop() {
       if (job->query) reply_error(*job->query, QueryStatus::kInternalError, e.what());
     }
     lk.lock();
-    solve_busy_ = false;
+    in_flight_.erase(job->section_id);
+    --solves_busy_;
     cv_.notify_all();
   }
 }
@@ -460,11 +664,14 @@ void SolverCore::solve_one(const Request& req) {
     if (auto it = segments_.find(req.section_id); it != segments_.end()) segs = it->second;
   }
   segs = select_section_passes(std::move(segs), settings_.pass_window_days, settings_.max_section_passes);
+  double load_s = 0;
   if (!segs.empty()) {  // the samples of the passes used, from the state DB (D24)
     std::vector<std::string> ids;
     for (const auto& s : segs) ids.push_back(s.pass_id);
     std::lock_guard dl(db_mu_);
+    const auto t0 = Clock::now();
     segs = state_.load_segments(req.section_id, ids);
+    load_s = seconds_since(t0);
   }
   if (segs.empty()) {
     if (req.query) reply_error(*req.query, QueryStatus::kNotFound, "section " + req.section_id + ": no passes");
@@ -490,6 +697,11 @@ void SolverCore::solve_one(const Request& req) {
     std::lock_guard lk(mu_);
     ++stats_.solves;
     stats_.solve_seconds_total += result.solve_seconds;
+    stats_.load_seconds_total += load_s;
+    if (result.status == SectionStatus::fast_path) {
+      ++stats_.fast_path_solves;
+      stats_.fast_path_seconds_total += result.solve_seconds;
+    }
     if (result.has_profile()) {
       revision = ++revisions_[req.section_id];
       published_[req.section_id] = {revision, now_ns};
@@ -638,7 +850,7 @@ bool SolverCore::degraded() const {
 bool SolverCore::wait_idle(std::chrono::milliseconds timeout) {
   std::unique_lock lk(mu_);
   return cv_.wait_for(lk, timeout, [this] {
-    return chunks_.empty() && !ingest_busy_ && !solve_busy_ && requests_.empty() && dirty_.empty();
+    return chunks_.empty() && !ingest_busy_ && solves_busy_ == 0 && requests_.empty() && dirty_.empty();
   });
 }
 
@@ -646,7 +858,7 @@ SolverStats SolverCore::stats() const {
   std::lock_guard lk(mu_);
   SolverStats s = stats_;
   s.queued_bytes = queued_bytes_;
-  s.queue_length = chunks_.size() + dirty_.size() + requests_.size() + (ingest_busy_ ? 1 : 0) + (solve_busy_ ? 1 : 0);
+  s.queue_length = chunks_.size() + dirty_.size() + requests_.size() + (ingest_busy_ ? 1 : 0) + solves_busy_;
   return s;
 }
 
@@ -662,7 +874,12 @@ std::vector<std::pair<std::string, double>> SolverStats::health_counters() const
           {"resolves_refused", d(resolves_refused)},     {"partial_bytes", d(partial_bytes)},
           {"queued_bytes", d(queued_bytes)},
           {"revisions_learned", d(revisions_learned)},   {"revision_conflicts", d(revision_conflicts)},
-          {"storage_errors", d(storage_errors)},         {"segments_in_window", d(segments_in_window)}};
+          {"storage_errors", d(storage_errors)},         {"segments_in_window", d(segments_in_window)},
+          // timings (solver_core.h)
+          {"convert_seconds_total", convert_seconds_total}, {"match_seconds_total", match_seconds_total},
+          {"encode_seconds_total", encode_seconds_total},   {"commit_seconds_total", commit_seconds_total},
+          {"commits", d(commits)},                          {"load_seconds_total", load_seconds_total},
+          {"fast_path_solves", d(fast_path_solves)},        {"fast_path_seconds_total", fast_path_seconds_total}};
 }
 
 }  // namespace roadfleet::services

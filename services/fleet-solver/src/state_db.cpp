@@ -182,26 +182,34 @@ std::vector<SolverStateDb::StoredCalibration> SolverStateDb::calibrations() {
 
 void SolverStateDb::record_pass(const StoredPass& pass, std::int64_t received_unix_ns,
                                 const std::vector<PassSegment>& segments) {
+  record_passes({PassRecord{pass, segments}}, received_unix_ns);
+}
+
+void SolverStateDb::record_passes(const std::vector<PassRecord>& passes, std::int64_t received_unix_ns) {
+  if (passes.empty()) return;
   sqlite::Transaction tx(db_);
   sqlite::Statement ins(db_,
                         "INSERT OR REPLACE INTO passes(pass_id, vehicle_id, model, accepted, reason, received_unix_ns, "
                         "csv) VALUES(?,?,?,?,?,?,?)");
-  ins.bind(1, pass.pass_id).bind(2, pass.vehicle_id).bind(3, pass.model).bind(4, pass.accepted ? 1 : 0);
-  ins.bind(5, pass.reason).bind(6, received_unix_ns);
-  if (pass.accepted) ins.bind_blob(7, pass.csv);
-  else ins.bind_null(7);
-  ins.run();
   sqlite::Statement link(db_, "INSERT OR IGNORE INTO pass_sections(pass_id, section_id) VALUES(?,?)");
   sqlite::Statement dirty(db_,
                           "INSERT INTO sections(section_id, dirty) VALUES(?,1) "
                           "ON CONFLICT(section_id) DO UPDATE SET dirty=1");
-  for (const auto& seg : segments) {
-    link.reset();
-    link.bind(1, pass.pass_id).bind(2, seg.section_id).run();
-    dirty.reset();
-    dirty.bind(1, seg.section_id).run();
+  for (const auto& [pass, segments] : passes) {
+    ins.reset();
+    ins.bind(1, pass.pass_id).bind(2, pass.vehicle_id).bind(3, pass.model).bind(4, pass.accepted ? 1 : 0);
+    ins.bind(5, pass.reason).bind(6, received_unix_ns);
+    if (pass.accepted) ins.bind_blob(7, pass.csv);
+    else ins.bind_null(7);
+    ins.run();
+    for (const auto& seg : segments) {
+      link.reset();
+      link.bind(1, pass.pass_id).bind(2, seg.section_id).run();
+      dirty.reset();
+      dirty.bind(1, seg.section_id).run();
+    }
+    insert_segments(db_, segments);
   }
-  insert_segments(db_, segments);
   tx.commit();
 }
 

@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "roadfleet/fleet_solver/solver_core.h"
+#include "roadfleet/fleet_solver/worker_pool.h"
 #include "roadfleet/pipeline/pipeline_config.h"
 #include "roadfleet/scenario/scenario.h"
 #include "roadfleet/services/pass_convert.h"
@@ -51,15 +52,18 @@ class SolverCoreTest : public ::testing::Test {
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  std::unique_ptr<SolverCore> make(Recorder& r, std::size_t max_section_passes = 0) {
+  std::unique_ptr<SolverCore> make(Recorder& r, std::size_t max_section_passes = 0, std::size_t threads = 1,
+                                   const std::vector<Vehicle>& known = {}, const std::string& db = "state.sqlite") {
     SolverSettings s;
-    s.state_db = dir_ / "state.sqlite";
+    s.state_db = dir_ / db;
     s.max_section_passes = max_section_passes;
     // Long enough for every pass of a burst to be ingested (map matching and the
     // wheelbase estimate, up to ~1 s per pass on a loaded machine) before a section is due.
     s.debounce_s = 3.0;
+    s.debounce_idle_s = 3.0;
+    s.solve_threads = threads;
     PipelineConfig cfg = load_pipeline_config(fs::path(ROADFLEET_SOURCE_DIR) / "config/pipeline.yaml");
-    return std::make_unique<SolverCore>(scenario().network.network, cfg, std::vector<Vehicle>{}, s, r.outputs());
+    return std::make_unique<SolverCore>(scenario().network.network, cfg, known, s, r.outputs());
   }
   fs::path dir_;
 };
@@ -317,15 +321,73 @@ TEST_F(SolverCoreTest, CapLimitsASolveAndAFileWithoutSegmentsIsSegmentedAgain) {
   EXPECT_EQ(rec.replies[0].profiles()[0].n_vehicles(), 4u);
 }
 
+// The worker pool (D25): with every vehicle calibrated (operator-known) no solve writes the
+// book, so the sections are solved at the same time; each profile is bit for bit the
+// one-thread profile. Without calibrations every section estimates the same vehicles:
+// those are solved one after the other, in the one-thread order, with the same result.
+TEST_F(SolverCoreTest, SectionsSolvedConcurrentlyGiveTheOneThreadResult) {
+  const auto run = [&](std::size_t threads, const std::vector<Vehicle>& known, const std::string& db,
+                       std::size_t& peak) {
+    Recorder rec;
+    auto core = make(rec, 0, threads, known, db);
+    for (const Pass& p : scenario().passes) core->on_chunk(to_dds_chunks(p, "t", 100000)[0]);
+    EXPECT_TRUE(core->wait_idle(180s));
+    const SolverStats st = core->stats();
+    peak = st.peak_solves_in_flight;
+    if (!known.empty()) EXPECT_EQ(st.fast_path_solves, st.solves) << "every vehicle known: no search";
+    std::map<std::string, fleet::SectionProfile> out;
+    std::lock_guard lk(rec.mu);
+    for (const auto& p : rec.profiles) out[p.section_id()] = p;
+    return out;
+  };
+  for (const bool calibrated : {true, false}) {
+    SCOPED_TRACE(calibrated ? "all vehicles known: fast path" : "no calibrations: consensus");
+    const std::vector<Vehicle> known = calibrated ? scenario().vehicles : std::vector<Vehicle>{};
+    std::size_t peak1 = 0, peak4 = 0;
+    const auto one = run(1, known, calibrated ? "one_fast.sqlite" : "one.sqlite", peak1);
+    const auto four = run(4, known, calibrated ? "four_fast.sqlite" : "four.sqlite", peak4);
+    EXPECT_EQ(peak1, 1u);
+    if (calibrated) EXPECT_GE(peak4, 2u) << "sections that share no uncalibrated vehicle are solved at once";
+    // (uncalibrated: the first consensus sections one after the other; once calibrate_sections
+    // of them calibrated every vehicle, the rest are fast-path solves and may overlap)
+    ASSERT_GE(one.size(), 3u);
+    ASSERT_EQ(one.size(), four.size());
+    for (const auto& [sid, p] : one) {
+      ASSERT_EQ(four.count(sid), 1u) << sid;
+      const auto& q = four.at(sid);
+      EXPECT_EQ(p.flags(), q.flags()) << sid;
+      EXPECT_EQ(p.vehicle_ids(), q.vehicle_ids()) << sid;
+      EXPECT_EQ(p.iri_low_m_per_km(), q.iri_low_m_per_km()) << sid;
+      EXPECT_EQ(p.n_passes(), q.n_passes()) << sid;
+      EXPECT_EQ(p.iri_m_per_km(), q.iri_m_per_km()) << sid;
+      EXPECT_EQ(p.elevations_m(), q.elevations_m()) << sid;
+    }
+  }
+}
+
+TEST(WorkerPool, RunsEveryTaskOnceAndWaits) {
+  WorkerPool pool(3);
+  std::vector<int> hits(200, 0);
+  std::vector<std::function<void()>> tasks;
+  for (auto& h : hits) tasks.emplace_back([&h] { ++h; });
+  pool.run_all(std::move(tasks));
+  for (int h : hits) EXPECT_EQ(h, 1);
+  pool.run_all({});  // nothing to do: returns
+  WorkerPool none(0);
+  int n = 0;
+  none.run_all({[&] { ++n; }, [&] { ++n; }});
+  EXPECT_EQ(n, 2);
+}
+
 TEST(SolverStats, HealthCountersNameEveryStatistic) {
   SolverStats s;
   s.passes_accepted = 3;
   s.solve_seconds_total = 1.5;
   s.queue_length = 2;
   const auto h = s.health_counters();
-  ASSERT_EQ(h.size(), 21u);
+  ASSERT_EQ(h.size(), 29u);
   const std::map<std::string, double> m(h.begin(), h.end());
-  EXPECT_EQ(m.size(), 21u);  // distinct names
+  EXPECT_EQ(m.size(), 29u);  // distinct names
   for (const char* hostile : {"chunks_oversized", "chunks_refused", "partial_passes_expired", "passes_conflicting",
                               "resolves_refused", "partial_bytes", "queued_bytes"})
     EXPECT_EQ(m.count(hostile), 1u) << hostile;

@@ -1,24 +1,33 @@
 #pragma once
 // The fleet-solver's logic without DDS (services/fleet-solver/src/main.cpp wires it):
 //
-//  on_chunk (any thread, cheap) -> ingest thread: reassemble chunks (PassReassembler),
-//    validate (pass_validation.h), map match and cut (segment_pass), store the pass and
-//    its sections in the state DB in one transaction, THEN ack (accepted or rejected,
-//    with the reason). Every pass is acked; a pass id seen before is acked again with
+//  on_chunk (any thread, cheap) -> ingest thread: takes what is queued as one batch
+//    (max_batch_passes); reassembles chunks (PassReassembler), validates in arrival order
+//    (pass_validation.h), map matches and cuts (segment_pass) and encodes the batch's
+//    passes on the worker pool (worker_pool.h), stores them and their sections in the
+//    state DB in ONE transaction, THEN acks each (accepted or rejected, with the reason).
+//    Every pass is acked; a pass id seen before is acked again with
 //    the stored verdict (agents resend after reconnects) when its content is the same,
 //    and rejected as a reused id, without touching the stored pass, when it differs.
+//    A failed transaction acks none of its batch (the agents resend).
 //  Hostile input (docs/topics.md, README "Hostile input and load"): a chunk larger than
 //    limits.max_chunk_samples is rejected on the listener thread, never queued; the ingest
 //    queue holds at most max_queued_bytes (the listener waits: DDS flow control then
 //    holds the writers); partial passes are bounded by partial_limits (a refused chunk is
 //    not acked, the agent resends) and expire after chunk_timeout; at most
 //    max_pending_resolves resolve queries wait (more get "internal error: busy").
-//  solve thread: a section becomes due `debounce_s` after its last new pass; it is
+//  solve threads (solve_threads, one per core by default): a section becomes due
+//    `debounce_s` after its last new pass, or `debounce_idle_s` after the ingest went quiet;
+//    it is
 //    solved (solve_section, same code as `fleetctl solve`; from the passes of the last
 //    pass_window_days when set) when it has at least
 //    min_distinct_vehicles distinct vehicles, or all its vehicles are calibrated and
-//    fast_path is on. Due sections are taken most-distinct-vehicles first so the
-//    CalibrationBook fills on the best covered sections. A solved section gets revision+1
+//    fast_path is on (no search: the calibrated parameters, section_eligibility.h).
+//    Due sections are taken most-distinct-vehicles first so the
+//    CalibrationBook fills on the best covered sections; two solves run at the same time
+//    only when neither reads a vehicle whose calibration the other estimates, and no
+//    section passed over ahead of them does (D25): the results are those of one thread.
+//    A solved section gets revision+1
 //    and is published with the calibrations it produced. Query "resolve" {section_id}
 //    re-solves now and replies (query_protocol.h: bad request without section_id, not
 //    found for an unknown section or one without a profile, internal error if it fails).
@@ -61,6 +70,7 @@
 #include "roadfleet.h"
 #include "roadfleet/fleet_solver/pass_validation.h"
 #include "roadfleet/fleet_solver/state_db.h"
+#include "roadfleet/fleet_solver/worker_pool.h"
 #include "roadfleet/geo/map_matching.h"
 #include "roadfleet/geo/road_network.h"
 #include "roadfleet/pipeline/section_solver.h"
@@ -73,6 +83,15 @@ struct SolverSettings {
   std::filesystem::path state_db;
   std::string solver_id = "fleet-solver-1";
   double debounce_s = 1.0;
+  /// A dirty section is also due once the ingest has been quiet (nothing queued or being
+  /// reassembled) this long: the end of a campaign does not wait for debounce_s.
+  double debounce_idle_s = 0.2;
+  /// Threads solving sections (and map matching a batch of passes) at once; 0: one per
+  /// hardware thread. Solves that could depend on each other's calibrations are not run
+  /// at the same time (docs/decisions.md D25), so results do not depend on this number.
+  std::size_t solve_threads = 1;
+  /// Passes (chunks) the ingest takes from its queue for one state DB transaction.
+  std::size_t max_batch_passes = 64;
   /// > 0: a section is solved from its passes that started within this many days before
   /// its newest pass (start time from the pass id); older passes saw the road as it was and
   /// are kept in the store's earlier revisions, not mixed into today's profile. 0: all.
@@ -89,6 +108,9 @@ struct SolverSettings {
   /// transient-local revisions are known first (0: at once; the service default is 3).
   double revision_sync_s = 0.0;
 };
+
+/// settings.solve_threads, 0 resolved to the hardware threads (at least 1).
+std::size_t solver_threads(const SolverSettings& settings);
 
 /// Where results go (DDS writers in the service, vectors in tests). Called from the
 /// solver's threads; must be thread-safe.
@@ -122,11 +144,23 @@ struct SolverStats {
   std::uint64_t revisions_learned = 0; ///< section/vehicle revisions adopted from fleet/section_profiles, vehicle_calibrations
   std::uint64_t revision_conflicts = 0;  ///< our published revision did not reach the store: solved/published again
   std::uint64_t storage_errors = 0;    ///< state DB writes that failed (pass not acked, the agent resends)
+  // Where the service path's time goes (wall seconds of the solver's threads; README "Benchmarks"):
+  double convert_seconds_total = 0.0;  ///< DDS sample -> Pass (reassembly, copy, validation, duplicate lookup)
+  double match_seconds_total = 0.0;    ///< map matching and cutting into section segments (segment_pass)
+  double encode_seconds_total = 0.0;   ///< the pass's fleet-pass/1 text for the state DB
+  double commit_seconds_total = 0.0;   ///< state DB transactions of accepted/rejected passes
+  std::uint64_t commits = 0;           ///< those transactions (one per batch of passes)
+  double load_seconds_total = 0.0;     ///< reading a solve's segment samples from the state DB
+  std::uint64_t fast_path_solves = 0;  ///< solves on the calibrated fast path (also in solves)
+  double fast_path_seconds_total = 0.0;
+  std::size_t peak_solves_in_flight = 0;  ///< most sections solved at the same time (not a health counter)
   /// fleet/health counters: passes_received, passes_accepted, passes_rejected,
   /// passes_duplicate, chunks_received, sections_solved, sections_with_data,
   /// solve_seconds_total, queue_length, partial_passes, chunks_oversized, chunks_refused,
   /// partial_passes_expired, passes_conflicting, resolves_refused, partial_bytes, queued_bytes,
-  /// revisions_learned, revision_conflicts, storage_errors, segments_in_window.
+  /// revisions_learned, revision_conflicts, storage_errors, segments_in_window; the timings
+  /// convert_seconds_total, match_seconds_total, encode_seconds_total, commit_seconds_total,
+  /// commits, load_seconds_total, fast_path_solves, fast_path_seconds_total.
   std::vector<std::pair<std::string, double>> health_counters() const;
 };
 
@@ -159,12 +193,26 @@ class SolverCore {
     std::string section_id;
     std::optional<fleet::Query> query;  ///< set for "resolve"
   };
+  struct Incoming;
+  /// Vehicles a solve reads from the book and those whose calibration it writes.
+  struct Footprint {
+    bool solvable = false;
+    std::set<std::string> reads, writes;
+    bool conflicts(const Footprint& other) const;
+  };
   void ingest_loop();
   void solve_loop();
-  void handle_chunk(const fleet::Pass& chunk);
+  void note_ingest_idle_locked();
+  void handle_chunks(std::vector<fleet::Pass>& chunks);
+  std::optional<Incoming> take_chunk(const fleet::Pass& chunk);
+  void prepare(Incoming& in);
+  void store_and_ack(std::vector<Incoming>& batch);
+  std::optional<VehicleModel> find_model_locked(const std::string& vehicle_id) const;
+  Footprint footprint_locked(const std::string& section_id) const;
+  std::optional<Request> pick_locked(std::chrono::steady_clock::time_point now,
+                                     std::chrono::steady_clock::time_point& next_due);
   void ack(const std::string& pass_id, const std::string& vehicle_id, bool accepted, const std::string& reason);
   void restore();
-  bool solvable_locked(const std::string& section_id) const;
   std::size_t distinct_vehicles_locked(const std::string& section_id) const;
   void solve_one(const Request& request);
   void reply_error(const fleet::Query& q, QueryStatus status, const std::string& error);
@@ -182,7 +230,11 @@ class SolverCore {
   std::condition_variable cv_;       // ingest queue / solve work / idle
   std::deque<fleet::Pass> chunks_;
   std::size_t queued_bytes_ = 0;   // chunk_payload_bytes of chunks_
-  bool ingest_busy_ = false, solve_busy_ = false, stop_ = false;
+  bool ingest_busy_ = false, stop_ = false;
+  std::size_t solves_busy_ = 0;
+  std::optional<std::chrono::steady_clock::time_point> ingest_idle_since_;  // nothing queued or partial since
+  std::map<std::string, Footprint> in_flight_;  // sections being solved
+  std::map<std::string, std::optional<VehicleModel>> batch_models_;  // ingest: models before its batch
   PassReassembler reassembler_;
   std::map<std::string, std::vector<PassSegment>> segments_;      // by section: headers (no samples), in the window
   std::map<std::string, std::chrono::steady_clock::time_point> dirty_;  // section -> last change
@@ -202,7 +254,9 @@ class SolverCore {
   mutable std::mutex book_mu_;
   SolverStats stats_;
 
-  std::thread ingest_thread_, solve_thread_;
+  WorkerPool pool_;  // helpers of the ingest thread for a batch's map matching
+  std::thread ingest_thread_;
+  std::vector<std::thread> solve_threads_;
 };
 
 }  // namespace roadfleet::services

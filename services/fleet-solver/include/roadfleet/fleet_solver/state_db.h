@@ -83,6 +83,13 @@ class SolverStateDb {
   /// (section it covers), the segment with its samples, the pass-section link and the
   /// section marked dirty. Segments' pass_id must be pass.pass_id.
   void record_pass(const StoredPass& pass, std::int64_t received_unix_ns, const std::vector<PassSegment>& segments);
+  struct PassRecord {
+    StoredPass pass;
+    std::vector<PassSegment> segments;
+  };
+  /// record_pass for several passes in one transaction (a batch of the ingest): all are
+  /// stored or, on an error (sqlite::Error), none.
+  void record_passes(const std::vector<PassRecord>& passes, std::int64_t received_unix_ns);
   /// One transaction: the section's row and the calibrations the solve changed.
   void record_solve(const SectionSolve& solve, const std::vector<StoredCalibration>& calibrations);
   /// The section's stored revision becomes max(stored, revision) (a revision learned
