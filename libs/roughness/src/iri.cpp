@@ -30,7 +30,16 @@ GoldenCar::GoldenCar(double initial_slope, const IriOptions& options)
 
 double GoldenCar::step(double dx_m, double slope) {
   if (std::abs(dx_m - last_dx_m_) > 1e-12 * dx_m) {
-    step_ = quarter_car_step(dx_m, options_);
+    const auto hit = std::find_if(cache_.begin(), cache_.begin() + static_cast<std::ptrdiff_t>(cached_),
+                                  [&](const auto& c) { return c.first == dx_m; });
+    if (hit != cache_.begin() + static_cast<std::ptrdiff_t>(cached_)) {
+      step_ = hit->second;
+    } else {
+      step_ = quarter_car_step(dx_m, options_);
+      cache_[next_slot_] = {dx_m, step_};
+      next_slot_ = (next_slot_ + 1) % kCachedSteps;
+      cached_ = std::min(cached_ + 1, kCachedSteps);
+    }
     last_dx_m_ = dx_m;
   }
   z_ = step_.st * z_ + step_.pr * slope;

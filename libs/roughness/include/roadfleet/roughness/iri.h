@@ -41,7 +41,9 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
+#include <array>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "roadfleet/road/road_profile.h"
@@ -91,6 +93,13 @@ class GoldenCar {
   Eigen::Vector4d z_;
   QuarterCarStep step_{Eigen::Matrix4d::Identity(), Eigen::Vector4d::Zero()};
   double last_dx_m_ = -1.0;
+  // The last few steps by their exact dx: chainages of a grid far from 0 give intervals
+  // that alternate between a few doubles more than 1e-12 apart, and the matrix exponential
+  // was recomputed at nearly every sample (a third of a fast-path section solve, perf).
+  // A step found here is the one quarter_car_step computes for that dx: same results.
+  static constexpr std::size_t kCachedSteps = 8;
+  std::array<std::pair<double, QuarterCarStep>, kCachedSteps> cache_{};
+  std::size_t cached_ = 0, next_slot_ = 0;
 };
 
 /// The IRI-filtered slope profile: the Golden Car's suspension rate Z1 - Z3 at every
