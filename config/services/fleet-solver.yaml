@@ -9,7 +9,8 @@ fleet_solver:
   vehicles: ""                   # operator-known vehicles YAML (optional; fixed calibrations)
   state_db: ../../var/fleet-solver.sqlite   # accepted passes, sections, calibrations (WAL); --state overrides
   debounce_s: 1.0                # a section is solved this long after its last new pass ...
-  debounce_idle_s: 0.2           # ... or this long after the ingest went quiet (end of a campaign: no wait)
+  debounce_idle_s: 0.2           # ... or this long after the ingest went quiet (end of a campaign: no wait);
+  debounce_max_s: 10             # while the ingest stays busy, at most this long after the section's first new pass
   solve_threads: 0               # sections solved at once (and passes map matched at once); 0: one per hardware thread
   max_batch_passes: 64           # passes stored in one state DB transaction (each acked after its commit)
   pass_window_days: 30           # solve from the passes of the 30 days before a section's newest (0: all);

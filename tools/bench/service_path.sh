@@ -112,8 +112,8 @@ print(f"{name}. {sys.argv[11]}:")
 print(f"  ingest:   {n} passes, first write -> last ack {t_ack - t0:.2f} s: {n / (t_ack - t0):.1f} passes/s "
       f"({d['passes_accepted']:.0f} accepted, {d['commits']:.0f} state DB transactions)")
 print(f"  latency:  last pass written -> last of {n_stored:.0f} profile revisions stored: {t_stored - t_write:.2f} s")
-print(f"  solves:   {d['solves']:.0f} ({d['fast_path_solves']:.0f} on the fast path), {d['solve_seconds_total']:.2f} s "
-      f"of solve time: {d['solves'] / d['solve_seconds_total'] if d['solve_seconds_total'] else 0:.2f} sections/s per thread")
+print(f"  solves:   {d['sections_solved']:.0f} ({d['fast_path_solves']:.0f} on the fast path), {d['solve_seconds_total']:.2f} s "
+      f"of solve time: {d['sections_solved'] / d['solve_seconds_total'] if d['solve_seconds_total'] else 0:.2f} sections/s per thread")
 parts = [("convert", "convert_seconds_total"), ("match", "match_seconds_total"), ("encode", "encode_seconds_total"),
          ("commit", "commit_seconds_total"), ("load", "load_seconds_total"), ("solve", "solve_seconds_total")]
 total = sum(d[k] for _, k in parts)
@@ -154,8 +154,8 @@ fast_wall=0
 awk -v r="$raw" -v ia="$ingest_a" -v ib="$ingest_b" -v la="$lat_a" -v lb="$lat_b" -v f="$fast_wall" 'BEGIN {
   printf "goals (issue 10; this machine, load average at the end %s):\n", "'"$(cut -d' ' -f1 /proc/loadavg)"'";
   printf "  ingest >= 50 %% of raw Fast DDS (%.1f samples/s): A %.1f passes/s = %.0f %%, B %.1f = %.0f %%  [%s]\n",
-         r, ia, 100 * ia / r, ib, 100 * ib / r, (ia >= 0.5 * r && ib >= 0.5 * r) ? "met" : "NOT met";
+         r, ia, 100 * ia / r, ib, 100 * ib / r, ((ia >= 0.5 * r && ib >= 0.5 * r) ? "met" : "NOT met");
   printf "  last publish -> all profiles queryable <= 2 s: A %.2f s, B %.2f s  [A %s, B %s]\n",
-         la, lb, la <= 2 ? "met" : "NOT met", lb <= 2 ? "met" : "NOT met";
-  printf "  fast path >= 50 sections/s: B %.2f sections/s  [%s]\n", f, f >= 50 ? "met" : "NOT met";
+         la, lb, ((la <= 2) ? "met" : "NOT met"), ((lb <= 2) ? "met" : "NOT met");
+  printf "  fast path >= 50 sections/s: B %.2f sections/s  [%s]\n", f, ((f >= 50) ? "met" : "NOT met");
 }'

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
                     "pass_window_days", "max_section_passes", "chunk_timeout_s", "min_rate_hz", "max_rate_hz", "max_samples",
                     "max_chunk_samples", "max_partial_passes", "max_partial_passes_per_vehicle", "max_partial_bytes",
                     "max_queued_bytes", "max_pending_resolves", "revision_sync_s", "solve_threads", "debounce_idle_s",
-                    "max_batch_passes"});
+                    "debounce_max_s", "max_batch_passes"});
     if (roads.empty()) roads = ctx.get_path("roads");
     if (roads.empty()) throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.roads: missing (or --roads)");
     net = load_road_network(roads);
@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
     settings.revision_sync_s = ctx.get_double("revision_sync_s", 3.0);
     // The fast service path (docs/decisions.md D25): solves on a pool, batched commits.
     settings.debounce_idle_s = ctx.get_double("debounce_idle_s", 0.2);
+    settings.debounce_max_s = ctx.get_double("debounce_max_s", 10.0);
     const long long solve_threads = ctx.get_int("solve_threads", 0);
     if (solve_threads < 0 || solve_threads > 256)
       throw ServiceConfigError(ctx.config_path.string() + ": fleet_solver.solve_threads: expected 0 (one per hardware "

@@ -473,6 +473,7 @@ void SolverCore::store_and_ack(std::vector<Incoming>& batch) {
       ++stats_.stored_passes;
       for (const auto& s : records[i].segments) {
         dirty_[s.section_id] = Clock::now();
+        dirty_since_.try_emplace(s.section_id, Clock::now());
         waiting_.erase(s.section_id);
       }
       add_headers_locked(std::move(records[i].segments));
@@ -551,10 +552,13 @@ std::optional<SolverCore::Request> SolverCore::pick_locked(Clock::time_point now
     in_flight_.emplace(job.section_id, std::move(f));
     return job;
   }
-  // Due: debounce_s after the section's last new pass, or once the ingest has been quiet
-  // for debounce_idle_s (nothing queued or being reassembled: no pass is about to change
-  // it, so the end of a campaign does not wait for the debounce).
-  const auto debounce = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(settings_.debounce_s));
+  // Due: once the ingest has been quiet for debounce_idle_s (nothing queued or being
+  // reassembled: no pass is about to change it, so the end of a campaign does not wait),
+  // or debounce_s after the section's last new pass; while the ingest is busy, at the
+  // latest debounce_max_s after it became dirty (a burst is solved once, after it; a
+  // flood does not starve the solves).
+  const auto seconds = [](double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); };
+  const auto debounce = seconds(settings_.debounce_s), debounce_max = seconds(settings_.debounce_max_s);
   const auto idle_due =
       ingest_idle_since_ ? *ingest_idle_since_ + std::chrono::duration_cast<Clock::duration>(
                                                      std::chrono::duration<double>(settings_.debounce_idle_s))
@@ -566,7 +570,10 @@ std::optional<SolverCore::Request> SolverCore::pick_locked(Clock::time_point now
   };
   std::vector<Due> due;
   for (auto it = dirty_.begin(); it != dirty_.end();) {
-    const auto at = std::min(it->second + debounce, idle_due);
+    auto at = std::min(it->second + debounce, idle_due);
+    if (!ingest_idle_since_)
+      if (const auto since = dirty_since_.find(it->first); since != dirty_since_.end())
+        at = since->second + debounce_max;
     if (at > now) {
       next_due = std::min(next_due, at);
       ++it;
@@ -579,6 +586,7 @@ std::optional<SolverCore::Request> SolverCore::pick_locked(Clock::time_point now
     Footprint f = footprint_locked(it->first);
     if (!f.solvable) {
       waiting_.insert(it->first);
+      dirty_since_.erase(it->first);
       it = dirty_.erase(it);
       continue;
     }
@@ -592,6 +600,7 @@ std::optional<SolverCore::Request> SolverCore::pick_locked(Clock::time_point now
       continue;
     }
     dirty_.erase(d.section_id);
+    dirty_since_.erase(d.section_id);
     in_flight_.emplace(d.section_id, std::move(d.footprint));
     return Request{d.section_id, std::nullopt};
   }

@@ -12,3 +12,9 @@ add_test(NAME services.load_100_vehicles
 # About 5 minutes: the fleet's simulation, 240 s of release and the drain; RSS flat from
 # 110 s on (run_load.sh). It was disabled until the fleet-solver kept no pass data in memory (D21).
 set_tests_properties(services.load_100_vehicles PROPERTIES LABELS "load" TIMEOUT 480)
+# Smoke test of the capacity benchmark (tools/bench/capacity.sh, 1000 vehicles): the same
+# driver with 20 vehicles for 30 s (label "bench"; about a minute).
+add_test(NAME services.capacity_smoke
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/bench/capacity.sh ${PROJECT_BINARY_DIR}
+                 --vehicles 20 --processes 2 --rate 4 --duration-s 30)
+set_tests_properties(services.capacity_smoke PROPERTIES LABELS "bench;services" TIMEOUT 300)

@@ -17,8 +17,8 @@
 //    not acked, the agent resends) and expire after chunk_timeout; at most
 //    max_pending_resolves resolve queries wait (more get "internal error: busy").
 //  solve threads (solve_threads, one per core by default): a section becomes due
-//    `debounce_s` after its last new pass, or `debounce_idle_s` after the ingest went quiet;
-//    it is
+//    `debounce_idle_s` after the ingest went quiet, or `debounce_s` after its last new pass
+//    (while the ingest is busy: at most `debounce_max_s` after it became dirty); it is
 //    solved (solve_section, same code as `fleetctl solve`; from the passes of the last
 //    pass_window_days when set) when it has at least
 //    min_distinct_vehicles distinct vehicles, or all its vehicles are calibrated and
@@ -86,6 +86,9 @@ struct SolverSettings {
   /// A dirty section is also due once the ingest has been quiet (nothing queued or being
   /// reassembled) this long: the end of a campaign does not wait for debounce_s.
   double debounce_idle_s = 0.2;
+  /// While the ingest stays busy (a burst being stored), a dirty section waits for it to
+  /// go quiet, but at most this long after it became dirty.
+  double debounce_max_s = 10.0;
   /// Threads solving sections (and map matching a batch of passes) at once; 0: one per
   /// hardware thread. Solves that could depend on each other's calibrations are not run
   /// at the same time (docs/decisions.md D25), so results do not depend on this number.
@@ -238,6 +241,7 @@ class SolverCore {
   PassReassembler reassembler_;
   std::map<std::string, std::vector<PassSegment>> segments_;      // by section: headers (no samples), in the window
   std::map<std::string, std::chrono::steady_clock::time_point> dirty_;  // section -> last change
+  std::map<std::string, std::chrono::steady_clock::time_point> dirty_since_;  // section -> first new pass not solved
   std::set<std::string> waiting_;   // dirty but not solvable yet (too few vehicles)
   std::deque<Request> requests_;    // resolve queries
   std::map<std::string, VehicleModel, std::less<>> models_;
