@@ -564,6 +564,7 @@ std::optional<SolverCore::Request> SolverCore::pick_locked(Clock::time_point now
                                                      std::chrono::duration<double>(settings_.debounce_idle_s))
                          : Clock::time_point::max();
   struct Due {
+    bool overdue;  // dirty for more than debounce_max_s: first, so that a flood starves no section
     std::size_t vehicles;
     std::string section_id;
     Footprint footprint;
@@ -590,10 +591,14 @@ std::optional<SolverCore::Request> SolverCore::pick_locked(Clock::time_point now
       it = dirty_.erase(it);
       continue;
     }
-    due.push_back({distinct_vehicles_locked(it->first), it->first, std::move(f)});
+    const auto since = dirty_since_.find(it->first);
+    const bool overdue = since != dirty_since_.end() && now - since->second > debounce_max;
+    due.push_back({overdue, distinct_vehicles_locked(it->first), it->first, std::move(f)});
     ++it;
   }
-  std::stable_sort(due.begin(), due.end(), [](const Due& a, const Due& b) { return a.vehicles > b.vehicles; });
+  std::stable_sort(due.begin(), due.end(), [](const Due& a, const Due& b) {
+    return a.overdue != b.overdue ? a.overdue : a.vehicles > b.vehicles;
+  });
   for (auto& d : due) {
     if (d.footprint.conflicts(ahead)) {
       add(d.footprint);

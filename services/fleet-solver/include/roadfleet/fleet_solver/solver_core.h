@@ -23,7 +23,8 @@
 //    pass_window_days when set) when it has at least
 //    min_distinct_vehicles distinct vehicles, or all its vehicles are calibrated and
 //    fast_path is on (no search: the calibrated parameters, section_eligibility.h).
-//    Due sections are taken most-distinct-vehicles first so the
+//    Due sections are taken most-distinct-vehicles first (those dirty for more than
+//    debounce_max_s before all others: a flood starves none) so the
 //    CalibrationBook fills on the best covered sections; two solves run at the same time
 //    only when neither reads a vehicle whose calibration the other estimates, and no
 //    section passed over ahead of them does (D25): the results are those of one thread.
