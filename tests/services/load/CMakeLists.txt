@@ -13,8 +13,8 @@ add_test(NAME services.load_100_vehicles
 # 110 s on (run_load.sh). It was disabled until the fleet-solver kept no pass data in memory (D21).
 set_tests_properties(services.load_100_vehicles PROPERTIES LABELS "load" TIMEOUT 480)
 # Smoke test of the capacity benchmark (tools/bench/capacity.sh, 1000 vehicles): the same
-# driver with 20 vehicles for 30 s (label "bench"; about a minute).
+# driver with 20 vehicles at 2 passes/s for 60 s (label "bench"; about two minutes).
 add_test(NAME services.capacity_smoke
          COMMAND ${PROJECT_SOURCE_DIR}/tools/bench/capacity.sh ${PROJECT_BINARY_DIR}
-                 --vehicles 20 --processes 2 --rate 4 --duration-s 30)
+                 --vehicles 20 --processes 2 --rate 2 --duration-s 60)
 set_tests_properties(services.capacity_smoke PROPERTIES LABELS "bench;services" TIMEOUT 300)

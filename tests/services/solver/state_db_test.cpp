@@ -181,3 +181,36 @@ TEST_F(SolverStateDbTest, ABlobOfTheWrongSizeIsRefused) {
         << e.what();
   }
 }
+
+// The ingest's batch (D25): one transaction for all its passes; an error in any of them
+// stores none (the batch is not acked, the agents resend it).
+TEST_F(SolverStateDbTest, ABatchOfPassesIsStoredWholeOrNotAtAll) {
+  SolverStateDb db(file());
+  const auto seg = [](const std::string& pass, const std::string& section, std::size_t n) {
+    PassSegment s;
+    s.pass_id = pass;
+    s.vehicle_id = pass.substr(0, 6);
+    s.section_id = section;
+    s.accel_mps2.assign(n, 0.5);
+    s.front_chainage_m.assign(n, 1.0);
+    return s;
+  };
+  std::vector<SolverStateDb::PassRecord> batch{
+      {{"veh-01@1", "veh-01", "half_car", true, "", "a"}, {seg("veh-01@1", "R1/fwd/0", 10)}},
+      {{"veh-02@1", "veh-02", "half_car", false, "sample rate", ""}, {}},
+      {{"veh-03@1", "veh-03", "half_car", true, "", "c"}, {seg("veh-03@1", "R1/fwd/1", 10)}}};
+  db.record_passes(batch, 5);
+  EXPECT_EQ(db.accepted_passes(), 2u);
+  ASSERT_TRUE(db.find_pass("veh-02@1"));
+  EXPECT_EQ(db.sections().size(), 2u);
+
+  auto bad = seg("veh-05@1", "R1/fwd/2", 10);
+  bad.front_chainage_m.resize(3);  // arrays of different lengths: the insert throws
+  std::vector<SolverStateDb::PassRecord> broken{
+      {{"veh-04@1", "veh-04", "half_car", true, "", "d"}, {seg("veh-04@1", "R1/fwd/2", 10)}},
+      {{"veh-05@1", "veh-05", "half_car", true, "", "e"}, {bad}}};
+  EXPECT_ANY_THROW(db.record_passes(broken, 6));
+  EXPECT_FALSE(db.find_pass("veh-04@1")) << "the first pass of the failed batch is not stored either";
+  EXPECT_EQ(db.accepted_passes(), 2u);
+  EXPECT_EQ(db.sections().size(), 2u);
+}
