@@ -19,13 +19,12 @@ add_executable(campaign_matrix campaign_matrix.cpp)
 target_link_libraries(campaign_matrix PRIVATE roadfleet::campaign roadfleet::pipeline CLI11::CLI11 spdlog::spdlog
                       Threads::Threads)
 target_compile_options(campaign_matrix PRIVATE -Wall -Wextra)
-# Sanity of the matrix on the first 3 tuning campaigns (no accuracy targets yet).
 # Three tuning campaigns (S2: sprung masses; S4: mixed, SNR 300, junction; S6: mixed,
-# SNR 1000, IRI -9 % in every section without D22) with D22's continuation switched on
-# (off by default, docs/decisions.md D22), and limits it meets (measured: 39 sections,
-# median 1.5 %, bias -0.5 %; without it: median 1.3 %, bias -2.5 %, which fails).
+# SNR 1000, IRI -9 % in every section before D27) with the default method, and limits it
+# meets (measured: 39 sections, median 1.2 %, bias +0.3 %; without D27's vehicle shift:
+# median 1.3 %, bias -2.5 %, which fails).
 add_test(NAME campaign_matrix_tuning_accuracy
-         COMMAND campaign_matrix --config config/studies/campaign_matrix.yaml --seeds 2 4 6 --threads 2 --refine-min-band-snr 50
+         COMMAND campaign_matrix --config config/studies/campaign_matrix.yaml --seeds 2 4 6 --threads 2
                  --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_matrix_tuning_accuracy --check
                  --max-median-error 0.02 --max-abs-bias 0.015
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

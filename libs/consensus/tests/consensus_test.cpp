@@ -2,6 +2,8 @@
 // read from config/paper/keenahan2019.yaml (Table 2, Table 4).
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -196,6 +198,51 @@ TEST(HalfCarConsensus, Table4ImprovedThreeVehicles) {
     std::printf("\n");
   }
   EXPECT_LE(be, 0.05);
+}
+
+TEST(ShiftedOnGrid, MovesAProfileByTheShiftAndHoldsTheEnds) {
+  const double h = 0.05, wavelength = 1.5, shift = 0.123;
+  Eigen::VectorXd y(400);
+  for (Eigen::Index j = 0; j < y.size(); ++j) y(j) = std::sin(2 * M_PI * j * h / wavelength);
+  const Eigen::VectorXd out = shifted_on_grid(y, h, shift);
+  double worst = 0;
+  for (Eigen::Index j = 1; j + 4 < y.size(); ++j)
+    worst = std::max(worst, std::abs(out(j) - std::sin(2 * M_PI * (j * h + shift) / wavelength)));
+  std::printf("1.5 m sine moved 0.123 m on a 0.05 m grid: worst error %.2e of its amplitude\n", worst);
+  EXPECT_LT(worst, 2e-3);
+  EXPECT_EQ(out(y.size() - 1), y(y.size() - 1));  // beyond the end: the end value
+  EXPECT_EQ(shifted_on_grid(y, h, 0.0), y);
+}
+
+// A vehicle whose passes are registered 15 cm off (as a registration with a wrong vehicle
+// model leaves them, consensus.h): with the shift searched the misregistration comes
+// back and the profiles agree again; without it the search can only bend the parameters.
+TEST(HalfCarConsensus, ShiftSearchUndoesAVehicleMisregistration) {
+  const auto v = table4();
+  const std::vector<HalfCarParameters> truth{v[0], v[1], v[2]};
+  Fleet f{testing::paper_road(8), {}};
+  std::vector<FleetPassInput> passes;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    testing::PassSimulation sim;
+    sim.speed_mps = 20.0 + static_cast<double>(k);
+    passes.push_back(testing::simulate_pass(f.road, "veh-" + std::to_string(k), &truth[k], nullptr, sim));
+  }
+  for (double& c : passes[1].front_chainage_m) c += 0.15;
+  f.data = prepare_fleet_data(passes);
+  ConsensusOptions o;
+  o.half_car_start.assign(truth.begin(), truth.end());
+  o.search_vehicle_shift = false;
+  const ConsensusResult fixed = solve_consensus(f.data, o);
+  o.search_vehicle_shift = true;
+  const ConsensusResult searched = solve_consensus(f.data, o);
+  const double relative = searched.vehicle_shift_m[1] - 0.5 * (searched.vehicle_shift_m[0] + searched.vehicle_shift_m[2]);
+  std::printf("misregistered by 0.15 m: without the shift J %.3e, band error %.4f; with it J %.3e, band error %.4f, "
+              "shifts %+.4f %+.4f %+.4f m\n",
+              fixed.objective, consensus_band_error(f, fixed), searched.objective, consensus_band_error(f, searched),
+              searched.vehicle_shift_m[0], searched.vehicle_shift_m[1], searched.vehicle_shift_m[2]);
+  EXPECT_NEAR(relative, 0.15, 0.01);
+  EXPECT_LT(searched.objective, 0.2 * fixed.objective);
+  EXPECT_LT(consensus_band_error(f, searched), consensus_band_error(f, fixed));
 }
 
 }  // namespace
