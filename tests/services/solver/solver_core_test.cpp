@@ -27,6 +27,19 @@ const Scenario& scenario() {
   return s;
 }
 
+// An operator's "solve this section again" (fleetctl resolve), correlation id c-1.
+fleet::Query resolve_query(const std::string& section_id) {
+  fleet::Query q;
+  q.correlation_id("c-1");
+  q.client_id("test");
+  q.kind("resolve");
+  fleet::Argument a;
+  a.name("section_id");
+  a.value(section_id);
+  q.arguments({a});
+  return q;
+}
+
 struct Recorder {
   std::mutex mu;
   std::vector<fleet::PassAck> acks;
@@ -170,14 +183,7 @@ TEST_F(SolverCoreTest, StateSurvivesRestartAndResolveIncrementsRevision) {
     }
   EXPECT_EQ(inner, 3u);
 
-  fleet::Query q;
-  q.correlation_id("c-1");
-  q.client_id("test");
-  q.kind("resolve");
-  fleet::Argument a;
-  a.name("section_id");
-  a.value("R1/fwd/2");
-  q.arguments({a});
+  fleet::Query q = resolve_query("R1/fwd/2");
   core->on_query(q);
   fleet::Query unknown = q;
   unknown.correlation_id("c-2");
@@ -262,14 +268,7 @@ TEST_F(SolverCoreTest, RevisionsContinueAboveTheStoresAfterTheStateDbIsLost) {
   core.reset();
   Recorder rec2;
   auto again = make(rec2);
-  fleet::Query q;
-  q.correlation_id("c-1");
-  q.client_id("test");
-  q.kind("resolve");
-  fleet::Argument a;
-  a.name("section_id");
-  a.value("R1/fwd/2");
-  q.arguments({a});
+  fleet::Query q = resolve_query("R1/fwd/2");
   again->on_query(q);
   ASSERT_TRUE(again->wait_idle(60s));
   ASSERT_EQ(rec2.replies.size(), 1u);
@@ -305,14 +304,7 @@ TEST_F(SolverCoreTest, CapLimitsASolveAndAFileWithoutSegmentsIsSegmentedAgain) {
   auto core = make(rec);  // no cap
   EXPECT_EQ(core->stats().stored_passes, 4u);
   EXPECT_GE(core->stats().segments_in_window, 12u);
-  fleet::Query q;
-  q.correlation_id("c-1");
-  q.client_id("test");
-  q.kind("resolve");
-  fleet::Argument a;
-  a.name("section_id");
-  a.value("R1/fwd/2");
-  q.arguments({a});
+  fleet::Query q = resolve_query("R1/fwd/2");
   core->on_query(q);
   ASSERT_TRUE(core->wait_idle(60s));
   ASSERT_EQ(rec.replies.size(), 1u);
