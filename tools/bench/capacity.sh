@@ -13,7 +13,5 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${ROADFLEET_BUILD_DIR:-$root/build}
 if [[ $# -gt 0 && $1 != --* ]]; then build=$1; shift; fi
-exec "$root/tests/services/load/run_load.sh" --fleetctl "$build/tools/fleetctl/fleetctl" \
-  --solver "$build/services/fleet-solver/fleet-solver" --store "$build/services/profile-store/profile-store" \
-  --agents "$build/tests/services/load/load_agents" --source-dir "$root" \
-  --vehicles 1000 --processes 4 --rate 8 --duration-s 240 "$@"
+# tools/bench/load.sh with the capacity defaults (later options win)
+exec "$root/tools/bench/load.sh" "$build" --vehicles 1000 --processes 4 --rate 8 --duration-s 240 "$@"
