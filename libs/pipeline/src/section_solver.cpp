@@ -174,6 +174,12 @@ ConsensusResult profiles_with(const FleetData& data, const std::vector<Vehicle>&
   return evaluate_consensus(obj, mk);
 }
 
+// Index of a pass's vehicle among the section's (SectionEligibility::vehicle_ids).
+std::size_t vehicle_index(const SectionEligibility& el, const std::string& vehicle_id) {
+  return static_cast<std::size_t>(std::find(el.vehicle_ids.begin(), el.vehicle_ids.end(), vehicle_id) -
+                                  el.vehicle_ids.begin());
+}
+
 double m_over_k(const Vehicle& v) {
   const auto& sp = std::get<SprungMassParameters>(v.parameters);
   return sp.m_kg / sp.k_N_per_m;
@@ -236,8 +242,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       in.accel_mps2 = s.accel_mps2;
       in.pitch_rate_radps = s.pitch_rate_radps;
       in.front_chainage_m = s.front_chainage_m;
-      const auto v = std::find(el.vehicle_ids.begin(), el.vehicle_ids.end(), s.vehicle_id) - el.vehicle_ids.begin();
-      in.wheelbase_m = hc ? vehicles.wheelbase_m[static_cast<std::size_t>(v)] : 0.0;
+      in.wheelbase_m = hc ? vehicles.wheelbase_m[vehicle_index(el, s.vehicle_id)] : 0.0;
       inputs.push_back(std::move(in));
       vmax = std::max(vmax, s.max_speed_mps);
     }
@@ -291,10 +296,8 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       // The shift each vehicle's profiles were moved by in the search (consensus.h) is
       // part of its passes' registration.
       if (!cr.vehicle_shift_m.empty())
-        for (std::size_t p = 0; p < segs.size(); ++p) {
-          const auto v = std::find(el.vehicle_ids.begin(), el.vehicle_ids.end(), segs[p].vehicle_id) - el.vehicle_ids.begin();
-          r.alignments[p].offset_m += cr.vehicle_shift_m[static_cast<std::size_t>(v)];
-        }
+        for (std::size_t p = 0; p < segs.size(); ++p)
+          r.alignments[p].offset_m += cr.vehicle_shift_m[vehicle_index(el, segs[p].vehicle_id)];
       for (std::size_t v = 0; v < r.n_vehicles; ++v) {
         if (el.calibrated[v]) continue;
         VehicleCalibration vc;
@@ -321,8 +324,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       IriIntervalInput in;
       in.consensus = &cr;
       for (std::size_t p = 0; p < segs.size(); ++p) {
-        const auto v = std::find(el.vehicle_ids.begin(), el.vehicle_ids.end(), segs[p].vehicle_id) - el.vehicle_ids.begin();
-        in.pass_vehicle.push_back(static_cast<std::size_t>(v));
+        in.pass_vehicle.push_back(vehicle_index(el, segs[p].vehicle_id));
         in.pass_datum_offset_m.push_back(r.alignments[p].valid ? r.alignments[p].offset_m : 0.0);
       }
       in.report_start_m = r.reported_start_m();
