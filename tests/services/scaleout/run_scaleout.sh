@@ -103,8 +103,10 @@ wait_until 90 "a first profile in the stores" bash -c "'$fleetctl' sections --js
 # Both stores share the queries: ask a few times; each leaves some to the other.
 for _ in $(seq 1 8); do "$fleetctl" sections --json --timeout 5 > /dev/null || fail "fleetctl sections"; done
 if [[ $single == 0 ]]; then
-  health_is "all(c(f'profile-store-{i}', 'queries_left_to_others') > 0 for i in (1, 2))" ||
-    fail "the two stores did not share the queries: $(cat "$work/status.json")"
+  # A status snapshot can miss a store whose health sample is late: read it again a few times.
+  shared() { health_is "all((c(f'profile-store-{i}', 'queries_left_to_others') or 0) > 0 for i in (1, 2))"; }
+  for _ in $(seq 1 10); do shared && break; sleep 1; done
+  shared || fail "the two stores did not share the queries: $(cat "$work/status.json")"
 fi
 log "queries shared: $(python3 -c "import json; s={x['service_id']: x['counters'] for x in json.load(open('$work/status.json'))}; print(', '.join(f'{k} left {int(v[\"queries_left_to_others\"])}' for k, v in sorted(s.items()) if k.startswith('profile-store')))")"
 
