@@ -9,6 +9,7 @@ min_distinct_vehicles: 3      # fewer distinct (uncalibrated) vehicles: section 
 junction_tolerance_m: 5.0     # road ends closer than this are a junction (geo/map_matching.h continue_through_junctions)
 junction_continuation_m: 60.0 # a pass keeps this much of its record beyond a junction for the sections on both sides (0: off)
 shortest_wavelength_m: 1.0    # band limit of the measured signals: cut-off = max speed / this (inverse/band_limit.h)
+profile_band_min_snr: 3.0     # ... sections of known half-cars: lengthened (1.5, 2 m) until the passes' median band SNR reaches this (D28; 0: off)
 calibration_shortest_wavelength_m: 1.5  # vehicle parameters searched on >= 1.5 m only: no noise bias (consensus/fleet_consensus.h)
 vehicle_shift_min_band_snr: 50   # half-car search also shifts each vehicle's profiles along the road where the passes are this clean (D27)
 calibration_refine_min_band_snr: 0   # 50: half-car search continued on the 1 m band where the passes are this clean (D22); off: on held-out seeds it helps mixed fleets, hurts near-nominal ones

@@ -66,6 +66,22 @@ double median_band_snr(std::span<const FleetPassInput> passes, double shortest_w
   return snr.empty() ? std::numeric_limits<double>::quiet_NaN() : median(snr);
 }
 
+double noise_adapted_shortest_wavelength_m(std::span<const FleetPassInput> passes, double shortest_wavelength_m,
+                                           double min_band_snr) {
+  if (!(min_band_snr > 0)) return shortest_wavelength_m;
+  std::vector<double> candidates{shortest_wavelength_m};
+  for (double w : kShortestWavelengthCandidates_m)
+    if (w > shortest_wavelength_m) candidates.push_back(w);
+  bool measured = false;
+  for (double w : candidates) {
+    const double snr = median_band_snr(passes, w);
+    if (std::isnan(snr)) continue;  // not readable at this wavelength: judged at the next
+    measured = true;
+    if (snr >= min_band_snr) return w;
+  }
+  return measured ? candidates.back() : shortest_wavelength_m;
+}
+
 ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, const FleetConsensusOptions& o) {
   const FleetData profile_data =
       prepare_fleet_data(passes, fleet_data_options(passes, o, o.profile_shortest_wavelength_m));

@@ -95,5 +95,48 @@ TEST(FleetConsensus, ContinuesOnTheProfileBandOnlyWhenThePassesAreClean) {
   EXPECT_LE(r_clean.objective, r_two_band.objective * (1 + 1e-9));
 }
 
+// The profile band from the passes' own noise floor (noise_adapted_shortest_wavelength_m,
+// D28): clean passes keep the configured 1 m; at recorder SNR 10 the band is lengthened,
+// and with the true vehicles the IRI of the fleet profile is nearer the truth there.
+TEST(FleetConsensus, ProfileBandLengthensWhereThePassesAreNoisy) {
+  const auto fleet = table4_fleet();
+  const RoadProfile road = testing::paper_road(11, 260, 0.01, Iso8608Class::B);
+  const auto passes_at = [&](double snr) {
+    std::vector<FleetPassInput> passes;
+    for (std::size_t v = 0; v < fleet.size(); ++v) {
+      testing::PassSimulation s;
+      s.speed_mps = 18.5;
+      s.speed_variation = 0.33;
+      s.recorded_m = 200;
+      s.snr = snr;
+      s.noise_seed = v + 1;
+      passes.push_back(testing::simulate_pass(road, "veh-" + std::to_string(v), &fleet[v], nullptr, s));
+    }
+    return passes;
+  };
+  const auto noisy = passes_at(10), clean = passes_at(10000);
+  EXPECT_EQ(noise_adapted_shortest_wavelength_m(clean, 1.0, kCleanBandMinSnr), 1.0);
+  EXPECT_EQ(noise_adapted_shortest_wavelength_m(noisy, 1.0, 0.0), 1.0) << "0 switches it off";
+  const double adapted = noise_adapted_shortest_wavelength_m(noisy, 1.0, kCleanBandMinSnr);
+  EXPECT_GT(adapted, 1.0);
+
+  // The true vehicles' fleet profile (the fast path's) at 1 m and at the adapted band.
+  const auto iri_error_at = [&](double shortest_wavelength_m) {
+    FleetConsensusOptions o;
+    const FleetData data = prepare_fleet_data(noisy, fleet_data_options(noisy, o, shortest_wavelength_m));
+    const FleetObjective objective(data, o.consensus.objective);
+    const ConsensusResult r = evaluate_consensus(objective, fleet);
+    std::vector<double> truth;
+    for (double x : r.grid_m) truth.push_back(road.at(x));
+    const double iri_true = iri_m_per_km(r.grid_m, truth);
+    return (iri_m_per_km(r.grid_m, r.consensus_m) - iri_true) / iri_true;
+  };
+  const double at_1m = iri_error_at(1.0), at_adapted = iri_error_at(adapted);
+  std::printf("recorder SNR 10, true vehicles: band from %.1f m, IRI error %+.3f (at 1 m %+.3f)\n", adapted,
+              at_adapted, at_1m);
+  EXPECT_GT(at_1m, 0.05) << "the 1 m band keeps the noise";
+  EXPECT_LT(std::abs(at_adapted), 0.5 * std::abs(at_1m));
+}
+
 }  // namespace
 }  // namespace roadfleet

@@ -76,7 +76,7 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
   r.iri_m_per_km = iri_m_per_km(dist, elev, config.iri);
   try {
     Iso8608FitOptions io = config.iso8608;
-    io.max_frequency_cycles_per_m = std::min(io.max_frequency_cycles_per_m, 0.5 / config.shortest_wavelength_m);
+    io.max_frequency_cycles_per_m = std::min(io.max_frequency_cycles_per_m, 0.5 / r.profile_shortest_wavelength_m);
     const Iso8608Estimate est = estimate_iso8608_class(r.elevation_m, h, io);
     r.gd_n0_m3 = est.gd_n0_m3;
     r.iso_class = est.iso_class;

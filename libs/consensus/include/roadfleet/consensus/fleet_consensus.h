@@ -39,6 +39,7 @@
 #include "roadfleet/consensus/consensus.h"
 #include "roadfleet/consensus/fleet_data.h"
 #include "roadfleet/inverse/band_limit.h"
+#include "roadfleet/inverse/noise_floor.h"
 
 namespace roadfleet {
 
@@ -87,6 +88,24 @@ FleetDataOptions fleet_data_options(std::span<const FleetPassInput> passes, cons
 /// wavelengths [shortest_wavelength_m, 1.2 x shortest_wavelength_m], each pass at its
 /// median speed; passes too short or too slow for the band are left out. NaN if none is left.
 double median_band_snr(std::span<const FleetPassInput> passes, double shortest_wavelength_m);
+
+/// The shortest wavelength of the profile band for these passes, from their own noise
+/// floor: the shortest of kShortestWavelengthCandidates_m (inverse/noise_floor.h) at or
+/// above `shortest_wavelength_m` whose median_band_snr is at least `min_band_snr`, the
+/// longest candidate if none is; `shortest_wavelength_m` itself where the band SNR cannot
+/// be read (NaN) or `min_band_snr` is 0.
+//
+// Why: the inverse amplifies the sensors' white noise at short wavelengths, and a profile
+// band that keeps the noise adds it to the roughness. Measured on the campaign matrix's
+// tuning seeds at recorder SNR 10 with the true vehicles given (docs/decisions.md D28):
+// IRI +16 % and +9 % on class A/B roads at the 1 m band, +2 % and +0 % at 1.5 m, -11 % and
+// -7 % at 2 m; and the fast path's spread J there exceeded max_disagreement, so no section
+// was published. The sections' median band SNR at 1 m was 0.4-2.5 at recorder SNR 10 and
+// 6-2700 at SNR 100-300 (half-cars, tuning seeds S1, S3, S4, S7, S9, S11, S12), so
+// kCleanBandMinSnr (3, the single pass's criterion, fleetctl invert) separates them. At
+// 1.5 m those SNR 10 sections read 7-36: the band stops there.
+double noise_adapted_shortest_wavelength_m(std::span<const FleetPassInput> passes, double shortest_wavelength_m,
+                                           double min_band_snr);
 
 /// The core: search on `calibration_data`, consensus profile and statistics on
 /// `profile_data` (the same passes prepared with a different band limit).

@@ -70,6 +70,10 @@ struct PipelineConfig {
   JunctionOptions junction{};
   /// Band limit of the measured signals: cut-off = max speed of the pass / this (band_limit.h).
   double shortest_wavelength_m = kShortestWavelength_m;
+  /// A section of known half-cars has its profile band lengthened from shortest_wavelength_m until the passes'
+  /// median band SNR reaches this (noise_adapted_shortest_wavelength_m,
+  /// consensus/fleet_consensus.h; D28); 0: always shortest_wavelength_m.
+  double profile_band_min_snr = kCleanBandMinSnr;
   /// The consensus searches the vehicle parameters on data band-limited at max speed /
   /// this, where sensor noise does not bias them (consensus/fleet_consensus.h); 0 uses
   /// shortest_wavelength_m.

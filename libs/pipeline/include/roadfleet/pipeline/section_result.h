@@ -53,6 +53,9 @@ struct SectionResult {
   SectionStatus status = SectionStatus::no_data;
   std::string message;                 ///< detail for errors / insufficient data
   double spacing_m = 0.0;
+  /// Shortest wavelength of the profile's band (PipelineConfig::profile_band_min_snr): the
+  /// configured one, or longer where the passes are noisy; 0 before a solve.
+  double profile_shortest_wavelength_m = 0.0;
   /// Consensus profile on the grid covering the section [start_m, end_m] (at a road end:
   /// what every pass covers of it, PipelineConfig::road_end_allowance_m), road chainage
   /// increasing for both directions, long wavelengths above the drift cut-off removed.
