@@ -1,6 +1,6 @@
 # fleet-solver: core (no DDS in its logic; DDS types for messages), its state file and the
 # service main. The state file's schema is schema/NNNN_*.sql (libs/sqlite migrations).
-add_library(roadfleet_fleet_solver_core STATIC src/ack_gate.cpp src/pass_validation.cpp src/section_passes.cpp src/section_share.cpp
+add_library(roadfleet_fleet_solver_core STATIC src/ack_gate.cpp src/pass_body.cpp src/pass_validation.cpp src/section_passes.cpp src/section_share.cpp
             src/solver_core.cpp src/state_db.cpp src/worker_pool.cpp)
 target_include_directories(roadfleet_fleet_solver_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(roadfleet_fleet_solver_core PUBLIC roadfleet::service_common roadfleet::pipeline

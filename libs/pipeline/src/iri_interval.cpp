@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <stdexcept>
 
@@ -83,10 +84,18 @@ IriInterval iri_interval(const Section& section, const IriIntervalInput& in, con
   std::vector<double> mean(G), replicates;
   replicates.reserve(o.replicates);
   std::vector<std::size_t> weight(P);
+  // A replicate's value depends only on its pass weights, and with few vehicles most draws
+  // repeat an earlier one (3 vehicles: 10 distinct draws of 3; 5: 126): each distinct
+  // draw is computed once, by the same code, so every replicate is bit for bit as before.
+  std::map<std::vector<std::size_t>, double> value_of_draw;
   for (std::size_t b = 0; b < o.replicates; ++b) {
     std::fill(weight.begin(), weight.end(), 0);
     for (std::size_t k = 0; k < passes_of.size(); ++k)
       for (std::size_t p : passes_of[pick(rng)]) ++weight[p];
+    if (const auto seen = value_of_draw.find(weight); seen != value_of_draw.end()) {
+      if (std::isfinite(seen->second)) replicates.push_back(seen->second);
+      continue;
+    }
     std::fill(mean.begin(), mean.end(), 0.0);
     double columns = 0, datum = 0, drawn = 0;
     for (std::size_t p = 0; p < P; ++p) {
@@ -102,6 +111,7 @@ IriInterval iri_interval(const Section& section, const IriIntervalInput& in, con
     }
     for (double& m : mean) m /= columns;
     const double value = iri_of(remove_drift(mean, h, in.drift_cutoff_wavelength_m), datum / drawn);
+    value_of_draw.emplace(weight, value);
     if (std::isfinite(value)) replicates.push_back(value);
   }
   IriInterval out;

@@ -65,8 +65,13 @@ WheelbaseChoice choose_pass_wheelbase(const PipelineConfig& config, const Pass& 
   const auto& o = config.wheelbase_estimate;
   const double* vehicle_estimate = find(config.estimated_wheelbase_m, pass.vehicle_id);
   std::optional<WheelbaseEstimate> estimate;
-  if (o.enabled && !vehicle_estimate && pass.model == VehicleModel::half_car)
-    estimate = estimate_pass_wheelbase(pass, config.consensus.half_car_initial, o);
+  if (o.enabled && !vehicle_estimate && pass.model == VehicleModel::half_car) {
+    // Only the whole-pass estimate is used here; the spread over windows (window_m = 0:
+    // none) costs as much again and changes neither it nor its validity.
+    WheelbaseEstimateOptions whole_pass = o;
+    whole_pass.window_m = 0.0;
+    estimate = estimate_pass_wheelbase(pass, config.consensus.half_car_initial, whole_pass);
+  }
   WheelbaseChoice c = resolve_wheelbase(config, pass, estimate ? &*estimate : nullptr);
   // Vehicle estimates were checked per vehicle by with_vehicle_wheelbase_estimates.
   if (is_given(c.source) && estimate && estimate->valid)

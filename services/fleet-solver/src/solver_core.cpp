@@ -1,5 +1,6 @@
 #include "roadfleet/fleet_solver/solver_core.h"
 
+#include "roadfleet/fleet_solver/pass_body.h"
 #include "roadfleet/fleet_solver/section_passes.h"
 #include "roadfleet/fleet_solver/section_share.h"
 
@@ -20,6 +21,9 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+// A batch whose segments could not be stored (disk full, I/O) is stored again this much later.
+constexpr std::chrono::seconds kSegmentsRetry{2};
+
 }  // namespace
 
 std::size_t solver_threads(const SolverSettings& s) {
@@ -27,6 +31,26 @@ std::size_t solver_threads(const SolverSettings& s) {
 }
 
 namespace {
+
+/// A stored accepted pass's samples: its body (schema 3) or, in an older file, its text.
+Pass stored_pass_samples(const SolverStateDb::StoredPass& stored) {
+  if (!stored.body.empty()) return from_dds(decode_pass_body(stored.body));
+  std::istringstream in(stored.csv);
+  return parse_pass_csv(in, "state:" + stored.pass_id);
+}
+
+/// Empty when `complete` has the content of the stored accepted pass, else why not.
+std::string content_difference(const SolverStateDb::StoredPass& known, const fleet::Pass& complete) {
+  static const std::string kDiffers = "content differs from the accepted pass";
+  try {
+    if (!known.body.empty()) return encode_pass_body(complete) == known.body ? "" : kDiffers;
+    std::ostringstream os;  // a row of a file older than schema 3: compared as fleet-pass/1 text
+    write_pass_csv(os, from_dds(complete));
+    return os.str() == known.csv ? "" : kDiffers;
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
 
 /// The segment without its samples: what the solver keeps in memory (D24). (Move-assigned
 /// empty vectors: `= {}` would keep the capacity, i.e. the samples' memory.)
@@ -57,6 +81,7 @@ SolverCore::SolverCore(RoadNetwork network, PipelineConfig config, std::vector<V
   sync_until_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                    std::chrono::duration<double>(std::max(0.0, settings_.revision_sync_s)));
   ingest_thread_ = std::thread([this] { ingest_loop(); });
+  match_thread_ = std::thread([this] { match_loop(); });
   for (std::size_t i = 0; i < solver_threads(settings_); ++i) solve_threads_.emplace_back([this] { solve_loop(); });
 }
 
@@ -67,21 +92,26 @@ SolverCore::~SolverCore() {
   }
   cv_.notify_all();
   ingest_thread_.join();
+  match_thread_.join();
   for (auto& t : solve_threads_) t.join();
 }
 
 void SolverCore::restore() {
-  // A file of schema 1 (or one whose segments are missing): segment those passes once and store them.
+  // Passes acked but stopped before their map matching was stored, and those of a file of
+  // schema 1 (or one whose segments are missing): segmented once and stored. The first
+  // kind's sections never saw them: they become dirty.
   std::size_t n_backfilled = 0;
+  const std::vector<std::string> never_matched = state_.passes_never_matched();
   for (const auto& id : state_.passes_without_segments()) {
     const auto stored = state_.find_pass(id);
     if (!stored || !stored->accepted) continue;
     try {
-      std::istringstream in(stored->csv);
-      const Pass pass = parse_pass_csv(in, "state:" + id);
-      auto segs = segment_pass(projector_, pass, config_);
+      auto segs = segment_pass(projector_, stored_pass_samples(*stored), config_);
       for (auto& s : segs) s.pass_id = id;
-      state_.add_segments(segs);
+      if (std::find(never_matched.begin(), never_matched.end(), id) == never_matched.end())
+        state_.add_segments(segs);
+      else
+        state_.record_segments(segs, segs.empty() ? std::vector<std::string>{id} : std::vector<std::string>{});
       ++n_backfilled;
     } catch (const sqlite::Error&) {
       throw;  // the file cannot be written: the service cannot start
@@ -157,7 +187,10 @@ void SolverCore::on_chunk(const fleet::Pass& chunk) {
     // Back-pressure instead of an unbounded queue: this listener waits, the reader's
     // keep-all history fills and reliable flow control holds the agents' writers.
     std::unique_lock lk(mu_);
-    cv_.wait(lk, [&] { return stop_ || chunks_.empty() || queued_bytes_ + bytes <= settings_.max_queued_bytes; });
+    cv_.wait(lk, [&] {
+      return stop_ || (chunks_.empty() && matching_bytes_ == 0) ||
+             queued_bytes_ + matching_bytes_ + bytes <= settings_.max_queued_bytes;
+    });
     if (stop_) return;
     chunks_.push_back(chunk);
     queued_bytes_ += bytes;
@@ -249,7 +282,8 @@ void SolverCore::ingest_loop() {
 }
 
 void SolverCore::note_ingest_idle_locked() {
-  if (!ingest_idle_since_ && stats_.partial_passes == 0) ingest_idle_since_ = Clock::now();
+  if (!ingest_idle_since_ && stats_.partial_passes == 0 && matching_.empty() && !matching_busy_)
+    ingest_idle_since_ = Clock::now();
 }
 
 // One complete pass of a batch, from the DDS sample to its verdict and what is stored.
@@ -259,10 +293,35 @@ struct SolverCore::Incoming {
   Pass pass;
   std::string reason;  // empty: accepted so far
   std::vector<PassSegment> segs;
-  std::string csv;
+  std::string body;       // pass_body.h: what is stored
+  std::size_t bytes = 0;  // chunk_payload_bytes of the complete pass (back-pressure while it waits for matching)
   std::size_t n_sections = 0;
+  bool matched = false;   // segs (or reason) set by prepare
   double convert_s = 0, match_s = 0, encode_s = 0;
 };
+
+void SolverCore::match_loop() {
+  std::unique_lock lk(mu_);
+  while (true) {
+    cv_.wait(lk, [this] { return stop_ || !matching_.empty(); });
+    if (stop_) return;  // what is left is committed: matched on the next start (restore)
+    std::vector<Incoming> batch = std::move(matching_.front());
+    matching_.pop_front();
+    matching_busy_ = true;
+    lk.unlock();
+    const bool stored = match(batch);
+    lk.lock();
+    matching_busy_ = false;
+    if (!stored) {  // storage trouble: the same batch first again, after a pause
+      matching_.push_front(std::move(batch));
+      cv_.wait_for(lk, kSegmentsRetry, [this] { return stop_; });
+      continue;
+    }
+    for (const auto& in : batch) matching_bytes_ -= std::min(matching_bytes_, in.bytes);
+    if (chunks_.empty() && !ingest_busy_) note_ingest_idle_locked();
+    cv_.notify_all();  // listeners waiting for queue space, solves waiting for the ingest to go quiet
+  }
+}
 
 void SolverCore::handle_chunks(std::vector<fleet::Pass>& chunks) {
   std::vector<Incoming> batch;
@@ -319,17 +378,7 @@ std::optional<SolverCore::Incoming> SolverCore::take_chunk(const fleet::Pass& ch
   }
   if (known) {
     std::string conflict;
-    if (known->accepted && !reason.empty()) {
-      conflict = reason;
-    } else if (known->accepted) {
-      try {
-        std::ostringstream os;
-        write_pass_csv(os, from_dds(done->pass));
-        if (os.str() != known->csv) conflict = "content differs from the accepted pass";
-      } catch (const std::exception& e) {
-        conflict = e.what();
-      }
-    }
+    if (known->accepted) conflict = reason.empty() ? content_difference(*known, done->pass) : reason;
     if (conflict.empty()) {
       {
         std::lock_guard lk(mu_);
@@ -370,8 +419,27 @@ std::optional<SolverCore::Incoming> SolverCore::take_chunk(const fleet::Pass& ch
       models_[in.pass.vehicle_id] = in.pass.model;
     }
   }
+  if (in.reason.empty() && !near_network(in.pass))
+    in.reason = "map matching: the pass covers no section of the road network";
   in.convert_s = seconds_since(t0);
+  if (in.reason.empty()) {
+    const auto t1 = Clock::now();
+    in.body = encode_pass_body(done->pass);
+    in.bytes = chunk_payload_bytes(done->pass);
+    in.encode_s = seconds_since(t1);
+  }
   return in;
+}
+
+bool SolverCore::near_network(const Pass& pass) const {
+  // Map matching needs min_fixes fixes within max_lateral_m of a road; with fewer it finds
+  // no section. Checked before the ack (matching comes after it), so that such a pass is
+  // still rejected; one that is near a road but covers no section is found out only later.
+  const auto& o = config_.map_matching;
+  std::size_t near = 0;
+  for (const GpsFix& f : pass.fixes)
+    if (projector_.nearest({f.lat_deg, f.lon_deg}, o.max_lateral_m) && ++near >= o.min_fixes) return true;
+  return false;
 }
 
 std::optional<VehicleModel> SolverCore::find_model_locked(const std::string& vehicle_id) const {
@@ -380,9 +448,8 @@ std::optional<VehicleModel> SolverCore::find_model_locked(const std::string& veh
 }
 
 void SolverCore::prepare(Incoming& in) {
-  // Map matching and the stored text: the CPU-heavy part, on the pool (worker_pool.h).
-  if (!in.reason.empty()) return;
-  auto t0 = Clock::now();
+  // Map matching: the CPU-heavy part, on the pool (worker_pool.h).
+  const auto t0 = Clock::now();
   try {
     std::vector<std::string> warnings;
     in.segs = segment_pass(projector_, in.pass, config_, &warnings);
@@ -392,40 +459,22 @@ void SolverCore::prepare(Incoming& in) {
     in.reason = std::string("map matching: ") + e.what();
   }
   in.match_s = seconds_since(t0);
-  if (!in.reason.empty()) {
-    in.segs.clear();
-    return;
-  }
+  in.matched = true;
+  if (!in.reason.empty()) in.segs.clear();
   for (auto& s : in.segs) s.pass_id = in.id;
   in.n_sections = in.segs.size();
-  t0 = Clock::now();
-  try {
-    std::ostringstream os;
-    write_pass_csv(os, in.pass);
-    in.csv = os.str();
-  } catch (const std::exception& e) {
-    in.reason = std::string("internal error: ") + e.what();
-    in.segs.clear();
-  }
-  in.encode_s = seconds_since(t0);
 }
 
 void SolverCore::store_and_ack(std::vector<Incoming>& batch) {
   if (batch.empty()) return;
-  {
-    std::vector<std::function<void()>> tasks;
-    for (auto& in : batch)
-      if (in.reason.empty()) tasks.emplace_back([this, &in] { prepare(in); });
-    pool_.run_all(std::move(tasks));
-  }
-  // Persist first (the passes, their segments with their samples; one transaction for the
-  // batch), ack after commit: an acked pass survives a crash.
+  // Persist first (the passes' bodies; one transaction for the batch), ack after commit:
+  // an acked pass survives a crash. Map matching follows on the match thread.
   std::vector<SolverStateDb::PassRecord> records;
   records.reserve(batch.size());
   for (auto& in : batch) {
-    SolverStateDb::StoredPass stored{in.id, in.vehicle_id, in.model, in.reason.empty(), in.reason, {}};
-    if (in.reason.empty()) stored.csv = std::move(in.csv);
-    records.push_back({std::move(stored), std::move(in.segs)});
+    SolverStateDb::StoredPass stored{in.id, in.vehicle_id, in.model, in.reason.empty(), in.reason, {}, {}};
+    if (in.reason.empty()) stored.body = std::move(in.body);
+    records.push_back({std::move(stored), {}});
   }
   double commit_s = 0;
   bool committed = false;
@@ -460,38 +509,85 @@ void SolverCore::store_and_ack(std::vector<Incoming>& batch) {
     degraded_ = false;
     ++stats_.commits;
     stats_.commit_seconds_total += commit_s;
-    for (std::size_t i = 0; i < batch.size(); ++i) {
-      const Incoming& in = batch[i];
+    for (const Incoming& in : batch) {
       stats_.convert_seconds_total += in.convert_s;
-      stats_.match_seconds_total += in.match_s;
       stats_.encode_seconds_total += in.encode_s;
       ++stats_.passes_received;
-      if (!in.reason.empty()) {
-        ++stats_.passes_rejected;
-        continue;
-      }
-      ++stats_.passes_accepted;
-      ++stats_.stored_passes;
-      for (const auto& s : records[i].segments) {
-        dirty_[s.section_id] = Clock::now();
-        dirty_since_.try_emplace(s.section_id, Clock::now());
-        waiting_.erase(s.section_id);
-      }
-      add_headers_locked(std::move(records[i].segments));
+      ++(in.reason.empty() ? stats_.passes_accepted : stats_.passes_rejected);
+      if (in.reason.empty()) ++stats_.stored_passes;
     }
   }
-  cv_.notify_all();
-  for (std::size_t i = 0; i < batch.size(); ++i) {
-    const Incoming& in = batch[i];
+  for (const Incoming& in : batch) {
     if (in.reason.empty())
-      spdlog::info("pass {} accepted ({} samples, {} sections; convert {:.3f} s, match {:.3f} s, encode {:.3f} s, "
-                   "commit {:.3f} s for {} passes)",
-                   in.id, in.pass.size(), in.n_sections, in.convert_s, in.match_s, in.encode_s,
-                   commit_s, batch.size());
+      spdlog::info("pass {} accepted ({} samples; convert {:.3f} s, encode {:.3f} s, commit {:.3f} s for {} passes)",
+                   in.id, in.pass.size(), in.convert_s, in.encode_s, commit_s, batch.size());
     else
       spdlog::warn("pass {} rejected: {}", in.id.substr(0, 256), in.reason);
     ack(in.id, in.vehicle_id, in.reason.empty(), in.reason);
   }
+  std::vector<Incoming> accepted;
+  for (auto& in : batch)
+    if (in.reason.empty()) accepted.push_back(std::move(in));
+  if (accepted.empty()) return;
+  {
+    std::lock_guard lk(mu_);
+    for (const auto& in : accepted) matching_bytes_ += in.bytes;
+    matching_.push_back(std::move(accepted));
+  }
+  cv_.notify_all();
+}
+
+bool SolverCore::match(std::vector<Incoming>& batch) {
+  {
+    std::vector<std::function<void()>> tasks;
+    for (auto& in : batch)
+      if (!in.matched) tasks.emplace_back([this, &in] { prepare(in); });
+    pool_.run_all(std::move(tasks));
+  }
+  // Copies: the batch keeps its segments until they are stored (a failed commit is retried).
+  std::vector<PassSegment> segments;
+  std::vector<std::string> unmatched;
+  for (const auto& in : batch) {
+    if (!in.reason.empty()) unmatched.push_back(in.id);
+    segments.insert(segments.end(), in.segs.begin(), in.segs.end());
+  }
+  double commit_s = 0;
+  try {
+    std::lock_guard dl(db_mu_);
+    const auto t0 = Clock::now();
+    state_.record_segments(segments, unmatched);
+    commit_s = seconds_since(t0);
+  } catch (const sqlite::Error& e) {  // the passes are committed: their segments are stored later
+    spdlog::error("{} passes (first {}): segments not stored (tried again in {} s): {}", batch.size(),
+                  batch.front().id, kSegmentsRetry.count(), e.what());
+    std::lock_guard lk(mu_);
+    ++stats_.storage_errors;
+    degraded_ = true;
+    return false;
+  }
+  for (auto& in : batch) {
+    if (!in.reason.empty())  // acked already: the pass stays accepted, it adds nothing
+      spdlog::warn("pass {}: accepted, but {}", in.id, in.reason);
+    in.segs.clear();
+  }
+  {
+    std::lock_guard lk(mu_);
+    degraded_ = false;
+    ++stats_.commits;
+    stats_.commit_seconds_total += commit_s;
+    for (const Incoming& in : batch) stats_.match_seconds_total += in.match_s;
+    for (const auto& s : segments) {
+      dirty_[s.section_id] = Clock::now();
+      dirty_since_.try_emplace(s.section_id, Clock::now());
+      waiting_.erase(s.section_id);
+    }
+    add_headers_locked(std::move(segments));
+  }
+  for (const Incoming& in : batch)
+    if (in.reason.empty())
+      spdlog::info("pass {}: {} sections (match {:.3f} s, segments commit {:.3f} s for {} passes)", in.id,
+                   in.n_sections, in.match_s, commit_s, batch.size());
+  return true;
 }
 
 std::size_t SolverCore::distinct_vehicles_locked(const std::string& section_id) const {
@@ -926,7 +1022,8 @@ bool SolverCore::degraded() const {
 bool SolverCore::wait_idle(std::chrono::milliseconds timeout) {
   std::unique_lock lk(mu_);
   return cv_.wait_for(lk, timeout, [this] {
-    return chunks_.empty() && !ingest_busy_ && solves_busy_ == 0 && requests_.empty() && dirty_.empty();
+    return chunks_.empty() && !ingest_busy_ && matching_.empty() && !matching_busy_ && solves_busy_ == 0 &&
+           requests_.empty() && dirty_.empty();
   });
 }
 
@@ -934,7 +1031,8 @@ SolverStats SolverCore::stats() const {
   std::lock_guard lk(mu_);
   SolverStats s = stats_;
   s.queued_bytes = queued_bytes_;
-  s.queue_length = chunks_.size() + dirty_.size() + requests_.size() + (ingest_busy_ ? 1 : 0) + solves_busy_;
+  s.queue_length = chunks_.size() + matching_.size() + dirty_.size() + requests_.size() + (ingest_busy_ ? 1 : 0) +
+                   (matching_busy_ ? 1 : 0) + solves_busy_;
   return s;
 }
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstring>
 #include <sstream>
+#include <stdexcept>
 
 #include "roadfleet/sqlite/statement.h"
 #include "roadfleet/sqlite/transaction.h"
@@ -80,32 +81,48 @@ void insert_segments(sqlite::Database& db, const std::vector<PassSegment>& segme
   }
 }
 
+constexpr const char* kPassColumns = "pass_id, vehicle_id, model, accepted, reason, csv, body";
+
+/// The kPassColumns of the current row.
+SolverStateDb::StoredPass stored_pass(const sqlite::Statement& st) {
+  SolverStateDb::StoredPass p{st.text(0), st.text(1), st.text(2), st.int64(3) != 0, st.text(4), {}, {}};
+  if (p.accepted) {
+    p.csv = st.blob(5);
+    p.body = st.blob(6);
+  }
+  return p;
+}
+
+/// The links, dirty marks and rows of segments of stored passes (inside a transaction).
+void insert_pass_segments(sqlite::Database& db, const std::vector<PassSegment>& segments) {
+  sqlite::Statement link(db, "INSERT OR IGNORE INTO pass_sections(pass_id, section_id) VALUES(?,?)");
+  sqlite::Statement dirty(db,
+                          "INSERT INTO sections(section_id, dirty) VALUES(?,1) "
+                          "ON CONFLICT(section_id) DO UPDATE SET dirty=1");
+  for (const auto& seg : segments) {
+    link.reset();
+    link.bind(1, seg.pass_id).bind(2, seg.section_id).run();
+    dirty.reset();
+    dirty.bind(1, seg.section_id).run();
+  }
+  insert_segments(db, segments);
+}
+
 }  // namespace
 
 SolverStateDb::SolverStateDb(const std::filesystem::path& file)
     : db_(file, "fleet-solver state file", solver_state_migrations()) {}
 
 void SolverStateDb::for_each_pass(const std::function<void(const StoredPass&)>& visit) {
-  sqlite::Statement st(db_, "SELECT pass_id, vehicle_id, model, accepted, reason, csv FROM passes");
-  while (st.step()) {
-    StoredPass p;
-    p.pass_id = st.text(0);
-    p.vehicle_id = st.text(1);
-    p.model = st.text(2);
-    p.accepted = st.int64(3) != 0;
-    p.reason = st.text(4);
-    if (p.accepted) p.csv = st.blob(5);
-    visit(p);
-  }
+  sqlite::Statement st(db_, std::string("SELECT ") + kPassColumns + " FROM passes");
+  while (st.step()) visit(stored_pass(st));
 }
 
 std::optional<SolverStateDb::StoredPass> SolverStateDb::find_pass(const std::string& pass_id) {
-  sqlite::Statement st(db_, "SELECT pass_id, vehicle_id, model, accepted, reason, csv FROM passes WHERE pass_id=?");
+  sqlite::Statement st(db_, std::string("SELECT ") + kPassColumns + " FROM passes WHERE pass_id=?");
   st.bind(1, pass_id);
   if (!st.step()) return std::nullopt;
-  StoredPass p{st.text(0), st.text(1), st.text(2), st.int64(3) != 0, st.text(4), {}};
-  if (p.accepted) p.csv = st.blob(5);
-  return p;
+  return stored_pass(st);
 }
 
 std::size_t SolverStateDb::accepted_passes() {
@@ -122,13 +139,20 @@ std::vector<std::pair<std::string, std::string>> SolverStateDb::vehicle_models()
   return out;
 }
 
-std::vector<std::string> SolverStateDb::passes_without_segments() {
-  sqlite::Statement st(db_,
-                       "SELECT pass_id FROM passes p WHERE accepted=1 AND NOT EXISTS "
-                       "(SELECT 1 FROM pass_segments s WHERE s.pass_id = p.pass_id)");
+namespace {
+std::vector<std::string> unsegmented_pass_ids(sqlite::Database& db, const std::string& where) {
+  sqlite::Statement st(db, "SELECT pass_id FROM passes p WHERE accepted=1 AND no_sections=0 AND NOT EXISTS "
+                           "(SELECT 1 FROM pass_segments s WHERE s.pass_id = p.pass_id)" + where);
   std::vector<std::string> out;
   while (st.step()) out.push_back(st.text(0));
   return out;
+}
+}  // namespace
+
+std::vector<std::string> SolverStateDb::passes_without_segments() { return unsegmented_pass_ids(db_, ""); }
+
+std::vector<std::string> SolverStateDb::passes_never_matched() {
+  return unsegmented_pass_ids(db_, " AND NOT EXISTS (SELECT 1 FROM pass_sections l WHERE l.pass_id = p.pass_id)");
 }
 
 void SolverStateDb::for_each_segment_header(const std::function<void(const PassSegment&)>& visit) {
@@ -190,25 +214,29 @@ void SolverStateDb::record_passes(const std::vector<PassRecord>& passes, std::in
   sqlite::Transaction tx(db_);
   sqlite::Statement ins(db_,
                         "INSERT OR REPLACE INTO passes(pass_id, vehicle_id, model, accepted, reason, received_unix_ns, "
-                        "csv) VALUES(?,?,?,?,?,?,?)");
-  sqlite::Statement link(db_, "INSERT OR IGNORE INTO pass_sections(pass_id, section_id) VALUES(?,?)");
-  sqlite::Statement dirty(db_,
-                          "INSERT INTO sections(section_id, dirty) VALUES(?,1) "
-                          "ON CONFLICT(section_id) DO UPDATE SET dirty=1");
+                        "csv, body) VALUES(?,?,?,?,?,?,?,?)");
   for (const auto& [pass, segments] : passes) {
     ins.reset();
     ins.bind(1, pass.pass_id).bind(2, pass.vehicle_id).bind(3, pass.model).bind(4, pass.accepted ? 1 : 0);
     ins.bind(5, pass.reason).bind(6, received_unix_ns);
-    if (pass.accepted) ins.bind_blob(7, pass.csv);
+    if (pass.accepted && pass.body.empty()) ins.bind_blob(7, pass.csv);
     else ins.bind_null(7);
+    if (pass.accepted && !pass.body.empty()) ins.bind_blob(8, pass.body);
+    else ins.bind_null(8);
     ins.run();
-    for (const auto& seg : segments) {
-      link.reset();
-      link.bind(1, pass.pass_id).bind(2, seg.section_id).run();
-      dirty.reset();
-      dirty.bind(1, seg.section_id).run();
-    }
-    insert_segments(db_, segments);
+    insert_pass_segments(db_, segments);
+  }
+  tx.commit();
+}
+
+void SolverStateDb::record_segments(const std::vector<PassSegment>& segments,
+                                    const std::vector<std::string>& unmatched_pass_ids) {
+  sqlite::Transaction tx(db_);
+  insert_pass_segments(db_, segments);
+  sqlite::Statement none(db_, "UPDATE passes SET no_sections=1 WHERE pass_id=?");
+  for (const auto& id : unmatched_pass_ids) {
+    none.reset();
+    none.bind(1, id).run();
   }
   tx.commit();
 }

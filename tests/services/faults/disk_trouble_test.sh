@@ -3,8 +3,8 @@
 # and mount(2); otherwise reports skip, exit 77).
 #  1. A read-only directory at start: each service exits 1 naming its file, for a new
 #     file and for an existing one.
-#  2. A full disk while running: the fleet-solver's state directory (tmpfs 600 KiB, a pass
-#     is ~1 MB) refuses the passes: none is acked (the agents keep them), none rejected,
+#  2. A full disk while running: the fleet-solver's state directory (tmpfs 160 KiB, a pass
+#     is ~250 KB stored) refuses the passes: none is acked (the agents keep them), none rejected,
 #     fleet/health says "degraded" with storage_errors. The profile-store's directory
 #     (tmpfs 256 KiB) fills once the solver can store: it keeps the refused profiles in
 #     memory, "degraded" with unstored > 0. Each mount is then grown: every pass is
@@ -45,7 +45,7 @@ expect_exit1 "agent-ro-new" "$work/ro/spool.sqlite" -- "$agent" --config "$work/
   --source "$work/sc/passes" --spool "$work/ro/spool.sqlite"
 
 # 2. Full disks while running.
-mnt "$work/full-solver" size=600k
+mnt "$work/full-solver" size=160k
 mnt "$work/full-store" size=256k
 sed -i "s|$work/store.sqlite|$work/full-store/store.sqlite|" "$work/store.yaml"
 sed -i "s|$work/solver.sqlite|$work/full-solver/solver.sqlite|" "$work/solver.yaml"

@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "roadfleet/fleet_solver/solver_core.h"
+#include "roadfleet/fleet_solver/state_db.h"
 #include "roadfleet/fleet_solver/worker_pool.h"
 #include "roadfleet/pipeline/pipeline_config.h"
 #include "roadfleet/scenario/scenario.h"
@@ -77,6 +78,15 @@ class SolverCoreTest : public ::testing::Test {
     s.solve_threads = threads;
     PipelineConfig cfg = load_pipeline_config(fs::path(ROADFLEET_SOURCE_DIR) / "config/pipeline.yaml");
     return std::make_unique<SolverCore>(scenario().network.network, cfg, known, s, r.outputs());
+  }
+  // A first run that stores passes 0 and 1 (2 vehicles < min_distinct_vehicles 3: nothing solved) and stops.
+  void store_first_two_passes() {
+    Recorder rec;
+    auto core = make(rec);
+    for (std::size_t i = 0; i < 2; ++i) core->on_chunk(to_dds_chunks(scenario().passes[i], "t", 100000)[0]);
+    ASSERT_TRUE(core->wait_idle(60s));
+    ASSERT_EQ(rec.acks.size(), 2u);
+    EXPECT_TRUE(rec.profiles.empty());
   }
   fs::path dir_;
 };
@@ -156,15 +166,7 @@ TEST_F(SolverCoreTest, ChunkedPassesOutOfOrderAreSolvedOnce) {
 
 TEST_F(SolverCoreTest, StateSurvivesRestartAndResolveIncrementsRevision) {
   const auto& passes = scenario().passes;
-  {
-    Recorder rec;
-    auto core = make(rec);
-    core->on_chunk(to_dds_chunks(passes[0], "t", 100000)[0]);
-    core->on_chunk(to_dds_chunks(passes[1], "t", 100000)[0]);
-    ASSERT_TRUE(core->wait_idle(60s));
-    ASSERT_EQ(rec.acks.size(), 2u);
-    EXPECT_TRUE(rec.profiles.empty());  // 2 vehicles < min_distinct_vehicles 3
-  }
+  store_first_two_passes();
   Recorder rec;
   auto core = make(rec);
   EXPECT_EQ(core->stats().stored_passes, 2u);
@@ -311,6 +313,43 @@ TEST_F(SolverCoreTest, CapLimitsASolveAndAFileWithoutSegmentsIsSegmentedAgain) {
   ASSERT_EQ(rec.replies[0].profiles().size(), 1u) << rec.replies[0].error();
   EXPECT_EQ(rec.replies[0].profiles()[0].n_passes(), 4u);
   EXPECT_EQ(rec.replies[0].profiles()[0].n_vehicles(), 4u);
+}
+
+// A pass is acked once committed and map matched after (D-fastpath): one acked but not
+// matched at a stop (no segment, no pass-section link) is matched on the next start and its
+// sections become dirty; a resend is recognised from the stored body and only acked.
+TEST_F(SolverCoreTest, AnAckedPassNotYetMatchedIsMatchedOnTheNextStart) {
+  const auto& passes = scenario().passes;
+  store_first_two_passes();
+  std::size_t headers_before = 0;
+  {
+    sqlite::Database raw(dir_ / "state.sqlite");
+    raw.exec("DELETE FROM pass_segments WHERE pass_id = '" + passes[1].pass_id() + "'");
+    raw.exec("DELETE FROM pass_sections WHERE pass_id = '" + passes[1].pass_id() + "'");
+    raw.exec("UPDATE sections SET dirty = 0");
+  }
+  Recorder rec;
+  auto core = make(rec);
+  EXPECT_GE(core->stats().segments_in_window, 6u);  // 2 passes x >= 3 sections
+  headers_before = core->stats().segments_in_window;
+  {
+    SolverStateDb check(dir_ / "state.sqlite");
+    EXPECT_TRUE(check.passes_without_segments().empty());
+    std::size_t dirty = 0;
+    for (const auto& s : check.sections()) dirty += s.dirty;
+    EXPECT_GE(dirty, 3u);
+  }
+  fleet::Pass resent = to_dds_chunks(passes[1], "another agent instance", 100000)[0];
+  core->on_chunk(resent);
+  resent.accel_z_mps2()[3] += 0.5;
+  core->on_chunk(resent);
+  ASSERT_TRUE(core->wait_idle(60s));
+  ASSERT_EQ(rec.acks.size(), 2u);
+  EXPECT_TRUE(rec.acks[0].accepted());
+  EXPECT_FALSE(rec.acks[1].accepted());
+  EXPECT_NE(rec.acks[1].reason().find("reused"), std::string::npos) << rec.acks[1].reason();
+  EXPECT_EQ(core->stats().passes_duplicate, 1u);
+  EXPECT_EQ(core->stats().segments_in_window, headers_before);
 }
 
 // The worker pool (D25): with every vehicle calibrated (operator-known) no solve writes the

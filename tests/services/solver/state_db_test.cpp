@@ -157,6 +157,32 @@ TEST_F(SolverStateDbTest, SegmentsRoundTripExactlyAndHeadersComeWithoutSamples) 
   EXPECT_EQ(db.vehicle_models(), (std::vector<std::pair<std::string, std::string>>{{"veh-01", "half_car"}}));
 }
 
+// Schema 3: a pass is committed (and acked) before it is map matched; its segments follow.
+TEST_F(SolverStateDbTest, SegmentsFollowTheirPassInASecondTransaction) {
+  SolverStateDb db(file());
+  SolverStateDb::StoredPass a{"veh-01@1", "veh-01", "half_car", true, "", "", "body a"};
+  SolverStateDb::StoredPass b{"veh-02@1", "veh-02", "half_car", true, "", "", "body b"};
+  db.record_passes({{a, {}}, {b, {}}}, 5);
+  EXPECT_EQ(db.find_pass(a.pass_id)->body, "body a");
+  EXPECT_EQ(db.find_pass(a.pass_id)->csv, "");
+  auto unmatched = db.passes_never_matched();
+  std::sort(unmatched.begin(), unmatched.end());
+  EXPECT_EQ(unmatched, (std::vector<std::string>{a.pass_id, b.pass_id}));
+  EXPECT_TRUE(db.sections().empty());
+
+  PassSegment s;
+  s.pass_id = a.pass_id;
+  s.vehicle_id = "veh-01";
+  s.section_id = "R1/fwd/0";
+  s.accel_mps2 = s.front_chainage_m = {1.0, 2.0};
+  db.record_segments({s}, {b.pass_id});  // b covers no section
+  EXPECT_TRUE(db.passes_without_segments().empty());
+  EXPECT_TRUE(db.passes_never_matched().empty());
+  ASSERT_EQ(db.sections().size(), 1u);
+  EXPECT_TRUE(db.sections()[0].dirty);
+  EXPECT_EQ(db.load_segments("R1/fwd/0", {a.pass_id}).size(), 1u);
+}
+
 TEST_F(SolverStateDbTest, ABlobOfTheWrongSizeIsRefused) {
   PassSegment a;
   a.pass_id = "p";

@@ -3,13 +3,20 @@
 //
 //  on_chunk (any thread, cheap) -> ingest thread: takes what is queued as one batch
 //    (max_batch_passes); reassembles chunks (PassReassembler), validates in arrival order
-//    (pass_validation.h), map matches and cuts (segment_pass) and encodes the batch's
-//    passes on the worker pool (worker_pool.h), stores them and their sections in the
-//    state DB in ONE transaction, THEN acks each (accepted or rejected, with the reason).
+//    (pass_validation.h; a pass with fewer than map_matching.min_fixes fixes near any
+//    road is rejected here, as map matching would), stores the batch's passes (pass_body.h)
+//    in the state DB in ONE transaction, THEN acks each (accepted or rejected, with the
+//    reason) -> match thread: map matches and cuts (segment_pass) each committed batch on
+//    the worker pool (worker_pool.h), in commit order, and stores the segments in one
+//    transaction; only then are their sections dirty. An acked pass is committed; one
+//    acked but not yet matched at a stop is matched on the next start. A pass that turns
+//    out to cover no section stays accepted (logged, marked in the state DB).
 //    Every pass is acked; a pass id seen before is acked again with
-//    the stored verdict (agents resend after reconnects) when its content is the same,
-//    and rejected as a reused id, without touching the stored pass, when it differs.
-//    A failed transaction acks none of its batch (the agents resend).
+//    the stored verdict (agents resend after reconnects) when its content is the same
+//    (the stored body compared, no re-encoding), and rejected as a reused id, without
+//    touching the stored pass, when it differs.
+//    A failed transaction acks none of its batch (the agents resend). The passes waiting
+//    for the match thread count towards max_queued_bytes (back-pressure).
 //  Hostile input (docs/topics.md, README "Hostile input and load"): a chunk larger than
 //    limits.max_chunk_samples is rejected on the listener thread, never queued; the ingest
 //    queue holds at most max_queued_bytes (the listener waits: DDS flow control then
@@ -154,10 +161,10 @@ struct SolverStats {
   std::uint64_t storage_errors = 0;    ///< state DB writes that failed (pass not acked, the agent resends)
   // Where the service path's time goes (wall seconds of the solver's threads; README "Benchmarks"):
   double convert_seconds_total = 0.0;  ///< DDS sample -> Pass (reassembly, copy, validation, duplicate lookup)
-  double match_seconds_total = 0.0;    ///< map matching and cutting into section segments (segment_pass)
-  double encode_seconds_total = 0.0;   ///< the pass's fleet-pass/1 text for the state DB
-  double commit_seconds_total = 0.0;   ///< state DB transactions of accepted/rejected passes
-  std::uint64_t commits = 0;           ///< those transactions (one per batch of passes)
+  double match_seconds_total = 0.0;    ///< map matching and cutting into section segments (segment_pass, after the ack)
+  double encode_seconds_total = 0.0;   ///< the pass's stored body (pass_body.h)
+  double commit_seconds_total = 0.0;   ///< state DB transactions of accepted/rejected passes and of their segments
+  std::uint64_t commits = 0;           ///< those transactions (two per batch: its passes, then their segments)
   double load_seconds_total = 0.0;     ///< reading a solve's segment samples from the state DB
   std::uint64_t fast_path_solves = 0;  ///< solves on the calibrated fast path (also in solves)
   double fast_path_seconds_total = 0.0;
@@ -212,7 +219,11 @@ class SolverCore {
     bool conflicts(const Footprint& other) const;
   };
   void ingest_loop();
+  void match_loop();
   void solve_loop();
+  bool ingest_quiet_locked() const;
+  bool near_network(const Pass& pass) const;
+  bool match(std::vector<Incoming>& batch);  // false: its segments not stored (kept for a retry)
   void note_ingest_idle_locked();
   void handle_chunks(std::vector<fleet::Pass>& chunks);
   std::optional<Incoming> take_chunk(const fleet::Pass& chunk);
@@ -241,6 +252,9 @@ class SolverCore {
   std::condition_variable cv_;       // ingest queue / solve work / idle
   std::deque<fleet::Pass> chunks_;
   std::size_t queued_bytes_ = 0;   // chunk_payload_bytes of chunks_
+  std::deque<std::vector<Incoming>> matching_;  // committed and acked batches, for the match thread
+  std::size_t matching_bytes_ = 0;  // sample bytes of matching_ and of the batch being matched
+  bool matching_busy_ = false;
   bool ingest_busy_ = false, stop_ = false;
   std::size_t solves_busy_ = 0;
   std::optional<std::chrono::steady_clock::time_point> ingest_idle_since_;  // nothing queued or partial since
@@ -268,8 +282,9 @@ class SolverCore {
   mutable std::mutex book_mu_;
   SolverStats stats_;
 
-  WorkerPool pool_;  // helpers of the ingest thread for a batch's map matching
+  WorkerPool pool_;  // helpers of the match thread for a batch's map matching
   std::thread ingest_thread_;
+  std::thread match_thread_;
   std::vector<std::thread> solve_threads_;
 };
 

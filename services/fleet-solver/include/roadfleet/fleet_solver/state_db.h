@@ -2,8 +2,11 @@
 // The fleet-solver's state file (libs/sqlite: WAL, busy timeout; schema
 // services/fleet-solver/schema/NNNN_*.sql, version in PRAGMA user_version): what it needs
 // to restart without losing anything it acked. Rows only; SolverCore decides what they mean.
-// Accepted passes keep their fleet-pass/1 text and (schema 2) their section segments, the
-// samples a section solve reads (load_segments) so that the solver need not hold them.
+// Accepted passes keep their body (schema 3: pass_body.h; older rows their fleet-pass/1
+// text) and (schema 2) their section segments, the samples a section solve reads
+// (load_segments) so that the solver need not hold them. Since schema 3 a pass's
+// segments may follow its row in a later transaction (record_segments): it is acked
+// once its row is committed.
 //
 // Not thread-safe: one thread at a time (SolverCore serializes with its db mutex).
 #include <cstdint>
@@ -28,7 +31,8 @@ class SolverStateDb {
     std::string pass_id, vehicle_id, model;
     bool accepted = false;
     std::string reason;  ///< why it was rejected (empty when accepted)
-    std::string csv;     ///< fleet-pass/1 text of an accepted pass (empty when rejected)
+    std::string csv;     ///< fleet-pass/1 text of an accepted pass stored before schema 3 (else empty)
+    std::string body;    ///< pass_body.h encoding of an accepted pass (schema 3; else empty)
   };
   struct StoredSection {
     std::string section_id;
@@ -64,8 +68,12 @@ class SolverStateDb {
   std::size_t accepted_passes();
   /// (vehicle_id, model) of every vehicle with an accepted pass.
   std::vector<std::pair<std::string, std::string>> vehicle_models();
-  /// Accepted passes without stored segments (a file of schema 1, or segments lost).
+  /// Accepted passes without stored segments and not known to cover no section (a file of
+  /// schema 1, or acked and committed but not map matched before a stop).
   std::vector<std::string> passes_without_segments();
+  /// Those of them never map matched (no pass-section link either): acked, then stopped
+  /// before their segments were committed. Their sections have not seen them.
+  std::vector<std::string> passes_never_matched();
 
   /// Every stored segment without its samples (the three arrays empty), one at a time:
   /// what scheduling needs (pass, vehicle, model, section).
@@ -90,6 +98,10 @@ class SolverStateDb {
   /// record_pass for several passes in one transaction (a batch of the ingest): all are
   /// stored or, on an error (sqlite::Error), none.
   void record_passes(const std::vector<PassRecord>& passes, std::int64_t received_unix_ns);
+  /// One transaction: the segments of stored passes as record_pass stores them (with the
+  /// pass-section links and their sections marked dirty); each of `unmatched_pass_ids`
+  /// (map matched, covering no section) is marked so that a restart does not match it again.
+  void record_segments(const std::vector<PassSegment>& segments, const std::vector<std::string>& unmatched_pass_ids);
   /// One transaction: the section's row and the calibrations the solve changed.
   void record_solve(const SectionSolve& solve, const std::vector<StoredCalibration>& calibrations);
   /// The section's stored revision becomes max(stored, revision) (a revision learned
