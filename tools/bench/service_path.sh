@@ -125,7 +125,8 @@ print("  time:     " + ", ".join(f"{p} {d[k]:.2f} s ({100 * d[k] / total:.0f} %)
 if d["fast_path_solves"] > 0:
     ends, starts = [], []
     for line in open(sys.argv[10]):
-        m = re.match(r"\[([^]]+)\].*: calibrated_fast_path .* ([0-9.]+) s$", line)
+        # "..., revision R, <seconds> s, passes <digest>" (the digest since D26)
+        m = re.match(r"\[([^]]+)\].*: calibrated_fast_path .* ([0-9.]+) s(?:, passes \w*)?$", line)
         if not m: continue
         t = datetime.datetime.strptime(m.group(1), "%Y-%m-%d %H:%M:%S.%f").replace(tzinfo=datetime.timezone.utc).timestamp()
         if t < t0: continue
