@@ -12,6 +12,7 @@
 #include "roadfleet/passfile/pass_csv.h"
 #include "roadfleet/pipeline/section_eligibility.h"
 #include "roadfleet/pipeline/known_vehicles.h"
+#include "roadfleet/pipeline/wheelbase.h"
 #include "roadfleet/services/section_result_convert.h"
 #include "roadfleet/sqlite/database.h"
 
@@ -447,12 +448,33 @@ std::optional<VehicleModel> SolverCore::find_model_locked(const std::string& veh
   return it == models_.end() ? std::nullopt : std::optional<VehicleModel>(it->second);
 }
 
+std::optional<PipelineConfig> SolverCore::config_without_wheelbase_check(const Pass& pass) {
+  // segment_pass estimates the wheelbase of a pass whose wheelbase is given (vehicles.yaml,
+  // pipeline config, pass header: wheelbase.h 1-3) only to warn when they disagree; the
+  // estimate costs most of the matching and is never used. Once per vehicle and given
+  // value is enough: later passes get it as the vehicle's estimate too, which stops the
+  // estimate and changes nothing else (a given wheelbase comes first).
+  if (pass.model != VehicleModel::half_car || !config_.wheelbase_estimate.enabled) return std::nullopt;
+  const WheelbaseChoice given = resolve_wheelbase(config_, pass);
+  if (given.source != WheelbaseSource::known_vehicle && given.source != WheelbaseSource::vehicle_config &&
+      given.source != WheelbaseSource::pass_header)
+    return std::nullopt;
+  {
+    std::lock_guard lk(mu_);
+    if (wheelbases_checked_.emplace(pass.vehicle_id, given.wheelbase_m).second) return std::nullopt;  // this pass checks it
+  }
+  PipelineConfig checked = config_;
+  checked.estimated_wheelbase_m[pass.vehicle_id] = given.wheelbase_m;
+  return checked;
+}
+
 void SolverCore::prepare(Incoming& in) {
   // Map matching: the CPU-heavy part, on the pool (worker_pool.h).
   const auto t0 = Clock::now();
   try {
     std::vector<std::string> warnings;
-    in.segs = segment_pass(projector_, in.pass, config_, &warnings);
+    const std::optional<PipelineConfig> checked = config_without_wheelbase_check(in.pass);
+    in.segs = segment_pass(projector_, in.pass, checked ? *checked : config_, &warnings);
     for (const auto& w : warnings) spdlog::debug("{}", w);
     if (in.segs.empty()) in.reason = "map matching: the pass covers no section of the road network";
   } catch (const std::exception& e) {

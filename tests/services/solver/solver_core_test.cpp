@@ -11,6 +11,7 @@
 #include "roadfleet/fleet_solver/state_db.h"
 #include "roadfleet/fleet_solver/worker_pool.h"
 #include "roadfleet/pipeline/pipeline_config.h"
+#include "roadfleet/pipeline/section_solver.h"
 #include "roadfleet/scenario/scenario.h"
 #include "roadfleet/services/pass_convert.h"
 #include "roadfleet/sqlite/database.h"
@@ -393,6 +394,30 @@ TEST_F(SolverCoreTest, SectionsSolvedConcurrentlyGiveTheOneThreadResult) {
       EXPECT_EQ(p.iri_m_per_km(), q.iri_m_per_km()) << sid;
       EXPECT_EQ(p.elevations_m(), q.elevations_m()) << sid;
     }
+  }
+}
+
+// The solver checks a given wheelbase against a pass's estimate (wheelbase.h) once per
+// vehicle; later passes get the given value as the vehicle's estimate as well, which stops
+// the estimate and leaves their segments bit for bit as they were.
+TEST(GivenWheelbase, AlsoAsTheVehiclesEstimateItSegmentsThePassTheSame) {
+  PipelineConfig given = load_pipeline_config(fs::path(ROADFLEET_SOURCE_DIR) / "config/pipeline.yaml");
+  const Pass& pass = scenario().passes[0];
+  given.known_wheelbase_m[pass.vehicle_id] = 4.3;
+  PipelineConfig checked = given;
+  checked.estimated_wheelbase_m[pass.vehicle_id] = 4.3;
+  const NetworkProjector projector(scenario().network.network);
+  const auto a = segment_pass(projector, pass, given), b = segment_pass(projector, pass, checked);
+  ASSERT_FALSE(a.empty());
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].section_id, b[i].section_id);
+    EXPECT_EQ(a[i].first_sample, b[i].first_sample);
+    EXPECT_EQ(a[i].wheelbase_m, 4.3);
+    EXPECT_EQ(a[i].wheelbase_m, b[i].wheelbase_m);
+    EXPECT_EQ(a[i].accel_mps2, b[i].accel_mps2);
+    EXPECT_EQ(a[i].pitch_rate_radps, b[i].pitch_rate_radps);
+    EXPECT_EQ(a[i].front_chainage_m, b[i].front_chainage_m);
   }
 }
 

@@ -224,6 +224,7 @@ class SolverCore {
   bool ingest_quiet_locked() const;
   bool near_network(const Pass& pass) const;
   bool match(std::vector<Incoming>& batch);  // false: its segments not stored (kept for a retry)
+  std::optional<PipelineConfig> config_without_wheelbase_check(const Pass& pass);
   void note_ingest_idle_locked();
   void handle_chunks(std::vector<fleet::Pass>& chunks);
   std::optional<Incoming> take_chunk(const fleet::Pass& chunk);
@@ -269,6 +270,7 @@ class SolverCore {
   std::map<std::string, std::pair<std::uint32_t, std::string>> solved_elsewhere_;  // section -> (revision, passes_digest) another solver published
   std::deque<Request> requests_;    // resolve queries
   std::map<std::string, VehicleModel, std::less<>> models_;
+  std::set<std::pair<std::string, double>> wheelbases_checked_;  // (vehicle, given wheelbase) checked by an estimate once
   std::map<std::string, std::uint32_t> revisions_;
   std::map<std::string, std::uint32_t> calibration_revisions_;
   using Stamp = std::pair<std::uint32_t, std::int64_t>;  // (revision, updated_unix_ns)
