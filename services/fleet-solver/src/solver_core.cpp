@@ -306,8 +306,12 @@ void SolverCore::match_loop() {
   while (true) {
     cv_.wait(lk, [this] { return stop_ || !matching_.empty(); });
     if (stop_) return;  // what is left is committed: matched on the next start (restore)
+    // Every batch committed meanwhile, in commit order, as one: the pool gets them all at
+    // once (a batch of one pass would leave the other threads idle).
     std::vector<Incoming> batch = std::move(matching_.front());
     matching_.pop_front();
+    for (; !matching_.empty(); matching_.pop_front())
+      std::move(matching_.front().begin(), matching_.front().end(), std::back_inserter(batch));
     matching_busy_ = true;
     lk.unlock();
     const bool stored = match(batch);
