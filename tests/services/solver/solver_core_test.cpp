@@ -8,8 +8,10 @@
 #include <mutex>
 
 #include "roadfleet/fleet_solver/solver_core.h"
+#include "roadfleet/fleet_solver/state_db.h"
 #include "roadfleet/fleet_solver/worker_pool.h"
 #include "roadfleet/pipeline/pipeline_config.h"
+#include "roadfleet/pipeline/section_solver.h"
 #include "roadfleet/scenario/scenario.h"
 #include "roadfleet/services/pass_convert.h"
 #include "roadfleet/sqlite/database.h"
@@ -77,6 +79,15 @@ class SolverCoreTest : public ::testing::Test {
     s.solve_threads = threads;
     PipelineConfig cfg = load_pipeline_config(fs::path(ROADFLEET_SOURCE_DIR) / "config/pipeline.yaml");
     return std::make_unique<SolverCore>(scenario().network.network, cfg, known, s, r.outputs());
+  }
+  // A first run that stores passes 0 and 1 (2 vehicles < min_distinct_vehicles 3: nothing solved) and stops.
+  void store_first_two_passes() {
+    Recorder rec;
+    auto core = make(rec);
+    for (std::size_t i = 0; i < 2; ++i) core->on_chunk(to_dds_chunks(scenario().passes[i], "t", 100000)[0]);
+    ASSERT_TRUE(core->wait_idle(60s));
+    ASSERT_EQ(rec.acks.size(), 2u);
+    EXPECT_TRUE(rec.profiles.empty());
   }
   fs::path dir_;
 };
@@ -156,15 +167,7 @@ TEST_F(SolverCoreTest, ChunkedPassesOutOfOrderAreSolvedOnce) {
 
 TEST_F(SolverCoreTest, StateSurvivesRestartAndResolveIncrementsRevision) {
   const auto& passes = scenario().passes;
-  {
-    Recorder rec;
-    auto core = make(rec);
-    core->on_chunk(to_dds_chunks(passes[0], "t", 100000)[0]);
-    core->on_chunk(to_dds_chunks(passes[1], "t", 100000)[0]);
-    ASSERT_TRUE(core->wait_idle(60s));
-    ASSERT_EQ(rec.acks.size(), 2u);
-    EXPECT_TRUE(rec.profiles.empty());  // 2 vehicles < min_distinct_vehicles 3
-  }
+  store_first_two_passes();
   Recorder rec;
   auto core = make(rec);
   EXPECT_EQ(core->stats().stored_passes, 2u);
@@ -313,6 +316,43 @@ TEST_F(SolverCoreTest, CapLimitsASolveAndAFileWithoutSegmentsIsSegmentedAgain) {
   EXPECT_EQ(rec.replies[0].profiles()[0].n_vehicles(), 4u);
 }
 
+// A pass is acked once committed and map matched after (D-fastpath): one acked but not
+// matched at a stop (no segment, no pass-section link) is matched on the next start and its
+// sections become dirty; a resend is recognised from the stored body and only acked.
+TEST_F(SolverCoreTest, AnAckedPassNotYetMatchedIsMatchedOnTheNextStart) {
+  const auto& passes = scenario().passes;
+  store_first_two_passes();
+  std::size_t headers_before = 0;
+  {
+    sqlite::Database raw(dir_ / "state.sqlite");
+    raw.exec("DELETE FROM pass_segments WHERE pass_id = '" + passes[1].pass_id() + "'");
+    raw.exec("DELETE FROM pass_sections WHERE pass_id = '" + passes[1].pass_id() + "'");
+    raw.exec("UPDATE sections SET dirty = 0");
+  }
+  Recorder rec;
+  auto core = make(rec);
+  EXPECT_GE(core->stats().segments_in_window, 6u);  // 2 passes x >= 3 sections
+  headers_before = core->stats().segments_in_window;
+  {
+    SolverStateDb check(dir_ / "state.sqlite");
+    EXPECT_TRUE(check.passes_without_segments().empty());
+    std::size_t dirty = 0;
+    for (const auto& s : check.sections()) dirty += s.dirty;
+    EXPECT_GE(dirty, 3u);
+  }
+  fleet::Pass resent = to_dds_chunks(passes[1], "another agent instance", 100000)[0];
+  core->on_chunk(resent);
+  resent.accel_z_mps2()[3] += 0.5;
+  core->on_chunk(resent);
+  ASSERT_TRUE(core->wait_idle(60s));
+  ASSERT_EQ(rec.acks.size(), 2u);
+  EXPECT_TRUE(rec.acks[0].accepted());
+  EXPECT_FALSE(rec.acks[1].accepted());
+  EXPECT_NE(rec.acks[1].reason().find("reused"), std::string::npos) << rec.acks[1].reason();
+  EXPECT_EQ(core->stats().passes_duplicate, 1u);
+  EXPECT_EQ(core->stats().segments_in_window, headers_before);
+}
+
 // The worker pool (D25): with every vehicle calibrated (operator-known) no solve writes the
 // book, so the sections are solved at the same time; each profile is bit for bit the
 // one-thread profile. Without calibrations every section estimates the same vehicles:
@@ -354,6 +394,30 @@ TEST_F(SolverCoreTest, SectionsSolvedConcurrentlyGiveTheOneThreadResult) {
       EXPECT_EQ(p.iri_m_per_km(), q.iri_m_per_km()) << sid;
       EXPECT_EQ(p.elevations_m(), q.elevations_m()) << sid;
     }
+  }
+}
+
+// The solver checks a given wheelbase against a pass's estimate (wheelbase.h) once per
+// vehicle; later passes get the given value as the vehicle's estimate as well, which stops
+// the estimate and leaves their segments bit for bit as they were.
+TEST(GivenWheelbase, AlsoAsTheVehiclesEstimateItSegmentsThePassTheSame) {
+  PipelineConfig given = load_pipeline_config(fs::path(ROADFLEET_SOURCE_DIR) / "config/pipeline.yaml");
+  const Pass& pass = scenario().passes[0];
+  given.known_wheelbase_m[pass.vehicle_id] = 4.3;
+  PipelineConfig checked = given;
+  checked.estimated_wheelbase_m[pass.vehicle_id] = 4.3;
+  const NetworkProjector projector(scenario().network.network);
+  const auto a = segment_pass(projector, pass, given), b = segment_pass(projector, pass, checked);
+  ASSERT_FALSE(a.empty());
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].section_id, b[i].section_id);
+    EXPECT_EQ(a[i].first_sample, b[i].first_sample);
+    EXPECT_EQ(a[i].wheelbase_m, 4.3);
+    EXPECT_EQ(a[i].wheelbase_m, b[i].wheelbase_m);
+    EXPECT_EQ(a[i].accel_mps2, b[i].accel_mps2);
+    EXPECT_EQ(a[i].pitch_rate_radps, b[i].pitch_rate_radps);
+    EXPECT_EQ(a[i].front_chainage_m, b[i].front_chainage_m);
   }
 }
 
