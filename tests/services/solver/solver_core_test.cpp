@@ -316,7 +316,7 @@ TEST_F(SolverCoreTest, CapLimitsASolveAndAFileWithoutSegmentsIsSegmentedAgain) {
   EXPECT_EQ(rec.replies[0].profiles()[0].n_vehicles(), 4u);
 }
 
-// A pass is acked once committed and map matched after (D-fastpath): one acked but not
+// A pass is acked once committed and map matched after (docs/decisions.md D29): one acked but not
 // matched at a stop (no segment, no pass-section link) is matched on the next start and its
 // sections become dirty; a resend is recognised from the stored body and only acked.
 TEST_F(SolverCoreTest, AnAckedPassNotYetMatchedIsMatchedOnTheNextStart) {
