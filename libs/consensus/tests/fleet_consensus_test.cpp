@@ -19,19 +19,26 @@ std::vector<HalfCarParameters> table4_fleet() {
   return load_keenahan2019(std::string(ROADFLEET_SHARED_DIR) + "/config/paper/keenahan2019.yaml").table4.vehicles;
 }
 
-TEST(FleetConsensus, CalibrationBandRemovesNoiseBias) {
-  const auto fleet = table4_fleet();
-  const RoadProfile road = testing::paper_road(11, 260, 0.01, Iso8608Class::B);
+// One pass per vehicle over 200 m at 12-25 m/s (18.5 m/s, +-33 %), sensor noise at `snr`.
+std::vector<FleetPassInput> fleet_passes(const std::vector<HalfCarParameters>& fleet, const RoadProfile& road,
+                                         double snr) {
   std::vector<FleetPassInput> passes;
   for (std::size_t v = 0; v < fleet.size(); ++v) {
     testing::PassSimulation s;
     s.speed_mps = 18.5;
-    s.speed_variation = 0.33;  // 12-25 m/s
+    s.speed_variation = 0.33;
     s.recorded_m = 200;
-    s.snr = 100;
+    s.snr = snr;
     s.noise_seed = v + 1;
     passes.push_back(testing::simulate_pass(road, "veh-" + std::to_string(v), &fleet[v], nullptr, s));
   }
+  return passes;
+}
+
+TEST(FleetConsensus, CalibrationBandRemovesNoiseBias) {
+  const auto fleet = table4_fleet();
+  const RoadProfile road = testing::paper_road(11, 260, 0.01, Iso8608Class::B);
+  const std::vector<FleetPassInput> passes = fleet_passes(fleet, road, 100);
   const auto iri_error = [&](double calibration_wavelength_m, double* band) {
     FleetConsensusOptions o;
     o.consensus.half_car_initial = fleet[0];  // a nominal vehicle of the class, not the truth of the others
@@ -58,20 +65,7 @@ TEST(FleetConsensus, CalibrationBandRemovesNoiseBias) {
 TEST(FleetConsensus, ContinuesOnTheProfileBandOnlyWhenThePassesAreClean) {
   const auto fleet = table4_fleet();
   const RoadProfile road = testing::paper_road(11, 260, 0.01, Iso8608Class::B);
-  const auto passes_at = [&](double snr) {
-    std::vector<FleetPassInput> passes;
-    for (std::size_t v = 0; v < fleet.size(); ++v) {
-      testing::PassSimulation s;
-      s.speed_mps = 18.5;
-      s.speed_variation = 0.33;
-      s.recorded_m = 200;
-      s.snr = snr;
-      s.noise_seed = v + 1;
-      passes.push_back(testing::simulate_pass(road, "veh-" + std::to_string(v), &fleet[v], nullptr, s));
-    }
-    return passes;
-  };
-  const auto noisy = passes_at(10), clean = passes_at(10000);
+  const auto noisy = fleet_passes(fleet, road, 10), clean = fleet_passes(fleet, road, 10000);
   const double snr_noisy = median_band_snr(noisy, 1.0), snr_clean = median_band_snr(clean, 1.0);
   std::printf("median band SNR at 1-1.2 m: recorder SNR 10: %.2f, recorder SNR 10000: %.0f\n", snr_noisy, snr_clean);
   EXPECT_LT(snr_noisy, 5.0);
@@ -101,20 +95,7 @@ TEST(FleetConsensus, ContinuesOnTheProfileBandOnlyWhenThePassesAreClean) {
 TEST(FleetConsensus, ProfileBandLengthensWhereThePassesAreNoisy) {
   const auto fleet = table4_fleet();
   const RoadProfile road = testing::paper_road(11, 260, 0.01, Iso8608Class::B);
-  const auto passes_at = [&](double snr) {
-    std::vector<FleetPassInput> passes;
-    for (std::size_t v = 0; v < fleet.size(); ++v) {
-      testing::PassSimulation s;
-      s.speed_mps = 18.5;
-      s.speed_variation = 0.33;
-      s.recorded_m = 200;
-      s.snr = snr;
-      s.noise_seed = v + 1;
-      passes.push_back(testing::simulate_pass(road, "veh-" + std::to_string(v), &fleet[v], nullptr, s));
-    }
-    return passes;
-  };
-  const auto noisy = passes_at(10), clean = passes_at(10000);
+  const auto noisy = fleet_passes(fleet, road, 10), clean = fleet_passes(fleet, road, 10000);
   EXPECT_EQ(noise_adapted_shortest_wavelength_m(clean, 1.0, kCleanBandMinSnr), 1.0);
   EXPECT_EQ(noise_adapted_shortest_wavelength_m(noisy, 1.0, 0.0), 1.0) << "0 switches it off";
   const double adapted = noise_adapted_shortest_wavelength_m(noisy, 1.0, kCleanBandMinSnr);
