@@ -1,6 +1,6 @@
 # Fault tests (issue 9; labels "services" and "faults"): real store, solver and agent
 # processes on a private DDS domain each, killed, starved of their solver, given broken or
-# full disks. lib.sh holds the shared helpers, check_state.py the checks on the databases.
+# full disks. lib.sh holds the shared helpers, check_state.py the checks on the databases (run_checks.py: what it shares with scaleout/check_scaleout.py).
 set(_faults_args --fleetctl $<TARGET_FILE:fleetctl> --solver $<TARGET_FILE:fleet-solver>
                  --agent $<TARGET_FILE:vehicle-agent> --store $<TARGET_FILE:profile-store>
                  --source-dir ${PROJECT_SOURCE_DIR})

@@ -7,7 +7,9 @@ check_state.py WORK --inner R1/fwd/1,R1/fwd/2,R1/fwd/3 [--lost-db]
 Exit 0 when every check holds; prints the figures either way. --lost-db: the solver's
 state DB was deleted mid-run, so the solver knows only the passes since.
 """
-import argparse, collections, glob, os, re, sqlite3, sys
+import argparse, collections, glob, os, re, sys
+
+from run_checks import check, check_spools, problems, ro, source_passes, verdict
 
 ap = argparse.ArgumentParser()
 ap.add_argument("work")
@@ -15,32 +17,7 @@ ap.add_argument("--inner", default="")
 ap.add_argument("--lost-db", action="store_true")
 a = ap.parse_args()
 W = a.work
-problems = []
-
-
-def check(cond, what):
-    if not cond:
-        problems.append(what)
-    return cond
-
-
-def ro(path):
-    return sqlite3.connect(f"file:{path}?mode=ro", uri=True)
-
-
-# The passes the agents had: fleet-pass/1 headers of the source.
-source = {}
-for f in sorted(glob.glob(os.path.join(W, "sc/passes/*.csv"))):
-    hdr = {}
-    with open(f) as fh:
-        for line in fh:
-            if not line.startswith("#"):
-                break
-            if "=" in line:
-                k, v = line[1:].strip().split("=", 1)
-                hdr[k] = v
-    source[f"{hdr['vehicle_id']}@{hdr['start_utc']}"] = hdr["vehicle_id"]
-print(f"source: {len(source)} passes of {len(set(source.values()))} vehicles")
+source = source_passes(W)
 
 # 1. integrity of every database.
 dbs = sorted(glob.glob(os.path.join(W, "*.sqlite")))
@@ -50,14 +27,7 @@ for db in dbs:
 print(f"integrity_check: {len(dbs)} databases, " + ("all ok" if not any("integrity" in p for p in problems) else "NOT ok"))
 
 # 2. spools: every pass acked as accepted, none pending, none rejected.
-states = collections.Counter()
-for v in sorted(set(source.values())):
-    rows = dict(ro(os.path.join(W, f"agent-{v}.sqlite")).execute("SELECT pass_id, state FROM spool").fetchall())
-    for pid, vv in source.items():
-        if vv == v:
-            states[rows.get(pid, "missing")] += 1
-print(f"spools: {dict(states)}")
-check(states.get("accepted", 0) == len(source), f"spools: {dict(states)} (expected {len(source)} accepted)")
+check_spools(W, source)
 
 # 3. the solver: each pass once, accepted; sections all solved (not dirty).
 sv = ro(os.path.join(W, "solver.sqlite"))
@@ -114,7 +84,4 @@ print(f"solver logs: {len(pub)} (section, revision) published, {len(twice)} logg
 for (sid, rev), n in twice.items():  # a reused number must never have reached the store twice
     check(sid not in latest or latest[sid][0] >= rev, f"revision {rev} of {sid} reused")
 
-if problems:
-    print("PROBLEMS:\n  " + "\n  ".join(problems))
-    sys.exit(1)
-print("all checks hold")
+verdict()

@@ -6,7 +6,10 @@ check_scaleout.py WORK --tol REL --kill-time UNIX_S
   sections.json (fleetctl sections of the surviving store) and ref/sections.csv (the
   offline fleetctl solve of the same passes).
 """
-import argparse, collections, csv, datetime, glob, json, math, os, re, sqlite3, struct, sys
+import argparse, collections, csv, datetime, glob, json, os, re, struct, sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "faults"))
+from run_checks import check, check_spools, problems, ro, source_passes, verdict  # noqa: E402
 
 ap = argparse.ArgumentParser()
 ap.add_argument("work")
@@ -15,34 +18,10 @@ ap.add_argument("--exact", action="store_true")
 ap.add_argument("--kill-time", type=float, default=0.0)
 a = ap.parse_args()
 W = a.work
-problems = []
-
-
-def check(cond, what):
-    if not cond:
-        problems.append(what)
-    return cond
-
-
-def ro(path):
-    return sqlite3.connect(f"file:{path}?mode=ro", uri=True)
-
-
-source = {}
-for f in sorted(glob.glob(os.path.join(W, "sc/passes/*.csv"))):
-    hdr = dict(l[1:].strip().split("=", 1) for l in open(f) if l.startswith("#") and "=" in l)
-    source[f"{hdr['vehicle_id']}@{hdr['start_utc']}"] = hdr["vehicle_id"]
-print(f"source: {len(source)} passes of {len(set(source.values()))} vehicles")
+source = source_passes(W)
 
 # 1. Every pass accepted in its agent's spool.
-states = collections.Counter()
-for v in sorted(set(source.values())):
-    rows = dict(ro(os.path.join(W, f"agent-{v}.sqlite")).execute("SELECT pass_id, state FROM spool").fetchall())
-    for pid, vv in source.items():
-        if vv == v:
-            states[rows.get(pid, "missing")] += 1
-print(f"spools: {dict(states)}")
-check(states.get("accepted", 0) == len(source), f"spools: {dict(states)}, expected {len(source)} accepted")
+check_spools(W, source)
 
 # 2. Acks: exactly one written per pass over all solvers (the killed one's log included).
 logs = {os.path.basename(f)[:-4]: open(f).read() for f in sorted(glob.glob(os.path.join(W, "solver-*.log")))}
@@ -134,7 +113,4 @@ if os.path.exists(os.path.join(W, "store-2.sqlite")):
     print(f"stores: profile-store-1 {len(s1)} sections, profile-store-2 {len(s2)}; same latest revisions: {s1 == s2}")
     check(s1 == s2, f"stores differ: {sorted(set(s1.items()) ^ set(s2.items()))}")
 
-if problems:
-    print("PROBLEMS:\n  " + "\n  ".join(problems))
-    sys.exit(1)
-print("all checks hold")
+verdict()
