@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <numeric>
 #include <set>
@@ -18,6 +19,7 @@
 #include "roadfleet/pipeline/section_eligibility.h"
 #include "roadfleet/pipeline/section_report.h"
 #include "roadfleet/pipeline/wheelbase.h"
+#include "roadfleet/roughness/iri.h"
 
 namespace roadfleet {
 
@@ -180,6 +182,23 @@ std::size_t vehicle_index(const SectionEligibility& el, const std::string& vehic
                                   el.vehicle_ids.begin());
 }
 
+// A consensus whose fleet profile is this many times rougher (IRI) than the profile of the
+// parameters known before the search is not published (inconsistent_passes) and its
+// calibrations are dropped. Why: the normalised J (fleet_objective.h) cannot see a
+// parameter set that amplifies every vehicle's profile alike; on the held-out seeds
+// 161-190 four mixed fleets settled there with J under max_disagreement (S167: IRI
+// 664 m/km against 16.6, 33 x the nominal vehicle's). On the campaign matrix's sections
+// solved by a correct consensus the ratio reached 3.7 (tuning seeds and seeds 101-190;
+// docs/decisions.md D30).
+constexpr double kMaxIriAmplification = 5.0;
+
+// IRI of a consensus result's fleet profile over its whole grid, in chainage order.
+double grid_iri_m_per_km(const ConsensusResult& c) {
+  std::vector<double> d(c.grid_m.size());
+  for (std::size_t j = 0; j < d.size(); ++j) d[j] = c.grid_m[j] - c.grid_m.front();
+  return iri_m_per_km(d, c.consensus_m);
+}
+
 double m_over_k(const Vehicle& v) {
   const auto& sp = std::get<SprungMassParameters>(v.parameters);
   return sp.m_kg / sp.k_N_per_m;
@@ -273,11 +292,13 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
 
     // Alignment with the parameters known before the consensus (section_alignment.h).
     r.alignments.resize(segs.size());
+    double iri_before_search = std::numeric_limits<double>::quiet_NaN();
     if (config.alignment.enabled && segs.size() > 1) {
       const FleetData fd0 = prepare_fleet_data(inputs, profile_band);
       if (!hc && el.n_calibrated < r.n_vehicles && r.n_vehicles >= 2)
         preliminary_sprung_mass(fd0, el, config, vehicles.current);
       const ConsensusResult c0 = profiles_with(fd0, vehicles.current, fco.consensus.objective);
+      iri_before_search = grid_iri_m_per_km(c0);
       std::vector<std::vector<double>> profiles(segs.size());
       for (std::size_t p = 0; p < segs.size(); ++p) profiles[p] = pass_profile(c0.profiles, p, hc);
       std::size_t reference = 0;  // the longest segment: slowest, least noise per metre
@@ -333,6 +354,19 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       return finish();
     }
     report_section(section, cr, config, r);
+    if (r.status == SectionStatus::solved && r.iri_m_per_km > kMaxIriAmplification * iri_before_search) {
+      r.status = SectionStatus::inconsistent_passes;
+      r.message += "consensus IRI " + std::to_string(r.iri_m_per_km) + " m/km is more than " +
+                   std::to_string(kMaxIriAmplification) + " x the " + std::to_string(iri_before_search) +
+                   " of the parameters known before the search: parameters that amplify every profile alike";
+      r.calibrations.clear();
+      r.iri_m_per_km = std::numeric_limits<double>::quiet_NaN();
+      r.chainage_m.clear();
+      r.elevation_m.clear();
+      r.spread_m.clear();
+      r.pass_profiles_m.clear();
+      return finish();
+    }
     if (config.iri_interval.enabled) {
       IriIntervalInput in;
       in.consensus = &cr;
