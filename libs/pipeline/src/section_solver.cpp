@@ -188,9 +188,10 @@ std::size_t vehicle_index(const SectionEligibility& el, const std::string& vehic
 // parameter set that amplifies every vehicle's profile alike; on the held-out seeds
 // 161-190 four mixed fleets settled there with J under max_disagreement (S167: IRI
 // 664 m/km against 16.6, 33 x the nominal vehicle's). On the campaign matrix's sections
-// solved by a correct consensus the ratio reached 3.7 (tuning seeds and seeds 101-190;
+// solved by a correct consensus the ratio reached 5.4 (seeds 1-12 and 101-190: S157, the
+// Table 4 fleet with 4.7 m GNSS error, whose profiles before the registration are smeared;
 // docs/decisions.md D30).
-constexpr double kMaxIriAmplification = 5.0;
+constexpr double kMaxIriAmplification = 6.0;
 
 // IRI of a consensus result's fleet profile over its whole grid, in chainage order.
 double grid_iri_m_per_km(const ConsensusResult& c) {
