@@ -228,6 +228,12 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
   SectionResult r;
   r.section = section;
   r.spacing_m = config.grid_spacing_m;
+  const auto drop_profile = [&] {
+    r.chainage_m.clear();
+    r.elevation_m.clear();
+    r.spread_m.clear();
+    r.pass_profiles_m.clear();
+  };
   const auto finish = [&]() -> SectionResult {
     r.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return std::move(r);
@@ -362,10 +368,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
                    " of the parameters known before the search: parameters that amplify every profile alike";
       r.calibrations.clear();
       r.iri_m_per_km = std::numeric_limits<double>::quiet_NaN();
-      r.chainage_m.clear();
-      r.elevation_m.clear();
-      r.spread_m.clear();
-      r.pass_profiles_m.clear();
+      drop_profile();
       return finish();
     }
     if (config.iri_interval.enabled) {
@@ -387,10 +390,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
   } catch (const std::exception& e) {
     r.status = SectionStatus::error;
     r.message += e.what();
-    r.chainage_m.clear();
-    r.elevation_m.clear();
-    r.spread_m.clear();
-    r.pass_profiles_m.clear();
+    drop_profile();
   }
   return finish();
 }
