@@ -93,6 +93,12 @@ consensus:
   mode: improved              # improved | paper
   refine: levenberg_marquardt # levenberg_marquardt | nelder_mead | none
   refine_max_iterations: 100
+  # The refine pays plausibility_weight x P x (log of how far outside) for each figure of a
+  # vehicle outside these ranges of road vehicles (vehicle/plausible_half_car.h, D31; 0: off).
+  plausibility_weight: 1.0
+  plausible_ranges: {suspension_frequency_hz: [0.6, 4.0], wheel_hop_frequency_hz: [4.0, 30.0],
+                     damping_ratio: [0.03, 2.0], static_tyre_deflection_m: [0.005, 0.12],
+                     unsprung_mass_ratio: [0.03, 0.6]}
   improved_ce_generations: 0
   improved_ce_population: 100
   detrend: linear             # linear | mean (per-profile detrend in the objective)

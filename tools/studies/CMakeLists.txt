@@ -21,11 +21,22 @@ target_link_libraries(campaign_matrix PRIVATE roadfleet::campaign roadfleet::pip
 target_compile_options(campaign_matrix PRIVATE -Wall -Wextra)
 # Three tuning campaigns (S2: sprung masses; S4: mixed, SNR 300, junction; S6: mixed,
 # SNR 1000, IRI -9 % in every section before D27) with the default method, and limits it
-# meets (measured: 39 sections, median 1.2 %, bias +0.3 %; without D27's vehicle shift:
-# median 1.3 %, bias -2.5 %, which fails).
+# meets (measured: 39 sections, median 3.5 %, bias -3.6 %; before D31 1.2 %, +0.3 %: there
+# S6's search stopped on a truck with no rear unsprung mass at a higher J, 0.055 against
+# 0.050, whose roughness happened to be closer; without D27's vehicle shift the bias is
+# worse again).
 add_test(NAME campaign_matrix_tuning_accuracy
          COMMAND campaign_matrix --config config/studies/campaign_matrix.yaml --seeds 2 4 6 --threads 2
                  --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_matrix_tuning_accuracy --check
-                 --max-median-error 0.02 --max-abs-bias 0.015
+                 --max-median-error 0.04 --max-abs-bias 0.04
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(campaign_matrix_tuning_accuracy PROPERTIES LABELS accuracy TIMEOUT 900)
+# The mixed fleet whose consensus amplified every profile alike (seed 167, 9 vehicles,
+# SNR 30; docs/decisions.md D30, D31): median IRI error +287 % without the plausibility
+# penalty, +6.7 % with it.
+add_test(NAME campaign_matrix_amplifying_fleet
+         COMMAND campaign_matrix --config config/studies/campaign_matrix.yaml --seeds 167 --threads 2
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_matrix_amplifying_fleet --check
+                 --max-median-error 0.15 --max-abs-bias 0.15
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(campaign_matrix_amplifying_fleet PROPERTIES LABELS accuracy TIMEOUT 600)

@@ -239,11 +239,43 @@ struct LmOutcome {
   std::string stop;
 };
 
+// The plausibility penalty (ConsensusOptions::plausibility_weight) of one vehicle's groups:
+// residuals sqrt(weight) x plausibility_excess, and their Jacobian by forward differences.
+struct PlausibilityTerm {
+  Eigen::Matrix<double, kPlausibilityFigures, 1> r;
+  Eigen::Matrix<double, kPlausibilityFigures, NG> J;
+};
+
+Eigen::Matrix<double, kPlausibilityFigures, 1> plausibility_residuals(const Eigen::Ref<const Eigen::VectorXd>& groups,
+                                                                      double L, double ms, double weight,
+                                                                      const PlausibleHalfCarRanges& ranges) {
+  const auto e = plausibility_excess(half_car_from_groups(groups, L, ms), ranges);
+  return std::sqrt(weight) * Eigen::Map<const Eigen::Matrix<double, kPlausibilityFigures, 1>>(e.data());
+}
+
+PlausibilityTerm plausibility_term(const Eigen::Matrix<double, NG, 1>& groups, double L, double ms, double weight,
+                                   const PlausibleHalfCarRanges& ranges) {
+  PlausibilityTerm t;
+  t.r = plausibility_residuals(groups, L, ms, weight, ranges);
+  const double h = 1e-6;
+  for (int i = 0; i < NG; ++i) {
+    Eigen::Matrix<double, NG, 1> g = groups;
+    g(i) += h;
+    t.J.col(i) = (plausibility_residuals(g, L, ms, weight, ranges) - t.r) / h;
+  }
+  return t;
+}
+
+struct Plausibility {
+  double weight = 0.0;  ///< 0: off
+  PlausibleHalfCarRanges ranges{};
+};
+
 // With shifts (map.stride = NG + 1) each free vehicle's block has one more unknown, its
 // shift s_v: dR_p / ds_v = d/ds r_p(x + s) for its passes, by a difference of the shifted
 // profile (the cubic interpolant is C1), entering J^T J and J^T E like a group.
 LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Eigen::VectorXd x, int max_iter,
-                              bool normalised, double max_shift_m) {
+                              bool normalised, double max_shift_m, const Plausibility& plausible) {
   const FleetData& d = obj.data();
   const std::size_t V = d.vehicle_count(), Gs = d.grid_size;
   const auto G = static_cast<Eigen::Index>(Gs);
@@ -264,6 +296,19 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
   // pull the profiles towards zero): gradient (J^T E - (S / N) M^T mean / P) / (P N),
   // Gauss-Newton curvature of S as the model; a step is accepted when J decreases.
   Eigen::VectorXd mean, mean_try;
+  // F = S + P sum_v |plausibility residuals of v|^2: the penalty in units of P J (S / N,
+  // the ratio minimised below), so a figure e^0.2 outside its range costs as much as a
+  // disagreement J of 0.04 x weight.
+  const auto penalty = [&](const Eigen::VectorXd& th) {
+    if (!(plausible.weight > 0)) return 0.0;
+    double sum = 0.0;
+    for (std::size_t v = 0; v < V; ++v)
+      if (map.slot[v] >= 0)
+        sum += plausibility_residuals(th.segment<NG>(NB * map.slot[v]), map.L[v], map.ms, plausible.weight,
+                                      plausible.ranges)
+                   .squaredNorm();
+    return P * sum;
+  };
   auto residual = [&](const Eigen::VectorXd& th, Eigen::MatrixXd& R, Eigen::VectorXd& mu) {
     map.to_params(th.data(), params.data());
     R = obj.profiles(params);
@@ -273,7 +318,7 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
     mu = R.rowwise().mean();
     R.colwise() -= mu;
     const double Sv = R.squaredNorm();
-    return normalised ? Sv / mu.squaredNorm() : Sv;
+    return (normalised ? Sv / mu.squaredNorm() : Sv) + penalty(th);
   };
   Eigen::MatrixXd E, Etry;
   double S = residual(x, E, mean);
@@ -352,9 +397,22 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
       }
     }
     if (normalised) {  // S / N = current ratio; g <- g - (S/N) M^T mean / P
-      const double ratio = S;
+      const double ratio = S - penalty(x);
       for (std::size_t v = 0; v < V; ++v)
         if (map.slot[v] >= 0) g.segment(NB * map.slot[v], NB) -= ratio * M[v].transpose() * mean / P;
+    }
+    if (plausible.weight > 0) {
+      // A and g are those of the spread (the 1 / N of S / N factored out): the penalty's
+      // Gauss-Newton terms enter times N.
+      const double N = normalised ? mean.squaredNorm() : 1.0;
+      for (std::size_t v = 0; v < V; ++v) {
+        const int sl = map.slot[v];
+        if (sl < 0) continue;
+        const PlausibilityTerm t =
+            plausibility_term(x.segment<NG>(NB * sl), map.L[v], map.ms, plausible.weight, plausible.ranges);
+        A.block<NG, NG>(NB * sl, NB * sl) += N * P * t.J.transpose() * t.J;
+        g.segment<NG>(NB * sl) += N * P * t.J.transpose() * t.r;
+      }
     }
     bool accepted = false;
     for (int tries = 0; tries < 12 && !accepted; ++tries) {
@@ -481,7 +539,7 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const ConsensusOpti
     Eigen::VectorXd xl = Eigen::VectorXd::Zero(map.free * lm_map.stride);
     for (int s = 0; s < map.free; ++s) xl.segment<NG>(lm_map.stride * s) = x.segment<NG>(NG * s);
     const auto lm = levenberg_marquardt(obj, lm_map, xl, o.refine_max_iterations, o.objective.normalise,
-                                        o.max_vehicle_shift_m);
+                                        o.max_vehicle_shift_m, {o.plausibility_weight, o.plausible_ranges});
     for (int s = 0; s < map.free; ++s) x.segment<NG>(NG * s) = lm.x.segment<NG>(lm_map.stride * s);
     if (o.search_vehicle_shift)
       for (std::size_t v = 0; v < V; ++v)

@@ -14,6 +14,7 @@
 #include "roadfleet/inverse/invert_half_car.h"
 #include "roadfleet/paper/keenahan2019.h"
 #include "roadfleet/signal/band_pass.h"
+#include "roadfleet/vehicle/plausible_half_car.h"
 
 namespace roadfleet {
 namespace {
@@ -243,6 +244,38 @@ TEST(HalfCarConsensus, ShiftSearchUndoesAVehicleMisregistration) {
   EXPECT_NEAR(relative, 0.15, 0.01);
   EXPECT_LT(searched.objective, 0.2 * fixed.objective);
   EXPECT_LT(consensus_band_error(f, searched), consensus_band_error(f, fixed));
+}
+
+// Started from vehicles no road vehicle looks like (unsprung masses a fiftieth of the
+// truth, tyres ten times softer: static tyre deflections of 30-60 cm), the refine with the
+// plausibility penalty ends among road vehicles, where the consensus is.
+TEST(HalfCarConsensus, PlausibilityPenaltyBringsTheSearchBackAmongRoadVehicles) {
+  const auto v = table4();
+  const std::vector<HalfCarParameters> truth{v[0], v[1], v[2]};
+  const Fleet f = half_car_fleet(truth);
+  std::vector<HalfCarParameters> start = truth;
+  for (auto& p : start) {
+    p.mu1_kg *= 0.02, p.mu2_kg *= 0.02;
+    p.Kt1_N_per_m *= 0.1, p.Kt2_N_per_m *= 0.1;
+  }
+  const auto worst_excess = [](const ConsensusResult& r) {
+    double worst = 0.0;
+    for (const auto& p : r.half_car)
+      for (double e : plausibility_excess(p)) worst = std::max(worst, std::abs(e));
+    return worst;
+  };
+  ConsensusOptions o;
+  o.half_car_start.assign(start.begin(), start.end());
+  o.plausibility_weight = 0.0;
+  const ConsensusResult free = solve_consensus(f.data, o);
+  o.plausibility_weight = 1.0;
+  const ConsensusResult held = solve_consensus(f.data, o);
+  std::printf("implausible start: without the penalty J %.3e, band error %.4f, worst log-excess %.2f; with it "
+              "J %.3e, band error %.4f, worst log-excess %.3f\n",
+              free.objective, consensus_band_error(f, free), worst_excess(free), held.objective,
+              consensus_band_error(f, held), worst_excess(held));
+  EXPECT_LE(worst_excess(held), 0.05);
+  EXPECT_LE(consensus_band_error(f, held), 0.05);
 }
 
 }  // namespace

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
+#include "roadfleet/vehicle/plausible_half_car.h"
 #include "roadfleet/vehicle/reference_vehicles.h"
 #include "roadfleet/vehicle/vehicle_yaml.h"
 
@@ -45,6 +47,28 @@ TEST(HalfCar, ValidationNamesField) {
   EXPECT_NO_THROW(validate(p));
   p.Is_kgm2 = NAN;
   EXPECT_THROW(validate(p), std::invalid_argument);
+}
+
+TEST(PlausibleHalfCar, ReferenceVehiclesInsideImplausibleOnesMeasured) {
+  for (const HalfCarParameters& p : {kTable1HalfCar, kNominalCar, kNominalVan, kNominalBus})
+    for (double e : plausibility_excess(p)) EXPECT_EQ(e, 0.0);
+  // The scale does not matter: every mass, inertia, stiffness and damping x 7.
+  HalfCarParameters big = kNominalCar;
+  for (double* x : {&big.ms_kg, &big.Is_kgm2, &big.mu1_kg, &big.mu2_kg, &big.Ks1_N_per_m, &big.Ks2_N_per_m,
+                    &big.Cs1_Ns_per_m, &big.Cs2_Ns_per_m, &big.Kt1_N_per_m, &big.Kt2_N_per_m})
+    *x *= 7.0;
+  for (double e : plausibility_excess(big)) EXPECT_EQ(e, 0.0);
+  // A soft front tyre on a near-massless axle (what the consensus found on campaign seed
+  // 167): static deflection and unsprung mass ratio out of range, by the log of the ratio.
+  HalfCarParameters p = kTable1HalfCar;
+  p.mu1_kg = 10.0;
+  p.Kt1_N_per_m = 2.0e5;
+  const auto e = plausibility_excess(p);
+  const double m1 = p.ms_kg * p.D2_m / p.wheelbase_m();
+  EXPECT_NEAR(e[3], std::log(9.81 * (m1 + p.mu1_kg) / p.Kt1_N_per_m / 0.12), 1e-12);
+  EXPECT_NEAR(e[4], std::log(p.mu1_kg / m1 / 0.03), 1e-12);
+  EXPECT_LT(e[4], 0.0);
+  for (std::size_t i : {0u, 2u, 5u, 6u, 7u, 8u, 9u}) EXPECT_EQ(e[i], 0.0) << i;
 }
 
 TEST(VehicleYaml, RoundTripAndErrors) {

@@ -26,6 +26,9 @@
 //     residuals (Jacobian by forward differences, one vehicle at a time, normal
 //     equations assembled from per-vehicle blocks — the fleet-mean coupling is rank
 //     V, see consensus.cpp) or Nelder-Mead on J. Anchored vehicles are held fixed.
+//     The LM pays for a vehicle outside the ranges of road vehicles (plausibility_weight,
+//     vehicle/plausible_half_car.h): J cannot see parameters that change every vehicle's
+//     profile alike, and on mixed fleets the search found such sets far from any vehicle.
 //     With search_vehicle_shift the LM also moves each free vehicle's profiles along the
 //     road by a shift s_v (both axles, every pass of the vehicle: r(x) -> r(x + s_v)).
 //     Why: the passes are registered to each other (pipeline/section_alignment.h) with
@@ -50,6 +53,7 @@
 #include "roadfleet/optim/cross_entropy.h"
 #include "roadfleet/optim/nelder_mead.h"
 #include "roadfleet/vehicle/half_car.h"
+#include "roadfleet/vehicle/plausible_half_car.h"
 #include "roadfleet/vehicle/sprung_mass.h"
 
 namespace roadfleet {
@@ -106,6 +110,11 @@ struct ConsensusOptions {
   bool search_vehicle_shift = true;
   double max_vehicle_shift_m = 0.5;   ///< |s_v| bound
   int refine_max_iterations = 100;     ///< LM iterations
+  /// LM only: adds weight x P x sum over free vehicles of |plausibility_excess|^2
+  /// (vehicle/plausible_half_car.h) to the minimised S / N = P J: a search that leaves the
+  /// ranges of road vehicles pays for it as for a disagreement. 0: off.
+  double plausibility_weight = 1.0;
+  PlausibleHalfCarRanges plausible_ranges{};
   NelderMeadOptions nelder_mead{};
 
   /// Known calibrations, indexed like FleetData::vehicle_ids (empty or nullopt = unknown).
