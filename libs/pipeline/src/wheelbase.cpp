@@ -30,12 +30,12 @@ std::string check(const std::string& vehicle_id, double given_m, WheelbaseSource
          " used";
 }
 
+}  // namespace
+
 bool is_given(WheelbaseSource s) {
   return s == WheelbaseSource::known_vehicle || s == WheelbaseSource::vehicle_config ||
          s == WheelbaseSource::pass_header;
 }
-
-}  // namespace
 
 std::string_view to_string(WheelbaseSource s) {
   switch (s) {

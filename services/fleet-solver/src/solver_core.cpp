@@ -425,7 +425,9 @@ std::optional<SolverCore::Incoming> SolverCore::take_chunk(const fleet::Pass& ch
     }
   }
   if (in.reason.empty() && !near_network(in.pass))
-    in.reason = "map matching: the pass covers no section of the road network";
+    in.reason = fmt::format("map matching: fewer than map_matching.min_fixes ({}) GPS fixes within "
+                            "map_matching.max_lateral_m ({:g} m) of a road",
+                            config_.map_matching.min_fixes, config_.map_matching.max_lateral_m);
   in.convert_s = seconds_since(t0);
   if (in.reason.empty()) {
     const auto t1 = Clock::now();
@@ -460,9 +462,7 @@ std::optional<PipelineConfig> SolverCore::config_without_wheelbase_check(const P
   // estimate and changes nothing else (a given wheelbase comes first).
   if (pass.model != VehicleModel::half_car || !config_.wheelbase_estimate.enabled) return std::nullopt;
   const WheelbaseChoice given = resolve_wheelbase(config_, pass);
-  if (given.source != WheelbaseSource::known_vehicle && given.source != WheelbaseSource::vehicle_config &&
-      given.source != WheelbaseSource::pass_header)
-    return std::nullopt;
+  if (!is_given(given.source)) return std::nullopt;
   {
     std::lock_guard lk(mu_);
     if (wheelbases_checked_.emplace(pass.vehicle_id, given.wheelbase_m).second) return std::nullopt;  // this pass checks it

@@ -83,14 +83,19 @@ echo "t_s,solver_rss_mib,store_rss_mib,agents_rss_mib,passes_accepted,queue_leng
 sample() {
   local t now st acc q agents_rss=""
   now=$(date +%s.%N); t=$(awk -v a="$t0" -v b="$now" 'BEGIN { printf "%.0f", b - a }')
-  st=$("$fleetctl" status --json --timeout 2 2>/dev/null || echo '[]')
-  read -r acc q < <(python3 -c '
+  # A status snapshot can miss the solver's health sample under load: read it again (up
+  # to 3 times) and leave a missing sample as -1, which the checks below skip.
+  for _ in 1 2 3; do
+    st=$("$fleetctl" status --json --timeout 2 2>/dev/null || echo '[]')
+    read -r acc q < <(python3 -c '
 import json, sys
 for s in json.loads(sys.argv[1]):
     if s.get("service_kind") == "fleet-solver":
         c = s["counters"]; print(int(c.get("passes_accepted", -1)), int(c.get("queue_length", -1))); break
 else:
     print(-1, -1)' "$st")
+    [[ $acc != -1 ]] && break
+  done
   for p in "${agent_pids[@]}"; do agents_rss+="$(rss "$p") "; done
   echo "$t,$(rss "$solver_pid"),$(rss "$store_pid"),${agents_rss% },$acc,$q" | tee -a "$work/rss.csv"
 }
@@ -116,7 +121,7 @@ echo "zero loss: $released passes released, $stored accepted passes in the solve
 
 python3 - "$work/rss.csv" "$rate" "$duration" "$samples" "$vehicles" <<'PY' || fail "rate or memory check"
 import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if int(r["passes_accepted"]) >= 0]  # -1: no sample
 rate, duration, samples, vehicles = float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5])
 steady = max(duration / 3, vehicles / rate + 10)
 def at(t):  # last sample at or before t

@@ -33,6 +33,9 @@ namespace roadfleet {
 enum class WheelbaseSource { known_vehicle, vehicle_config, pass_header, vehicle_estimate, pass_estimate, default_value };
 
 std::string_view to_string(WheelbaseSource source);
+/// The wheelbase comes from outside the data (vehicles.yaml, the pipeline config, the
+/// pass header): estimates only check it.
+bool is_given(WheelbaseSource source);
 
 struct WheelbaseChoice {
   double wheelbase_m = 0.0;
