@@ -247,7 +247,7 @@ TEST(HalfCarConsensus, ShiftSearchUndoesAVehicleMisregistration) {
 }
 
 // Started from vehicles no road vehicle looks like (unsprung masses a fiftieth of the
-// truth, tyres ten times softer: static tyre deflections of 30-60 cm), the refine with the
+// truth, tyres ten times softer: static tyre deflections of 26-62 cm), the refine with the
 // plausibility penalty ends among road vehicles, where the consensus is.
 TEST(HalfCarConsensus, PlausibilityPenaltyBringsTheSearchBackAmongRoadVehicles) {
   const auto v = table4();

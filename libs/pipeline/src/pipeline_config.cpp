@@ -213,8 +213,9 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   if (const auto k = node["consensus"]) {
     r.check_keys(k, "consensus",
                  {"mode", "refine", "refine_max_iterations", "improved_ce_generations", "improved_ce_population",
-                  "detrend", "plausibility_weight", "plausible_ranges", "cross_entropy_population", "cross_entropy_generations", "seed", "half_car_initial",
-                  "half_car_start_templates", "sprung_initial"});
+                  "detrend", "plausibility_weight", "plausible_ranges", "cross_entropy_population",
+                  "cross_entropy_generations", "seed", "half_car_initial", "half_car_start_templates",
+                  "sprung_initial"});
     auto& o = c.consensus;
     // Starting point of the search: the nominal vehicle of the fleet's class, with the
     // parameter names of the vehicle YAML (docs/formats.md).
@@ -268,15 +269,16 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
       else if (v == "mean") o.objective.detrend = ProfileDetrend::Mean;
       else r.fail("consensus.detrend", "expected linear or mean, got '" + v + "'");
     }
-
     r.get(k, "consensus", "refine_max_iterations", o.refine_max_iterations);
     r.get(k, "consensus", "plausibility_weight", o.plausibility_weight);
     if (!(o.plausibility_weight >= 0)) r.fail("consensus.plausibility_weight", "must be >= 0");
     if (const auto n = k["plausible_ranges"]) {
       PlausibleHalfCarRanges& pr = o.plausible_ranges;
       const std::pair<const char*, PlausibleRange*> fields[] = {
-          {"suspension_frequency_hz", &pr.suspension_frequency_hz}, {"wheel_hop_frequency_hz", &pr.wheel_hop_frequency_hz},
-          {"damping_ratio", &pr.damping_ratio}, {"static_tyre_deflection_m", &pr.static_tyre_deflection_m},
+          {"suspension_frequency_hz", &pr.suspension_frequency_hz},
+          {"wheel_hop_frequency_hz", &pr.wheel_hop_frequency_hz},
+          {"damping_ratio", &pr.damping_ratio},
+          {"static_tyre_deflection_m", &pr.static_tyre_deflection_m},
           {"unsprung_mass_ratio", &pr.unsprung_mass_ratio}};
       std::set<std::string> names;
       for (const auto& [name, range] : fields) names.insert(name);

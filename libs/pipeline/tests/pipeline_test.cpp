@@ -40,6 +40,17 @@ TEST(PipelineConfig, DefaultFileMatchesDefaults) {
   EXPECT_EQ(c.consensus.half_car_initial, d.consensus.half_car_initial);
   EXPECT_EQ(c.consensus.sprung_initial, d.consensus.sprung_initial);
   EXPECT_EQ(c.consensus.half_car_start_templates, d.consensus.half_car_start_templates);
+  EXPECT_EQ(c.consensus.plausibility_weight, d.consensus.plausibility_weight);
+  const auto& cr = c.consensus.plausible_ranges;
+  const auto& dr = d.consensus.plausible_ranges;
+  for (const auto& [a, b] : {std::pair{cr.suspension_frequency_hz, dr.suspension_frequency_hz},
+                             {cr.wheel_hop_frequency_hz, dr.wheel_hop_frequency_hz},
+                             {cr.damping_ratio, dr.damping_ratio},
+                             {cr.static_tyre_deflection_m, dr.static_tyre_deflection_m},
+                             {cr.unsprung_mass_ratio, dr.unsprung_mass_ratio}}) {
+    EXPECT_EQ(a.min, b.min);
+    EXPECT_EQ(a.max, b.max);
+  }
 }
 
 TEST(PipelineConfig, ErrorsNameFileAndKey) {
@@ -55,6 +66,22 @@ TEST(PipelineConfig, ErrorsNameFileAndKey) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("cfg.yaml: grid_spacing_m"), std::string::npos) << e.what();
   }
+  for (const char* bad : {"consensus: {plausible_ranges: {damping_ratio: [0.5, 0.1]}}",
+                          "consensus: {plausible_ranges: {damping_ratio: 0.1}}",
+                          "consensus: {plausible_ranges: {damping: [0.1, 0.5]}}"}) {
+    try {
+      parse_pipeline_config(YAML::Load(bad), "cfg.yaml");
+      FAIL() << bad;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("cfg.yaml: consensus.plausible_ranges.damping"), std::string::npos)
+          << e.what();
+    }
+  }
+  const auto ranges = parse_pipeline_config(
+      YAML::Load("consensus: {plausibility_weight: 0, plausible_ranges: {damping_ratio: [0.1, 0.5]}}"), "x");
+  EXPECT_EQ(ranges.consensus.plausibility_weight, 0.0);
+  EXPECT_EQ(ranges.consensus.plausible_ranges.damping_ratio.min, 0.1);
+  EXPECT_EQ(ranges.consensus.plausible_ranges.damping_ratio.max, 0.5);
   const auto c = parse_pipeline_config(YAML::Load("wheelbase_m: {veh-01: 4.1}\nmin_distinct_vehicles: 2"), "x");
   EXPECT_EQ(wheelbase_for(c, "veh-01"), 4.1);
   EXPECT_EQ(wheelbase_for(c, "veh-02"), 4.75);

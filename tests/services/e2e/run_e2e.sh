@@ -81,10 +81,15 @@ print(f"{len(rows)} sections: median band correlation {statistics.median(corr):.
 sys.exit(0 if len(rows) >= 3 and statistics.median(corr) >= 0.85 and max(iri) <= 0.15 else 1)
 PY
 
-# 4. Cyclone DDS late joiner vs fleetctl.
+# 4. Cyclone DDS late joiner vs fleetctl. The store may have taken a section more since the
+# snapshot above (sections solved a few ms apart): the peer waits for as many sections as
+# that snapshot held and is compared with a snapshot taken after it.
+expected=$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))))' "$work/sections.json")
 CYCLONEDDS_URI="file://$src/tests/interop/cyclonedds_loopback.xml" "$cyclone" "$ROADFLEET_DDS_DOMAIN" \
-  "$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))))' "$work/sections.json")" 30 > "$work/cyclone.txt" || fail "Cyclone late joiner: $(cat "$work/cyclone.txt")"
-python3 - "$work/sections.json" "$work/cyclone.txt" <<'PY' || fail "Cyclone values differ from fleetctl's"
+  "$expected" 30 > "$work/cyclone.txt" || fail "Cyclone late joiner: $(cat "$work/cyclone.txt")"
+"$fleetctl" sections --json --timeout 3 > "$work/sections_after.json" 2>> "$work/fleetctl.log" \
+  || fail "fleetctl sections after the Cyclone peer failed"
+python3 - "$work/sections_after.json" "$work/cyclone.txt" "$expected" <<'PY' || fail "Cyclone values differ from fleetctl's"
 import json, sys
 stored = {s["section_id"]: s for s in json.load(open(sys.argv[1]))}
 seen = 0
@@ -94,7 +99,7 @@ for line in open(sys.argv[2]):
     assert int(rev) == s["revision"] and int(n) == s["n_samples"] and int(veh) == s["n_vehicles"], line
     assert abs(float(iri) - s["iri_m_per_km"]) <= 1e-12 * max(1.0, s["iri_m_per_km"]), line
     seen += 1
-assert seen == len(stored), (seen, len(stored))
+assert seen == int(sys.argv[3]), (seen, sys.argv[3])
 print(f"Cyclone DDS late joiner: {seen} sections, revision/IRI/samples/vehicles equal to fleetctl's")
 PY
 
