@@ -239,37 +239,37 @@ struct LmOutcome {
   std::string stop;
 };
 
-// The plausibility penalty (ConsensusOptions::plausibility_weight) of one vehicle's groups:
-// residuals sqrt(weight) x plausibility_excess, and their Jacobian by forward differences.
+// The plausibility penalty (ConsensusOptions::plausibility_weight): its weight (0: off) and
+// ranges, and for one vehicle's groups the residuals sqrt(weight) x plausibility_excess
+// with their Jacobian by forward differences.
+struct Plausibility {
+  double weight = 0.0;
+  PlausibleHalfCarRanges ranges{};
+};
+
 struct PlausibilityTerm {
   Eigen::Matrix<double, kPlausibilityFigures, 1> r;
   Eigen::Matrix<double, kPlausibilityFigures, NG> J;
 };
 
 Eigen::Matrix<double, kPlausibilityFigures, 1> plausibility_residuals(const Eigen::Ref<const Eigen::VectorXd>& groups,
-                                                                      double L, double ms, double weight,
-                                                                      const PlausibleHalfCarRanges& ranges) {
-  const auto e = plausibility_excess(half_car_from_groups(groups, L, ms), ranges);
-  return std::sqrt(weight) * Eigen::Map<const Eigen::Matrix<double, kPlausibilityFigures, 1>>(e.data());
+                                                                      double L, double ms, const Plausibility& pl) {
+  const auto e = plausibility_excess(half_car_from_groups(groups, L, ms), pl.ranges);
+  return std::sqrt(pl.weight) * Eigen::Map<const Eigen::Matrix<double, kPlausibilityFigures, 1>>(e.data());
 }
 
-PlausibilityTerm plausibility_term(const Eigen::Matrix<double, NG, 1>& groups, double L, double ms, double weight,
-                                   const PlausibleHalfCarRanges& ranges) {
+PlausibilityTerm plausibility_term(const Eigen::Matrix<double, NG, 1>& groups, double L, double ms,
+                                   const Plausibility& pl) {
   PlausibilityTerm t;
-  t.r = plausibility_residuals(groups, L, ms, weight, ranges);
+  t.r = plausibility_residuals(groups, L, ms, pl);
   const double h = 1e-6;
   for (int i = 0; i < NG; ++i) {
     Eigen::Matrix<double, NG, 1> g = groups;
     g(i) += h;
-    t.J.col(i) = (plausibility_residuals(g, L, ms, weight, ranges) - t.r) / h;
+    t.J.col(i) = (plausibility_residuals(g, L, ms, pl) - t.r) / h;
   }
   return t;
 }
-
-struct Plausibility {
-  double weight = 0.0;  ///< 0: off
-  PlausibleHalfCarRanges ranges{};
-};
 
 // With shifts (map.stride = NG + 1) each free vehicle's block has one more unknown, its
 // shift s_v: dR_p / ds_v = d/ds r_p(x + s) for its passes, by a difference of the shifted
@@ -304,9 +304,7 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
     double sum = 0.0;
     for (std::size_t v = 0; v < V; ++v)
       if (map.slot[v] >= 0)
-        sum += plausibility_residuals(th.segment<NG>(NB * map.slot[v]), map.L[v], map.ms, plausible.weight,
-                                      plausible.ranges)
-                   .squaredNorm();
+        sum += plausibility_residuals(th.segment<NG>(NB * map.slot[v]), map.L[v], map.ms, plausible).squaredNorm();
     return P * sum;
   };
   auto residual = [&](const Eigen::VectorXd& th, Eigen::MatrixXd& R, Eigen::VectorXd& mu) {
@@ -408,8 +406,7 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
       for (std::size_t v = 0; v < V; ++v) {
         const int sl = map.slot[v];
         if (sl < 0) continue;
-        const PlausibilityTerm t =
-            plausibility_term(x.segment<NG>(NB * sl), map.L[v], map.ms, plausible.weight, plausible.ranges);
+        const PlausibilityTerm t = plausibility_term(x.segment<NG>(NB * sl), map.L[v], map.ms, plausible);
         A.block<NG, NG>(NB * sl, NB * sl) += N * P * t.J.transpose() * t.J;
         g.segment<NG>(NB * sl) += N * P * t.J.transpose() * t.r;
       }
