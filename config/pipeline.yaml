@@ -12,6 +12,9 @@ shortest_wavelength_m: 1.0    # band limit of the measured signals: cut-off = ma
 profile_band_min_snr: 3.0     # ... sections of known half-cars: lengthened (1.5, 2 m) until the passes' median band SNR reaches this (D28; 0: off)
 calibration_shortest_wavelength_m: 1.5  # vehicle parameters searched on >= 1.5 m only: no noise bias (consensus/fleet_consensus.h)
 vehicle_shift_min_band_snr: 50   # half-car search also shifts each vehicle's profiles along the road where the passes are this clean (D27)
+calibration_space_band_margin: 1.5   # half-car search: calibration band cut in space on the grid, the time band limit this much wider (D32)
+calibration_longest_wavelength_m: 50  # ... and high-passed at this wavelength: integration drift is not disagreement (D32; 0: off)
+calibration_end_trim_m: 10            # ... and not compared this close to the grid's ends (D32)
 calibration_refine_min_band_snr: 0   # 50: half-car search continued on the 1 m band where the passes are this clean (D22); off: on held-out seeds it helps mixed fleets, hurts near-nominal ones
 settle_time_s: 0.3            # leading inverse samples discarded (unknown initial state)
 drift_cutoff_wavelength_m: 100.0  # remove_drift high-pass: gain 0.9999 at 30 m, keeps the IRI band 1.3-30 m
@@ -98,7 +101,10 @@ consensus:
   plausibility_weight: 1.0
   plausible_ranges: {suspension_frequency_hz: [0.6, 4.0], wheel_hop_frequency_hz: [4.0, 30.0],
                      damping_ratio: [0.03, 2.0], static_tyre_deflection_m: [0.005, 0.12],
-                     unsprung_mass_ratio: [0.03, 0.6]}
+                     unsprung_mass_ratio: [0.03, 0.6], pitch_dynamic_index: [0.2, 5.0]}
+  # The search takes the spread the passes' sensor noise alone would make off the fleet's
+  # disagreement (consensus/noise_twin.h, D32).
+  subtract_noise_spread: true
   improved_ce_generations: 0
   improved_ce_population: 100
   detrend: linear             # linear | mean (per-profile detrend in the objective)

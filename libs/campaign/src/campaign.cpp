@@ -186,8 +186,16 @@ Pass drive(const DriveInput& in, std::mt19937_64& rng, PassTruth& truth) {
     rec_speed.push_back(speeds[j]);
     if (half_car) rec_rate.push_back(pitch_rate[j]);
   }
-  pass.accel_z_mps2 = add_measurement_noise(rec_accel, c.snr_power_ratio, rng);
-  if (half_car) pass.pitch_rate_radps = add_measurement_noise(rec_rate, c.snr_power_ratio, rng);
+  // Noise-free (the matrix's --snr inf diagnosis): the noise is drawn all the same and
+  // dropped, so the rest of the campaign (speeds, GNSS errors, later passes) is the same
+  // realisation as with noise and the two can be compared section by section.
+  const auto measured = [&](const std::vector<double>& clean) {
+    if (!std::isinf(c.snr_power_ratio)) return add_measurement_noise(clean, c.snr_power_ratio, rng);
+    (void)add_measurement_noise(clean, 1.0, rng);
+    return clean;
+  };
+  pass.accel_z_mps2 = measured(rec_accel);
+  if (half_car) pass.pitch_rate_radps = measured(rec_rate);
 
   const auto fix_every =
       std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(c.sample_rate_hz / c.gnss.rate_hz)));

@@ -274,8 +274,17 @@ PlausibilityTerm plausibility_term(const Eigen::Matrix<double, NG, 1>& groups, d
 // With shifts (map.stride = NG + 1) each free vehicle's block has one more unknown, its
 // shift s_v: dR_p / ds_v = d/ds r_p(x + s) for its passes, by a difference of the shifted
 // profile (the cubic interpolant is C1), entering J^T J and J^T E like a group.
-LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Eigen::VectorXd x, int max_iter,
-                              bool normalised, double max_shift_m, const Plausibility& plausible) {
+//
+// With a noise twin (noise_twin.h) the minimised ratio is (S - S_n) / (N - N_n), S_n and N_n
+// the twin's spread and mean power under the same parameters and shifts: the spread the
+// sensor noise alone would make is not counted as disagreement. The gradient takes the
+// twin's terms (J_n^T E_n, M_n^T mean_n) off the data's; the curvature stays the data's
+// Gauss-Newton J^T J (positive definite; the step is accepted on the cost itself). The
+// differences are floored at 5 % of S and 50 % of N so that a noise floor read too high
+// cannot make the cost negative.
+LmOutcome levenberg_marquardt(const FleetObjective& obj, const FleetObjective* twin, const GroupMap& map,
+                              Eigen::VectorXd x, int max_iter, bool normalised, double max_shift_m,
+                              const Plausibility& plausible) {
   const FleetData& d = obj.data();
   const std::size_t V = d.vehicle_count(), Gs = d.grid_size;
   const auto G = static_cast<Eigen::Index>(Gs);
@@ -295,7 +304,6 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
   // Minimises J = S / (P N), N = |mean|^2 (the normalised objective, so noise cannot
   // pull the profiles towards zero): gradient (J^T E - (S / N) M^T mean / P) / (P N),
   // Gauss-Newton curvature of S as the model; a step is accepted when J decreases.
-  Eigen::VectorXd mean, mean_try;
   // F = S + P sum_v |plausibility residuals of v|^2: the penalty in units of P J (S / N,
   // the ratio minimised below), so a figure e^0.2 outside its range costs as much as a
   // disagreement J of 0.04 x weight.
@@ -307,25 +315,80 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
         sum += plausibility_residuals(th.segment<NG>(NB * map.slot[v]), map.L[v], map.ms, plausible).squaredNorm();
     return P * sum;
   };
-  auto residual = [&](const Eigen::VectorXd& th, Eigen::MatrixXd& R, Eigen::VectorXd& mu) {
-    map.to_params(th.data(), params.data());
-    R = obj.profiles(params);
-    if (shifts) shifts_of(th), shift_profiles(d, shift, R);
-    obj.detrend_columns(R);
+  // Spread residuals of one objective at th (R <- R - mean), returns |E|^2.
+  const auto spread = [&](const FleetObjective& o, Eigen::MatrixXd& R, Eigen::VectorXd& mu) {
+    R = o.profiles(params);
+    if (shifts) shift_profiles(d, shift, R);
+    o.detrend_columns(R);
     ++out.evaluations;
     mu = R.rowwise().mean();
     R.colwise() -= mu;
-    const double Sv = R.squaredNorm();
-    return (normalised ? Sv / mu.squaredNorm() : Sv) + penalty(th);
+    return R.squaredNorm();
   };
-  Eigen::MatrixXd E, Etry;
-  double S = residual(x, E, mean);
+  struct Residuals {
+    Eigen::MatrixXd E, En;      // data and twin spread residuals
+    Eigen::VectorXd mean, mean_n;
+    double N = 1.0;             // the normaliser in use: max(N - N_n, N / 2), or 1
+    void swap(Residuals& o) { E.swap(o.E), En.swap(o.En), mean.swap(o.mean), mean_n.swap(o.mean_n), std::swap(N, o.N); }
+  };
+  auto residual = [&](const Eigen::VectorXd& th, Residuals& r) {
+    map.to_params(th.data(), params.data());
+    shifts_of(th);
+    double Sv = spread(obj, r.E, r.mean), Nv = r.mean.squaredNorm();
+    if (twin) {
+      const double Sn = spread(*twin, r.En, r.mean_n), Nn = r.mean_n.squaredNorm();
+      Sv = std::max(Sv - Sn, 0.05 * Sv);
+      Nv = std::max(Nv - Nn, 0.5 * Nv);
+    }
+    r.N = normalised ? Nv : 1.0;
+    return Sv / r.N + penalty(th);
+  };
+  Residuals cur, trial;
+  double S = residual(x, cur);
   double lambda = 1e-3;
   const double h = 1e-6, h_shift = 1e-4;
   std::vector<double> bf(Gs * FleetObjective::kLanes), br(Gs * FleetObjective::kLanes);
   Eigen::MatrixXd A(n, n);
   Eigen::VectorXd g(n);
-  std::vector<Eigen::MatrixXd> M(V);
+  std::vector<Eigen::MatrixXd> M(V), Mn(V);
+  // The two profiles' derivatives of pass pi (Dax, G x NB each, detrended) by forward
+  // differences of the lanes (0 = base, 1..NG = perturbed groups, in blocks of kLanes).
+  std::array<HalfCarParameters, NG + 1> lanes;
+  std::array<Eigen::MatrixXd, 2> Dax{Eigen::MatrixXd(G, NB), Eigen::MatrixXd(G, NB)};
+  const auto pass_derivatives = [&](const FleetObjective& o, std::size_t pi, double sh) {
+    Eigen::MatrixXd base(G, 2);
+    constexpr int K = FleetObjective::kLanes;
+    for (int b0 = 0; b0 < NG + 1; b0 += K) {
+      const int nl = std::min(K, NG + 1 - b0);
+      o.pass_profiles(pi, std::span<const HalfCarParameters>(lanes.data() + b0, static_cast<std::size_t>(nl)),
+                      bf.data(), br.data());
+      out.evaluations += nl;
+      for (int l = 0; l < nl; ++l) {
+        const int lane = b0 + l;
+        for (int axle = 0; axle < 2; ++axle) {
+          const double* src = axle == 0 ? bf.data() : br.data();
+          Eigen::VectorXd col(G);
+          for (Eigen::Index j = 0; j < G; ++j) col(j) = src[static_cast<std::size_t>(j) * K + l];
+          if (lane == 0)
+            base.col(axle) = col;
+          else
+            Dax[axle].col(lane - 1) = col;
+        }
+      }
+    }
+    for (int axle = 0; axle < 2; ++axle) {
+      auto& D = Dax[axle];
+      if (shifts) {
+        const Eigen::VectorXd b = base.col(axle);
+        base.col(axle) = shifted_on_grid(b, d.spacing_m, sh);
+        for (int i = 0; i < NG; ++i) D.col(i) = shifted_on_grid(D.col(i), d.spacing_m, sh);
+        D.col(NG) = (shifted_on_grid(b, d.spacing_m, sh + h_shift) - base.col(axle)) / h_shift;
+      }
+      D.leftCols(NG).colwise() -= base.col(axle);
+      D.leftCols(NG) /= h;
+      o.detrend_columns(D);
+    }
+  };
   out.stop = "max iterations";
   for (int it = 0; it < max_iter; ++it) {
     out.iterations = it + 1;
@@ -337,8 +400,7 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
       const int s = map.slot[v];
       if (s < 0) continue;
       M[v] = Eigen::MatrixXd::Zero(G, NB);
-      // Lanes: 0 = base, 1..NG = perturbed groups, in blocks of kLanes.
-      std::array<HalfCarParameters, NG + 1> lanes;
+      if (twin) Mn[v] = Eigen::MatrixXd::Zero(G, NB);
       lanes[0] = params[v];
       for (int i = 0; i < NG; ++i) {
         Eigen::Matrix<double, NG, 1> gr = x.segment<NG>(NB * s);
@@ -347,43 +409,20 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
       }
       for (std::size_t pi = 0; pi < d.passes.size(); ++pi) {
         if (d.passes[pi].vehicle != v) continue;
-        Eigen::MatrixXd base(G, 2);
-        std::array<Eigen::MatrixXd, 2> Dax{Eigen::MatrixXd(G, NB), Eigen::MatrixXd(G, NB)};
-        constexpr int K = FleetObjective::kLanes;
-        for (int b0 = 0; b0 < NG + 1; b0 += K) {
-          const int nl = std::min(K, NG + 1 - b0);
-          obj.pass_profiles(pi, std::span<const HalfCarParameters>(lanes.data() + b0, static_cast<std::size_t>(nl)),
-                            bf.data(), br.data());
-          out.evaluations += nl;
-          for (int l = 0; l < nl; ++l) {
-            const int lane = b0 + l;
-            for (int axle = 0; axle < 2; ++axle) {
-              const double* src = axle == 0 ? bf.data() : br.data();
-              Eigen::VectorXd col(G);
-              for (Eigen::Index j = 0; j < G; ++j) col(j) = src[static_cast<std::size_t>(j) * K + l];
-              if (lane == 0)
-                base.col(axle) = col;
-              else
-                Dax[axle].col(lane - 1) = col;
-            }
-          }
-        }
+        pass_derivatives(obj, pi, shift[v]);
         for (int axle = 0; axle < 2; ++axle) {
-          auto& D = Dax[axle];
-          if (shifts) {
-            const double sh = shift[v];
-            const Eigen::VectorXd b = base.col(axle);
-            base.col(axle) = shifted_on_grid(b, d.spacing_m, sh);
-            for (int i = 0; i < NG; ++i) D.col(i) = shifted_on_grid(D.col(i), d.spacing_m, sh);
-            D.col(NG) = (shifted_on_grid(b, d.spacing_m, sh + h_shift) - base.col(axle)) / h_shift;
-          }
-          D.leftCols(NG).colwise() -= base.col(axle);
-          D.leftCols(NG) /= h;
-          obj.detrend_columns(D);
+          const auto& D = Dax[axle];
           const auto col = static_cast<Eigen::Index>(2 * pi + axle);
           A.block(NB * s, NB * s, NB, NB) += D.transpose() * D;
-          g.segment(NB * s, NB) += D.transpose() * E.col(col);
+          g.segment(NB * s, NB) += D.transpose() * cur.E.col(col);
           M[v] += D;
+        }
+        if (!twin) continue;
+        pass_derivatives(*twin, pi, shift[v]);
+        for (int axle = 0; axle < 2; ++axle) {
+          const auto col = static_cast<Eigen::Index>(2 * pi + axle);
+          g.segment(NB * s, NB) -= Dax[axle].transpose() * cur.En.col(col);
+          Mn[v] += Dax[axle];
         }
       }
     }
@@ -394,15 +433,19 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
         A.block(NB * map.slot[v], NB * map.slot[w], NB, NB) -= M[v].transpose() * M[w] / P;
       }
     }
-    if (normalised) {  // S / N = current ratio; g <- g - (S/N) M^T mean / P
+    if (normalised) {  // S / N = current ratio; g <- g - (S/N) M^T mean / P (and the twin's off it)
       const double ratio = S - penalty(x);
-      for (std::size_t v = 0; v < V; ++v)
-        if (map.slot[v] >= 0) g.segment(NB * map.slot[v], NB) -= ratio * M[v].transpose() * mean / P;
+      for (std::size_t v = 0; v < V; ++v) {
+        if (map.slot[v] < 0) continue;
+        Eigen::VectorXd dN = M[v].transpose() * cur.mean;
+        if (twin) dN -= Mn[v].transpose() * cur.mean_n;
+        g.segment(NB * map.slot[v], NB) -= ratio * dN / P;
+      }
     }
     if (plausible.weight > 0) {
       // A and g are those of the spread (the 1 / N of S / N factored out): the penalty's
       // Gauss-Newton terms enter times N.
-      const double N = normalised ? mean.squaredNorm() : 1.0;
+      const double N = cur.N;
       for (std::size_t v = 0; v < V; ++v) {
         const int sl = map.slot[v];
         if (sl < 0) continue;
@@ -429,10 +472,10 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
         if (gauge && weight > 0)
           for (int v = 0; v < map.free; ++v) xt(NB * v + NG) -= mean_shift / weight;
       }
-      const double St = residual(xt, Etry, mean_try);
+      const double St = residual(xt, trial);
       if (std::isfinite(St) && St < S) {
         const double rel = (S - St) / S;
-        x = xt, E.swap(Etry), mean.swap(mean_try), S = St;
+        x = xt, cur.swap(trial), S = St;
         lambda = std::max(lambda / 3.0, 1e-9);
         accepted = true;
         if (rel < 1e-10 || step.norm() < 1e-10) {
@@ -453,7 +496,26 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const GroupMap& map, Ei
   return out;
 }
 
-ConsensusResult half_car_improved(const FleetObjective& obj, const ConsensusOptions& o) {
+// The ratio the LM minimises with a noise twin (see there), without the plausibility
+// penalty, as a J: (S - S_n) / (P (N - N_n)), the differences floored alike.
+double noise_corrected_objective(const FleetObjective& obj, const FleetObjective& twin,
+                                 std::span<const HalfCarParameters> params) {
+  const auto spread_and_power = [&](const FleetObjective& o) {
+    Eigen::MatrixXd R = o.profiles(params);
+    o.detrend_columns(R);
+    const Eigen::VectorXd mean = R.rowwise().mean();
+    R.colwise() -= mean;
+    return std::pair{R.squaredNorm(), mean.squaredNorm()};
+  };
+  const auto [S, N] = spread_and_power(obj);
+  const auto [Sn, Nn] = spread_and_power(twin);
+  const double P = static_cast<double>(obj.data().profile_count());
+  const double denominator = obj.options().normalise ? P * std::max(N - Nn, 0.5 * N)
+                                                     : P * static_cast<double>(obj.data().grid_size);
+  return std::max(S - Sn, 0.05 * S) / denominator;
+}
+
+ConsensusResult half_car_improved(const FleetObjective& obj, const FleetObjective* twin, const ConsensusOptions& o) {
   const FleetData& d = obj.data();
   const std::size_t V = d.vehicle_count();
   GroupMap map{&d, wheelbases(d), o.reference_ms_kg > 0 ? o.reference_ms_kg : o.half_car_initial.ms_kg, {}, {}, 0};
@@ -485,7 +547,7 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const ConsensusOpti
     const auto cost_at = [&](const Eigen::VectorXd& t) {
       map.to_params(t.data(), params.data());
       ++evaluations;
-      return obj(params);
+      return twin ? noise_corrected_objective(obj, *twin, params) : obj(params);
     };
     double best_cost = cost_at(x);
     for (int s = 0; s < map.free; ++s) {
@@ -535,7 +597,7 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const ConsensusOpti
     lm_map.stride = o.search_vehicle_shift ? NG + 1 : NG;
     Eigen::VectorXd xl = Eigen::VectorXd::Zero(map.free * lm_map.stride);
     for (int s = 0; s < map.free; ++s) xl.segment<NG>(lm_map.stride * s) = x.segment<NG>(NG * s);
-    const auto lm = levenberg_marquardt(obj, lm_map, xl, o.refine_max_iterations, o.objective.normalise,
+    const auto lm = levenberg_marquardt(obj, twin, lm_map, xl, o.refine_max_iterations, o.objective.normalise,
                                         o.max_vehicle_shift_m, {o.plausibility_weight, o.plausible_ranges});
     for (int s = 0; s < map.free; ++s) x.segment<NG>(NG * s) = lm.x.segment<NG>(lm_map.stride * s);
     if (o.search_vehicle_shift)
@@ -634,11 +696,17 @@ ConsensusResult evaluate_consensus(const FleetObjective& obj, std::span<const do
   return r;
 }
 
-ConsensusResult solve_consensus(const FleetData& data, const ConsensusOptions& o) {
+ConsensusResult solve_consensus(const FleetData& data, const ConsensusOptions& o, const FleetData* noise_twin) {
   const FleetObjective obj(data, o.objective);
   const bool hc = data.model == VehicleModel::half_car;
   if (o.mode == ConsensusMode::PaperCrossEntropy) return hc ? half_car_cross_entropy(obj, o) : sprung_cross_entropy(obj, o);
-  return hc ? half_car_improved(obj, o) : sprung_least_squares(obj, o);
+  if (!hc) return sprung_least_squares(obj, o);
+  if (!noise_twin) return half_car_improved(obj, nullptr, o);
+  if (noise_twin->grid_size != data.grid_size || noise_twin->passes.size() != data.passes.size() ||
+      noise_twin->grid_start_m != data.grid_start_m)
+    throw std::invalid_argument("solve_consensus: the noise twin's passes or grid differ from the data's");
+  const FleetObjective twin(*noise_twin, o.objective);
+  return half_car_improved(obj, &twin, o);
 }
 
 }  // namespace roadfleet

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 #include <stdexcept>
 
+#include "roadfleet/consensus/noise_twin.h"
 #include "roadfleet/inverse/band_limit.h"
 #include "roadfleet/inverse/noise_floor.h"
 #include "roadfleet/signal/statistics.h"
@@ -14,9 +16,12 @@
 namespace roadfleet {
 
 ConsensusResult solve_consensus_two_band(const FleetData& profile_data, const FleetData& calibration_data,
-                                         const ConsensusOptions& options) {
-  const ConsensusResult calibrated = solve_consensus(calibration_data, options);
-  const FleetObjective objective(profile_data, options.objective);
+                                         const ConsensusOptions& options, const FleetData* calibration_twin) {
+  const ConsensusResult calibrated = solve_consensus(calibration_data, options, calibration_twin);
+  FleetObjectiveOptions profile_objective = options.objective;
+  profile_objective.profile_lowpass_wavelength_m = profile_objective.profile_highpass_wavelength_m = 0.0;
+  profile_objective.compared_end_trim_m = 0.0;
+  const FleetObjective objective(profile_data, profile_objective);
   ConsensusResult r = profile_data.model == VehicleModel::half_car
                           ? evaluate_consensus(objective, calibrated.half_car, calibrated.vehicle_shift_m)
                           : evaluate_consensus(objective, calibrated.m_over_k_s2);
@@ -95,15 +100,28 @@ ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, co
   if (!(o.calibration_shortest_wavelength_m > 0) ||
       o.calibration_shortest_wavelength_m == o.profile_shortest_wavelength_m)
     return solve_consensus(profile_data, consensus);
-  const FleetData calibration_data =
-      prepare_fleet_data(passes, fleet_data_options(passes, o, o.calibration_shortest_wavelength_m));
+  const bool space_band = improved_half_car && o.calibration_space_band_margin > 0;
+  const FleetDataOptions calibration_options = fleet_data_options(
+      passes, o, o.calibration_shortest_wavelength_m / (space_band ? o.calibration_space_band_margin : 1.0));
+  if (space_band) consensus.objective.profile_lowpass_wavelength_m = o.calibration_shortest_wavelength_m;
+  if (improved_half_car) {
+    consensus.objective.profile_highpass_wavelength_m = o.calibration_longest_wavelength_m;
+    consensus.objective.compared_end_trim_m = o.calibration_end_trim_m;
+  }
+  const FleetData calibration_data = prepare_fleet_data(passes, calibration_options);
+  std::optional<FleetData> twin;
+  if (improved_half_car && consensus.subtract_noise_spread)
+    twin = prepare_fleet_data(noise_twin_passes(passes), calibration_options);
+  const FleetData* calibration_twin = twin ? &*twin : nullptr;
   if (!refinable || !(snr >= o.refine_min_band_snr))
-    return solve_consensus_two_band(profile_data, calibration_data, consensus);
+    return solve_consensus_two_band(profile_data, calibration_data, consensus, calibration_twin);
   // Clean passes: continue on the profile band from the calibration band's result.
-  const ConsensusResult calibrated = solve_consensus(calibration_data, consensus);
+  const ConsensusResult calibrated = solve_consensus(calibration_data, consensus, calibration_twin);
   ConsensusOptions refine = consensus;
   refine.half_car_start.assign(calibrated.half_car.begin(), calibrated.half_car.end());
   refine.half_car_start_templates.clear();
+  refine.objective.profile_lowpass_wavelength_m = refine.objective.profile_highpass_wavelength_m = 0.0;
+  refine.objective.compared_end_trim_m = 0.0;
   ConsensusResult r = solve_consensus(profile_data, refine);
   r.generations += calibrated.generations;
   r.evaluations += calibrated.evaluations;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "roadfleet/inverse/invert_half_car.h"
 
@@ -118,6 +119,13 @@ FleetObjective::FleetObjective(const FleetData& data, FleetObjectiveOptions opti
     : data_(&data), options_(options) {
   if (data.grid_size < 2 || data.passes.empty()) throw std::invalid_argument("FleetObjective: empty fleet data");
   const std::size_t g = data.grid_size;
+  const double fs = 1.0 / data.spacing_m;
+  if (options_.profile_lowpass_wavelength_m > 0)
+    band_ = butterworth_lowpass(4, 1.0 / options_.profile_lowpass_wavelength_m, fs);
+  if (options_.profile_highpass_wavelength_m > 0)
+    for (const Biquad& b : butterworth_highpass(2, 1.0 / options_.profile_highpass_wavelength_m, fs)) band_.push_back(b);
+  trim_ = static_cast<std::size_t>(std::floor(std::max(options_.compared_end_trim_m, 0.0) / data.spacing_m));
+  if (2 * trim_ + 2 > g) throw std::invalid_argument("FleetObjective: compared_end_trim_m leaves fewer than 2 grid points");
   centred_index_.resize(g);
   const double mid = 0.5 * static_cast<double>(g - 1);
   for (std::size_t j = 0; j < g; ++j) {
@@ -144,6 +152,17 @@ void write_costs(const Workspace& ws, std::size_t G, double P, bool normalise, s
                         : std::max(spread[k], 0.0) / (P * static_cast<double>(G));
 }
 
+// Detrend K lanes of a G x K block in place.
+void detrend_lanes(double* r, std::size_t g, ProfileDetrend d, const double* t, double tt) {
+  alignas(64) double m[K] = {}, s[K] = {};
+  for (std::size_t j = 0; j < g; ++j)
+    for (int k = 0; k < K; ++k) m[k] += r[j * K + k], s[k] += r[j * K + k] * t[j];
+  const double inv_g = 1.0 / static_cast<double>(g);
+  for (int k = 0; k < K; ++k) m[k] *= inv_g, s[k] = d == ProfileDetrend::Linear ? s[k] / tt : 0.0;
+  for (std::size_t j = 0; j < g; ++j)
+    for (int k = 0; k < K; ++k) r[j * K + k] -= m[k] + s[k] * t[j];
+}
+
 // Detrend K lanes of a G x K block in place, then add to sum and sumsq.
 void detrend_and_accumulate(double* r, std::size_t g, ProfileDetrend d, const double* t, double tt, double* sum,
                             double* sumsq) {
@@ -155,6 +174,27 @@ void detrend_and_accumulate(double* r, std::size_t g, ProfileDetrend d, const do
   for (std::size_t j = 0; j < g; ++j)
     for (int k = 0; k < K; ++k) {
       const double v = r[j * K + k] - m[k] - s[k] * t[j];
+      sum[j * K + k] += v;
+      sumsq[j * K + k] += v * v;
+    }
+}
+
+// What is compared of K lanes (FleetObjective::detrend_columns), added to sum and sumsq.
+void compare_and_accumulate(double* r, std::size_t g, ProfileDetrend d, const double* t, double tt,
+                            std::span<const Biquad> band, std::size_t trim, double* sum, double* sumsq) {
+  if (band.empty() && trim == 0) return detrend_and_accumulate(r, g, d, t, tt, sum, sumsq);
+  detrend_lanes(r, g, d, t, tt);
+  if (!band.empty()) {
+    std::vector<double> col(g);
+    for (int k = 0; k < K; ++k) {
+      for (std::size_t j = 0; j < g; ++j) col[j] = r[j * K + k];
+      const std::vector<double> y = filtfilt(band, col);
+      for (std::size_t j = 0; j < g; ++j) r[j * K + k] = y[j];
+    }
+  }
+  for (std::size_t j = trim; j < g - trim; ++j)
+    for (int k = 0; k < K; ++k) {
+      const double v = r[j * K + k];
       sum[j * K + k] += v;
       sumsq[j * K + k] += v * v;
     }
@@ -210,10 +250,9 @@ void FleetObjective::evaluate(std::span<const HalfCarParameters> params, std::sp
       half_car_kernel(p.body, d.newmark, cf, cr, p.front_events.data(), p.front_events.data() + p.front_events.size(),
                       p.rear_events.data(), p.rear_events.data() + p.rear_events.size(), ws.front.data(),
                       ws.rear.data());
-      detrend_and_accumulate(ws.front.data(), G, options_.detrend, centred_index_.data(), centred_index_sq_,
-                             ws.sum.data(), ws.sumsq.data());
-      detrend_and_accumulate(ws.rear.data(), G, options_.detrend, centred_index_.data(), centred_index_sq_,
-                             ws.sum.data(), ws.sumsq.data());
+      for (double* r : {ws.front.data(), ws.rear.data()})
+        compare_and_accumulate(r, G, options_.detrend, centred_index_.data(), centred_index_sq_, band_, trim_,
+                               ws.sum.data(), ws.sumsq.data());
     }
     write_costs(ws, G, P, options_.normalise, cost.subspan(t0, nt));
   });
@@ -238,8 +277,8 @@ void FleetObjective::evaluate(std::span<const double> m_over_k, std::span<double
       double* r = ws.front.data();
       for (std::size_t j = 0; j < G; ++j)
         for (int k = 0; k < K; ++k) r[j * K + k] = x[j] + c[k] * a[j];  // Eq. 16
-      detrend_and_accumulate(r, G, options_.detrend, centred_index_.data(), centred_index_sq_, ws.sum.data(),
-                             ws.sumsq.data());
+      compare_and_accumulate(r, G, options_.detrend, centred_index_.data(), centred_index_sq_, band_, trim_,
+                             ws.sum.data(), ws.sumsq.data());
     }
     write_costs(ws, G, P, options_.normalise, cost.subspan(t0, nt));
   });
@@ -310,6 +349,16 @@ void FleetObjective::detrend_columns(Eigen::MatrixXd& r) const {
     const double m = r.col(p).mean();
     const double s = options_.detrend == ProfileDetrend::Linear ? r.col(p).dot(t) / centred_index_sq_ : 0.0;
     r.col(p) = (r.col(p).array() - m - s * t.array()).matrix();
+  }
+  if (band_.empty() && trim_ == 0) return;
+  const auto trim = static_cast<Eigen::Index>(trim_);
+  for (Eigen::Index p = 0; p < r.cols(); ++p) {
+    if (!band_.empty()) {
+      const std::vector<double> y = filtfilt(band_, std::span<const double>(r.col(p).data(), r.rows()));
+      r.col(p) = Eigen::Map<const Eigen::VectorXd>(y.data(), r.rows());
+    }
+    r.col(p).head(trim).setZero();
+    r.col(p).tail(trim).setZero();
   }
 }
 

@@ -7,10 +7,12 @@
 
 #include "roadfleet/consensus/fleet_consensus.h"
 #include "roadfleet/consensus/fleet_simulation.h"
+#include "roadfleet/consensus/noise_twin.h"
 #include "roadfleet/inverse/drift_removal.h"
 #include "roadfleet/paper/keenahan2019.h"
 #include "roadfleet/roughness/iri.h"
 #include "roadfleet/signal/band_pass.h"
+#include "roadfleet/signal/statistics.h"
 
 namespace roadfleet {
 namespace {
@@ -33,6 +35,70 @@ std::vector<FleetPassInput> fleet_passes(const std::vector<HalfCarParameters>& f
     passes.push_back(testing::simulate_pass(road, "veh-" + std::to_string(v), &fleet[v], nullptr, s));
   }
   return passes;
+}
+
+double rms_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(s / static_cast<double>(a.size()));
+}
+
+// The twin's noise is as strong as each signal's own sensor noise (noisy - clean) and keeps
+// everything else of the pass; noise-free signals give a twin far below any sensor's.
+TEST(NoiseTwin, CarriesEachSignalsOwnSensorNoise) {
+  const auto fleet = table4_fleet();
+  const RoadProfile road = testing::paper_road(11, 260, 0.01, Iso8608Class::B);
+  const auto noisy = fleet_passes(fleet, road, 30), clean = fleet_passes(fleet, road, INFINITY);
+  const auto twins = noise_twin_passes(noisy), clean_twins = noise_twin_passes(clean);
+  ASSERT_EQ(twins.size(), noisy.size());
+  for (std::size_t i = 0; i < noisy.size(); ++i) {
+    EXPECT_EQ(twins[i].front_chainage_m, noisy[i].front_chainage_m);
+    EXPECT_EQ(twins[i].wheelbase_m, noisy[i].wheelbase_m);
+    const double accel_noise = rms_difference(noisy[i].accel_mps2, clean[i].accel_mps2);
+    const double rate_noise = rms_difference(noisy[i].pitch_rate_radps, clean[i].pitch_rate_radps);
+    const double zeros_a = rms_difference(twins[i].accel_mps2, std::vector<double>(twins[i].accel_mps2.size(), 0.0));
+    const double zeros_w =
+        rms_difference(twins[i].pitch_rate_radps, std::vector<double>(twins[i].pitch_rate_radps.size(), 0.0));
+    EXPECT_NEAR(zeros_a / accel_noise, 1.0, 0.08) << i;
+    EXPECT_NEAR(zeros_w / rate_noise, 1.0, 0.08) << i;
+    const auto& ct = clean_twins[i].accel_mps2;
+    EXPECT_LT(rms_difference(ct, std::vector<double>(ct.size(), 0.0)), 0.01 * accel_noise) << i;
+  }
+}
+
+// Passes at 10 and 25 m/s with the true parameters, noise-free, over 188 m: what the fleet
+// still disagrees on at the truth, and how much of it each part of the compared band
+// (fleet_objective.h) takes away: the band cut in space (the time band 1.5 x wider), the
+// long wavelengths each integration leaves, the ends.
+TEST(FleetObjective, ComparedBandMakesTheFleetAgreeAtTheTruth) {
+  const auto fleet = table4_fleet();
+  const RoadProfile road = testing::paper_road(11, 260, 0.01, Iso8608Class::B);
+  std::vector<FleetPassInput> passes;
+  for (std::size_t v = 0; v < fleet.size(); ++v) {
+    testing::PassSimulation s;
+    s.speed_mps = v % 2 ? 25.0 : 10.0;
+    s.recorded_m = 200;
+    passes.push_back(testing::simulate_pass(road, "veh-" + std::to_string(v), &fleet[v], nullptr, s));
+  }
+  FleetConsensusOptions o;
+  const FleetData time_band = prepare_fleet_data(passes, fleet_data_options(passes, o, 1.5));
+  const FleetData wide = prepare_fleet_data(passes, fleet_data_options(passes, o, 1.5 / 1.5));
+  FleetObjectiveOptions space, drift, ends;
+  space.profile_lowpass_wavelength_m = 1.5;
+  drift = space;
+  drift.profile_highpass_wavelength_m = 50.0;
+  ends = drift;
+  ends.compared_end_trim_m = 10.0;
+  const double j_time = FleetObjective(time_band, {})(fleet), j_space = FleetObjective(wide, space)(fleet),
+               j_drift = FleetObjective(wide, drift)(fleet), j_ends = FleetObjective(wide, ends)(fleet);
+  std::printf("J at the truth, 10 and 25 m/s: time band %.2e, space band %.2e, + high-pass 50 m %.2e, "
+              "+ 10 m ends out %.2e\n", j_time, j_space, j_drift, j_ends);
+  EXPECT_LT(j_space, j_time);
+  EXPECT_LT(j_drift, 0.3 * j_space);
+  EXPECT_LT(j_ends, 0.02 * j_time);
+  // The options reach every path: the batched kernel and the profiles' own statistics.
+  const FleetObjective compared(wide, ends);
+  EXPECT_NEAR(compared.cost_of_profiles(compared.profiles(fleet)), j_ends, 1e-9 * j_time);
 }
 
 TEST(FleetConsensus, CalibrationBandRemovesNoiseBias) {

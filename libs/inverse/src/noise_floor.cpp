@@ -36,6 +36,18 @@ BandSnr band_snr(std::span<const double> signal, double dt_s, double f_lo_hz, do
   return r;
 }
 
+double noise_floor_density(std::span<const double> signal, double dt_s) {
+  if (!(dt_s > 0)) throw std::invalid_argument("noise_floor_density: dt_s must be > 0");
+  if (signal.size() < 256) throw std::invalid_argument("noise_floor_density: need >= 256 samples");
+  const double fs = 1.0 / dt_s;
+  const Psd psd = welch_psd(signal, dt_s, 256, WelchDetrend::Linear);
+  std::vector<double> noise;
+  for (std::size_t k = 0; k < psd.frequency.size(); ++k)
+    if (psd.frequency[k] >= kNoiseBandLowFraction * fs && psd.frequency[k] <= kNoiseBandHighFraction * fs)
+      noise.push_back(psd.density[k]);
+  return median(noise);
+}
+
 CleanBand clean_shortest_wavelength(std::span<const std::span<const double>> signals, double dt_s, double speed_mps,
                                     double min_band_snr) {
   if (!(dt_s > 0) || !(speed_mps > 0))

@@ -55,7 +55,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   const Reader r{source};
   r.check_keys(node, "",
                {"grid_spacing_m", "section_margin_m", "min_coverage_margin_m", "road_end_allowance_m", "min_distinct_vehicles",
-                "map_matching", "shortest_wavelength_m", "profile_band_min_snr", "calibration_shortest_wavelength_m", "calibration_refine_min_band_snr", "vehicle_shift_min_band_snr", "settle_time_s", "drift_cutoff_wavelength_m", "consensus",
+                "map_matching", "shortest_wavelength_m", "profile_band_min_snr", "calibration_shortest_wavelength_m", "calibration_refine_min_band_snr", "calibration_space_band_margin", "calibration_longest_wavelength_m", "calibration_end_trim_m", "vehicle_shift_min_band_snr", "settle_time_s", "drift_cutoff_wavelength_m", "consensus",
                 "alignment", "iri", "default_wheelbase_m", "wheelbase_m", "wheelbase_estimate", "fast_path", "min_fast_path_passes", "max_disagreement", "calibration_merge",
                 "calibrate_sections", "threads", "iri_interval", "interval_min_vehicles", "max_relative_interval_width",
                 "junction_tolerance_m", "junction_continuation_m"});
@@ -76,6 +76,14 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   if (c.calibration_shortest_wavelength_m < 0) r.fail("calibration_shortest_wavelength_m", "must be >= 0");
   r.get(node, "", "calibration_refine_min_band_snr", c.calibration_refine_min_band_snr);
   if (!(c.calibration_refine_min_band_snr >= 0)) r.fail("calibration_refine_min_band_snr", "must be >= 0");
+  r.get(node, "", "calibration_space_band_margin", c.calibration_space_band_margin);
+  if (!(c.calibration_space_band_margin == 0 || c.calibration_space_band_margin >= 1))
+    r.fail("calibration_space_band_margin", "must be 0 (off) or >= 1");
+  r.get(node, "", "calibration_longest_wavelength_m", c.calibration_longest_wavelength_m);
+  if (!(c.calibration_longest_wavelength_m == 0 || c.calibration_longest_wavelength_m >= 30))
+    r.fail("calibration_longest_wavelength_m", "must be 0 (off) or >= 30 (the IRI band reaches 30 m)");
+  r.get(node, "", "calibration_end_trim_m", c.calibration_end_trim_m);
+  if (!(c.calibration_end_trim_m >= 0)) r.fail("calibration_end_trim_m", "must be >= 0");
   r.get(node, "", "vehicle_shift_min_band_snr", c.vehicle_shift_min_band_snr);
   if (!(c.vehicle_shift_min_band_snr >= 0)) r.fail("vehicle_shift_min_band_snr", "must be >= 0");
   r.get(node, "", "settle_time_s", c.settle_time_s);
@@ -213,7 +221,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   if (const auto k = node["consensus"]) {
     r.check_keys(k, "consensus",
                  {"mode", "refine", "refine_max_iterations", "improved_ce_generations", "improved_ce_population",
-                  "detrend", "plausibility_weight", "plausible_ranges", "cross_entropy_population",
+                  "detrend", "plausibility_weight", "plausible_ranges", "subtract_noise_spread", "cross_entropy_population",
                   "cross_entropy_generations", "seed", "half_car_initial", "half_car_start_templates",
                   "sprung_initial"});
     auto& o = c.consensus;
@@ -271,6 +279,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
     }
     r.get(k, "consensus", "refine_max_iterations", o.refine_max_iterations);
     r.get(k, "consensus", "plausibility_weight", o.plausibility_weight);
+    r.get(k, "consensus", "subtract_noise_spread", o.subtract_noise_spread);
     if (!(o.plausibility_weight >= 0)) r.fail("consensus.plausibility_weight", "must be >= 0");
     if (const auto n = k["plausible_ranges"]) {
       PlausibleHalfCarRanges& pr = o.plausible_ranges;
@@ -279,7 +288,8 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
           {"wheel_hop_frequency_hz", &pr.wheel_hop_frequency_hz},
           {"damping_ratio", &pr.damping_ratio},
           {"static_tyre_deflection_m", &pr.static_tyre_deflection_m},
-          {"unsprung_mass_ratio", &pr.unsprung_mass_ratio}};
+          {"unsprung_mass_ratio", &pr.unsprung_mass_ratio},
+          {"pitch_dynamic_index", &pr.pitch_dynamic_index}};
       std::set<std::string> names;
       for (const auto& [name, range] : fields) names.insert(name);
       r.check_keys(n, "consensus.plausible_ranges", names);

@@ -277,22 +277,26 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     fco.consensus.objective.threads = config.threads;
     fco.inverse.settle_time_s = config.settle_time_s;
     fco.grid_spacing_m = config.grid_spacing_m;
-    // The profile band follows the passes' noise floor where every vehicle is a known
-    // half-car (D28): with the true parameters nothing else keeps the noise out, while
-    // parameters the consensus estimated at SNR 10 already damp it (lengthening the band
-    // there moved the IRI up by 2-16 %), and a sprung mass's body filters its 1 m band
-    // below the criterion even at SNR 100, where its 1 m profile is still the better one.
+    // The profile band follows the passes' noise floor for half-cars (D28) where nothing
+    // else keeps the noise out: every vehicle known, or estimated by a search that takes
+    // the noise's spread out (D32). A search that does not (subtract_noise_spread off)
+    // finds parameters that already damp the noise at SNR 10 (lengthening the band there
+    // moved the IRI up by 2-16 %). A sprung mass's body filters its 1 m band below the
+    // criterion even at SNR 100, where its 1 m profile is still the better one.
     const bool all_known = std::all_of(el.vehicle_ids.begin(), el.vehicle_ids.end(), [&](const std::string& id) {
       const VehicleCalibration* c = book.find(id);
       return c && c->known;
     });
     fco.profile_shortest_wavelength_m =
-        hc && all_known
+        hc && (all_known || config.consensus.subtract_noise_spread)
             ? noise_adapted_shortest_wavelength_m(inputs, config.shortest_wavelength_m, config.profile_band_min_snr)
             : config.shortest_wavelength_m;
     r.profile_shortest_wavelength_m = fco.profile_shortest_wavelength_m;
     fco.calibration_shortest_wavelength_m = config.calibration_shortest_wavelength_m;
     fco.refine_min_band_snr = config.calibration_refine_min_band_snr;
+    fco.calibration_space_band_margin = config.calibration_space_band_margin;
+    fco.calibration_longest_wavelength_m = config.calibration_longest_wavelength_m;
+    fco.calibration_end_trim_m = config.calibration_end_trim_m;
     fco.shift_min_band_snr = config.vehicle_shift_min_band_snr;
     fco.max_speed_mps = vmax;
     const FleetDataOptions profile_band = fleet_data_options(inputs, fco, fco.profile_shortest_wavelength_m);

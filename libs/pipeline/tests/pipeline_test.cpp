@@ -47,7 +47,8 @@ TEST(PipelineConfig, DefaultFileMatchesDefaults) {
                              {cr.wheel_hop_frequency_hz, dr.wheel_hop_frequency_hz},
                              {cr.damping_ratio, dr.damping_ratio},
                              {cr.static_tyre_deflection_m, dr.static_tyre_deflection_m},
-                             {cr.unsprung_mass_ratio, dr.unsprung_mass_ratio}}) {
+                             {cr.unsprung_mass_ratio, dr.unsprung_mass_ratio},
+                             {cr.pitch_dynamic_index, dr.pitch_dynamic_index}}) {
     EXPECT_EQ(a.min, b.min);
     EXPECT_EQ(a.max, b.max);
   }

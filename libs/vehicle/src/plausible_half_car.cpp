@@ -34,6 +34,7 @@ std::array<double, kPlausibilityFigures> plausibility_excess(const HalfCarParame
     o[3] = excess(kGravity_mps2 * (x.m + x.mu) / x.kt, r.static_tyre_deflection_m);
     o[4] = excess(x.mu / x.m, r.unsprung_mass_ratio);
   }
+  out[10] = excess(p.Is_kgm2 / (p.ms_kg * p.D1_m * p.D2_m), r.pitch_dynamic_index);
   return out;
 }
 

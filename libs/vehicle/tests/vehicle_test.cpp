@@ -68,7 +68,11 @@ TEST(PlausibleHalfCar, ReferenceVehiclesInsideImplausibleOnesMeasured) {
   EXPECT_NEAR(e[3], std::log(9.81 * (m1 + p.mu1_kg) / p.Kt1_N_per_m / 0.12), 1e-12);
   EXPECT_NEAR(e[4], std::log(p.mu1_kg / m1 / 0.03), 1e-12);
   EXPECT_LT(e[4], 0.0);
-  for (std::size_t i : {0u, 2u, 5u, 6u, 7u, 8u, 9u}) EXPECT_EQ(e[i], 0.0) << i;
+  for (std::size_t i : {0u, 2u, 5u, 6u, 7u, 8u, 9u, 10u}) EXPECT_EQ(e[i], 0.0) << i;
+  // A body without pitch inertia (a calibrated bus of campaign seed 225).
+  HalfCarParameters flat = kNominalBus;
+  flat.Is_kgm2 = 0.01 * flat.ms_kg * flat.D1_m * flat.D2_m;
+  EXPECT_NEAR(plausibility_excess(flat)[10], std::log(0.01 / 0.2), 1e-12);
 }
 
 TEST(VehicleYaml, RoundTripAndErrors) {

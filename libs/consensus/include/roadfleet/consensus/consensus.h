@@ -115,6 +115,9 @@ struct ConsensusOptions {
   /// ranges of road vehicles pays for it as for a disagreement. 0: off.
   double plausibility_weight = 1.0;
   PlausibleHalfCarRanges plausible_ranges{};
+  /// solve_fleet_consensus only (improved half-car): the search takes the spread of the
+  /// passes' noise twin off the data's (noise_twin.h).
+  bool subtract_noise_spread = true;
   NelderMeadOptions nelder_mead{};
 
   /// Known calibrations, indexed like FleetData::vehicle_ids (empty or nullopt = unknown).
@@ -153,7 +156,11 @@ struct ConsensusResult {
   std::string stop_reason;
 };
 
-ConsensusResult solve_consensus(const FleetData& data, const ConsensusOptions& options = {});
+/// noise_twin (improved half-car LM only; noise_twin.h): the passes' noise twin prepared
+/// like `data`; its spread is taken off the data's in the search. Throws
+/// std::invalid_argument if its passes or grid differ from the data's.
+ConsensusResult solve_consensus(const FleetData& data, const ConsensusOptions& options = {},
+                                const FleetData* noise_twin = nullptr);
 
 // --- parameter maps used by the modes (public for tests and studies) -------------------
 

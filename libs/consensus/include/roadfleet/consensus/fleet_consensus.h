@@ -67,6 +67,15 @@ struct FleetConsensusOptions {
   /// more freedom for the noise (tuning seeds at recorder SNR 10, band SNR 0.4-62: IRI
   /// bias -5 % -> -18 % and +9 %). 0: wherever search_vehicle_shift is set.
   double shift_min_band_snr = kRefineMinBandSnr;
+  /// > 0 (improved half-car): the calibration band is cut on the grid, in space, at
+  /// calibration_shortest_wavelength_m (FleetObjectiveOptions::profile_lowpass_wavelength_m),
+  /// and the measured signals' time band limit for it sits this factor higher, so that it
+  /// does not cut into that band at any pass's speed. 0: the time band limit alone.
+  double calibration_space_band_margin = 1.5;
+  /// Improved half-car: the search compares the profiles above this wavelength only and
+  /// not within calibration_end_trim_m of the ends (FleetObjectiveOptions; 0: all of it).
+  double calibration_longest_wavelength_m = 50.0;
+  double calibration_end_trim_m = 10.0;
   /// Speed that sets the band limits (cut-off = kBandLimitSpeedMargin x speed / shortest
   /// wavelength); 0: the passes' highest speed from their chainage (max_speed_mps).
   double max_speed_mps = 0.0;
@@ -108,9 +117,11 @@ double noise_adapted_shortest_wavelength_m(std::span<const FleetPassInput> passe
                                            double min_band_snr);
 
 /// The core: search on `calibration_data`, consensus profile and statistics on
-/// `profile_data` (the same passes prepared with a different band limit).
+/// `profile_data` (the same passes prepared with a different band limit); calibration_twin:
+/// the noise twin of `calibration_data` for the search (solve_consensus).
 ConsensusResult solve_consensus_two_band(const FleetData& profile_data, const FleetData& calibration_data,
-                                         const ConsensusOptions& options);
+                                         const ConsensusOptions& options,
+                                         const FleetData* calibration_twin = nullptr);
 
 /// Search on the calibration band (then, if the passes are clean enough, on the profile
 /// band from there), profile on the profile band. The result's search statistics

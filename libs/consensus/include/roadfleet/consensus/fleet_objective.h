@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "roadfleet/consensus/fleet_data.h"
+#include "roadfleet/signal/butterworth.h"
 #include "roadfleet/vehicle/half_car.h"
 
 namespace roadfleet {
@@ -44,6 +45,19 @@ enum class ProfileDetrend { Mean, Linear };
 struct FleetObjectiveOptions {
   ProfileDetrend detrend = ProfileDetrend::Linear;
   bool normalise = true;
+  // What is compared of each profile (the calibration search sets these; 0: all of it):
+  /// > 0: low-passed on the grid at this wavelength (zero-phase Butterworth, order 4), so
+  /// every pass brings the same band of road whatever its speed. The measured signals are
+  /// band-limited in time at one cut-off for the fleet's highest speed, so a slow pass (or
+  /// the slow stretch of a stop-and-go pass) keeps wavelengths a fast one has lost.
+  double profile_lowpass_wavelength_m = 0.0;
+  /// > 0: high-passed at this wavelength (zero-phase Butterworth, order 2). What each
+  /// pass's double integration leaves at long wavelengths differs between passes even with
+  /// the true parameters, and IRI does not see it (its band ends at 30 m).
+  double profile_highpass_wavelength_m = 0.0;
+  /// Grid points this close to either end are not compared: the inverse's unknown initial
+  /// state and the filters' end effects live there.
+  double compared_end_trim_m = 0.0;
   /// Threads over blocks of trials (0 = hardware concurrency).
   unsigned threads = 1;
 };
@@ -76,7 +90,8 @@ class FleetObjective {
   /// front and rear point to G x kLanes arrays, lane-minor (front[g * kLanes + lane]);
   /// lanes beyond lanes.size() repeat the last one.
   void pass_profiles(std::size_t pass, std::span<const HalfCarParameters> lanes, double* front, double* rear) const;
-  /// Each column minus its mean or least-squares line, as configured (step 2).
+  /// Each column minus its mean or least-squares line, as configured (step 2), then
+  /// filtered and its trimmed ends set to zero (the options above): what is compared.
   void detrend_columns(Eigen::MatrixXd& profiles) const;
   /// Cost from profiles already on the grid (G x P), detrended as configured first.
   double cost_of_profiles(Eigen::MatrixXd profiles) const;
@@ -87,6 +102,8 @@ class FleetObjective {
 
   const FleetData* data_;
   FleetObjectiveOptions options_;
+  std::vector<Biquad> band_;           // low- and high-pass sections on the grid; empty: none
+  std::size_t trim_ = 0;               // grid points not compared at each end
   std::vector<double> centred_index_;  // t_g - mean, for the linear detrend
   double centred_index_sq_ = 0.0;
 };

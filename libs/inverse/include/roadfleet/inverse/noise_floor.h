@@ -30,6 +30,11 @@ struct BandSnr {
 /// and the signal has at least 256 samples.
 BandSnr band_snr(std::span<const double> signal, double dt_s, double f_lo_hz, double f_hi_hz);
 
+/// The noise floor N alone (one-sided, signal unit^2 / Hz): the median Welch PSD over the
+/// noise band. White noise of this density has the variance N / (2 dt_s). Throws
+/// std::invalid_argument unless dt_s > 0 and the signal has at least 256 samples.
+double noise_floor_density(std::span<const double> signal, double dt_s);
+
 // The band limit of one pass from its own noise floor (fleetctl invert's default).
 //
 // The inverse is linear and time-invariant, so it maps the measured signal and its noise

@@ -82,6 +82,11 @@ struct PipelineConfig {
   /// is at least this (consensus/fleet_consensus.h, D22; kRefineMinBandSnr is the value
   /// measured there); 0, the default: never (it overshoots on near-nominal fleets).
   double calibration_refine_min_band_snr = FleetConsensusOptions{}.refine_min_band_snr;
+  /// FleetConsensusOptions::calibration_space_band_margin (0: the time band limit alone).
+  double calibration_space_band_margin = FleetConsensusOptions{}.calibration_space_band_margin;
+  /// FleetConsensusOptions::calibration_longest_wavelength_m, calibration_end_trim_m.
+  double calibration_longest_wavelength_m = FleetConsensusOptions{}.calibration_longest_wavelength_m;
+  double calibration_end_trim_m = FleetConsensusOptions{}.calibration_end_trim_m;
   /// Each vehicle's profiles shifted along the road in the half-car search where the
   /// passes' median band SNR is at least this (consensus.h search_vehicle_shift,
   /// fleet_consensus.h; D27); 0: always (consensus.search_vehicle_shift false: never).
