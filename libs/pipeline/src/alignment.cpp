@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "roadfleet/signal/band_pass.h"
@@ -18,42 +20,111 @@ void finite_run(std::span<const double> x, std::size_t& first, std::size_t& last
   while (last > first && !std::isfinite(x[last - 1])) --last;
 }
 
+// The correlation sums of one lag, each accumulated in increasing j as a plain loop
+// would: the same values bit for bit, however many lags are computed together.
+struct LagSums {
+  double ab = 0, aa = 0, bb = 0;
+  // Over j in [j0, j1) of a[j] and b[j + lag].
+  void add(const double* a, const double* b, long lag, long j0, long j1) {
+    for (long j = j0; j < j1; ++j) {
+      const double x = a[j], y = b[j + lag];
+      ab += x * y;
+      aa += x * x;
+      bb += y * y;
+    }
+  }
+};
+
+// Lags computed together: their sums are independent chains the processor overlaps
+// (one lag's loop waits on its own additions: ~70 % of the fast path's alignment).
+constexpr long kLagsAtOnce = 4;
+
+// Sums of lags k .. k + kLagsAtOnce - 1, overlap(lag) = [j0, j1). The overlaps shrink at
+// both ends as the lag grows, so each lag's own head comes first, then the stretch all
+// share, in one loop, then each lag's own tail: every lag still sums in increasing j.
+template <class Overlap>
+void correlate_lags(const double* a, const double* b, long k, const Overlap& overlap, LagSums* sums) {
+  long lo[kLagsAtOnce], hi[kLagsAtOnce];
+  for (long l = 0; l < kLagsAtOnce; ++l) std::tie(lo[l], hi[l]) = overlap(k + l);
+  const long shared_lo = lo[0], shared_hi = std::max(shared_lo, hi[kLagsAtOnce - 1]);
+  for (long l = 0; l < kLagsAtOnce; ++l) sums[l].add(a, b, k + l, lo[l], std::min(shared_lo, hi[l]));
+  double ab[kLagsAtOnce] = {}, aa[kLagsAtOnce] = {}, bb[kLagsAtOnce] = {};
+  for (long l = 0; l < kLagsAtOnce; ++l) ab[l] = sums[l].ab, aa[l] = sums[l].aa, bb[l] = sums[l].bb;
+  for (long j = shared_lo; j < shared_hi; ++j) {
+    const double x = a[j];
+    for (long l = 0; l < kLagsAtOnce; ++l) {
+      const double y = b[j + k + l];
+      ab[l] += x * y;
+      aa[l] += x * x;
+      bb[l] += y * y;
+    }
+  }
+  for (long l = 0; l < kLagsAtOnce; ++l) {
+    sums[l].ab = ab[l], sums[l].aa = aa[l], sums[l].bb = bb[l];
+    sums[l].add(a, b, k + l, std::max(shared_hi, lo[l]), hi[l]);
+  }
+}
+
 }  // namespace
+
+BandPassedProfile band_passed_profile(std::span<const double> profile_m, double spacing_m, double min_wavelength_m,
+                                      double max_wavelength_m) {
+  BandPassedProfile out;
+  out.values.assign(profile_m.size(), NAN);
+  finite_run(profile_m, out.first, out.last);
+  if (out.last - out.first < 8 || !(spacing_m > 0)) return out;
+  // Each finite run band-passed on its own (own detrend), NaN outside.
+  const auto f = band_pass_wavelength(profile_m.subspan(out.first, out.last - out.first), spacing_m, min_wavelength_m,
+                                      max_wavelength_m);
+  std::copy(f.begin(), f.end(), out.values.begin() + static_cast<std::ptrdiff_t>(out.first));
+  return out;
+}
 
 AlignmentResult align_profiles(std::span<const double> reference_m, std::span<const double> moving_m, double spacing_m,
                                double max_lag_m, double min_wavelength_m, double max_wavelength_m) {
-  AlignmentResult r;
   const std::size_t n = std::min(reference_m.size(), moving_m.size());
+  if (n < 8 || !(spacing_m > 0)) return {};
+  return align_band_passed(band_passed_profile(reference_m.first(n), spacing_m, min_wavelength_m, max_wavelength_m),
+                           band_passed_profile(moving_m.first(n), spacing_m, min_wavelength_m, max_wavelength_m),
+                           spacing_m, max_lag_m, max_wavelength_m);
+}
+
+AlignmentResult align_band_passed(const BandPassedProfile& reference, const BandPassedProfile& moving,
+                                  double spacing_m, double max_lag_m, double max_wavelength_m) {
+  AlignmentResult r;
+  const std::size_t n = std::min(reference.values.size(), moving.values.size());
   if (n < 8 || !(spacing_m > 0)) return r;
-  std::size_t a0, a1, b0, b1;
-  finite_run(reference_m.first(n), a0, a1);
-  finite_run(moving_m.first(n), b0, b1);
-  if (a1 - a0 < 8 || b1 - b0 < 8) return r;
-  // Band-pass each finite run separately (own detrend), NaN outside.
-  std::vector<double> a(n, NAN), b(n, NAN);
-  {
-    const auto fa = band_pass_wavelength(reference_m.subspan(a0, a1 - a0), spacing_m, min_wavelength_m, max_wavelength_m);
-    const auto fb = band_pass_wavelength(moving_m.subspan(b0, b1 - b0), spacing_m, min_wavelength_m, max_wavelength_m);
-    for (std::size_t i = 0; i < fa.size(); ++i) a[a0 + i] = fa[i];
-    for (std::size_t i = 0; i < fb.size(); ++i) b[b0 + i] = fb[i];
-  }
+  const std::size_t a0 = reference.first, a1 = std::min(reference.last, n);
+  const std::size_t b0 = moving.first, b1 = std::min(moving.last, n);
+  if (a1 < a0 + 8 || b1 < b0 + 8) return r;
+  const std::vector<double>& a = reference.values;
+  const std::vector<double>& b = moving.values;
   const long K = static_cast<long>(std::floor(max_lag_m / spacing_m));
   const long nn = static_cast<long>(n);
   // c(k) = sum_j a[j] b[j + k] / sqrt(sum a^2 sum b^2) over the overlap.
   std::vector<double> c(2 * K + 1, NAN);
   const double min_overlap = std::max(8.0, 2.0 * max_wavelength_m / spacing_m);
-  for (long k = -K; k <= K; ++k) {
-    const long j0 = std::max<long>(static_cast<long>(a0), static_cast<long>(b0) - k);
-    const long j1 = std::min<long>(static_cast<long>(a1), static_cast<long>(b1) - k);
-    if (j1 - j0 < min_overlap || j1 > nn) continue;
-    double sab = 0, saa = 0, sbb = 0;
-    for (long j = j0; j < j1; ++j) {
-      const double x = a[j], y = b[j + k];
-      sab += x * y;
-      saa += x * x;
-      sbb += y * y;
+  const auto overlap = [&](long k) {
+    return std::pair{std::max<long>(static_cast<long>(a0), static_cast<long>(b0) - k),
+                     std::min<long>(static_cast<long>(a1), static_cast<long>(b1) - k)};
+  };
+  for (long k = -K; k <= K; k += kLagsAtOnce) {
+    const long lags = std::min<long>(kLagsAtOnce, K + 1 - k);
+    LagSums sums[kLagsAtOnce];
+    if (lags == kLagsAtOnce) {
+      correlate_lags(a.data(), b.data(), k, overlap, sums);
+    } else {
+      for (long l = 0; l < lags; ++l) {
+        const auto [j0, j1] = overlap(k + l);
+        sums[l].add(a.data(), b.data(), k + l, j0, j1);
+      }
     }
-    if (saa > 0 && sbb > 0) c[k + K] = sab / std::sqrt(saa * sbb);
+    for (long l = 0; l < lags; ++l) {
+      const auto [j0, j1] = overlap(k + l);
+      if (j1 - j0 < min_overlap || j1 > nn) continue;
+      const LagSums& s = sums[l];
+      if (s.aa > 0 && s.bb > 0) c[k + l + K] = s.ab / std::sqrt(s.aa * s.bb);
+    }
   }
   long best = -1;
   for (long i = 0; i < static_cast<long>(c.size()); ++i)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "roadfleet/pipeline/alignment.h"
 #include "roadfleet/signal/statistics.h"
@@ -54,9 +55,21 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
   std::vector<double> offsets(P, 0.0);
   std::vector<AlignmentResult> ar(P);
   std::vector<double> reference = profiles[reference_index];
+  // Each pass is band-passed once for all rounds and the reference once per round (per
+  // length, when passes differ in length): the correlations are those of align_profiles
+  // on the raw profiles, which band-passes both of each pair, cut to the shorter.
+  const auto band_passed = [&](const std::vector<double>& profile, std::size_t n) {
+    return band_passed_profile(std::span(profile).first(n), h, o.min_wavelength_m, o.max_wavelength_m);
+  };
+  const auto pair_size = [&](std::size_t p) { return std::min(profiles[p].size(), reference.size()); };
+  std::vector<BandPassedProfile> moving(P);
+  for (std::size_t p = 0; p < P; ++p) moving[p] = band_passed(profiles[p], pair_size(p));
   for (int round = 0; round < std::max(1, o.iterations); ++round) {
+    std::map<std::size_t, BandPassedProfile> fixed;  // by pair size
     for (std::size_t p = 0; p < P; ++p) {
-      ar[p] = align_profiles(reference, profiles[p], h, o.max_lag_m, o.min_wavelength_m, o.max_wavelength_m);
+      auto [it, fresh] = fixed.try_emplace(pair_size(p));
+      if (fresh) it->second = band_passed(reference, pair_size(p));
+      ar[p] = align_band_passed(it->second, moving[p], h, o.max_lag_m, o.max_wavelength_m);
       offsets[p] = ar[p].valid ? ar[p].offset_m : 0.0;
     }
     reference = mean_aligned(profiles, offsets, h, reference.size());

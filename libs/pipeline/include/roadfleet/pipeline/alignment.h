@@ -11,6 +11,7 @@
 // is evaluated for |k h| <= max_lag and the peak is refined by a parabola through its
 // neighbours (sub-sample). offset = k* h: b(x + offset) matches a(x), i.e. subtract
 // `offset` from b's chainage to align it with a.
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -26,6 +27,23 @@ struct AlignmentResult {
 /// finite overlap counts.
 AlignmentResult align_profiles(std::span<const double> reference_m, std::span<const double> moving_m, double spacing_m,
                                double max_lag_m, double min_wavelength_m = 1.0, double max_wavelength_m = 30.0);
+
+/// The band-passed finite run of a profile, as align_profiles correlates it: NaN outside
+/// [first, last). Made once, it can be correlated with many others (a section's passes
+/// against one reference, each pass in every round) with the same result as
+/// align_profiles on the raw profiles.
+struct BandPassedProfile {
+  std::vector<double> values;
+  std::size_t first = 0, last = 0;
+};
+
+BandPassedProfile band_passed_profile(std::span<const double> profile_m, double spacing_m, double min_wavelength_m,
+                                      double max_wavelength_m);
+
+/// align_profiles of the two raw profiles (same size) from their band-passed runs;
+/// max_wavelength_m sets the minimum overlap, as there.
+AlignmentResult align_band_passed(const BandPassedProfile& reference, const BandPassedProfile& moving,
+                                  double spacing_m, double max_lag_m, double max_wavelength_m);
 
 /// Residual alignment along a profile: chainage errors are not a constant offset (GPS
 /// speed noise integrates to a random walk of ~0.3 m over a 140 m segment, enough to
