@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -260,6 +261,32 @@ TEST(Inverse, RejectsMismatchedInput) {
   auto bad = kTable1;
   bad.ms_kg = 0;
   EXPECT_THROW(invert_half_car(bad, a, a, 0.001), std::invalid_argument);
+}
+
+
+TEST(DriftRemoval, EachIsRemoveDriftOfEachBitForBit) {
+  // The IRI bootstrap's use: many profiles of one grid, NaN-padded alike or not.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0, 1e-3);
+  std::vector<std::vector<double>> profiles;
+  for (int k = 0; k < 11; ++k) {
+    std::vector<double> p(2801);
+    for (std::size_t j = 0; j < p.size(); ++j) p[j] = 1e-4 * static_cast<double>(j) + noise(rng);
+    if (k % 3 == 1) std::fill(p.begin(), p.begin() + 40, NAN);
+    if (k == 7) std::fill(p.begin() + 5, p.end(), NAN);  // too short a run: all NaN
+    profiles.push_back(p);
+  }
+  const auto each = remove_drift_each(profiles, 0.05, 100.0);
+  ASSERT_EQ(each.size(), profiles.size());
+  for (std::size_t k = 0; k < profiles.size(); ++k) {
+    const auto one = remove_drift(profiles[k], 0.05, 100.0);
+    ASSERT_EQ(each[k].size(), one.size());
+    for (std::size_t j = 0; j < one.size(); ++j)
+      ASSERT_TRUE(std::isnan(one[j]) ? std::isnan(each[k][j]) : each[k][j] == one[j]) << k << " " << j;
+  }
+  std::vector<std::vector<double>> gap = {profiles[0]};
+  gap[0][100] = NAN;
+  EXPECT_THROW(remove_drift_each(gap, 0.05, 100.0), std::invalid_argument);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <map>
 #include <numbers>
 #include <stdexcept>
 
@@ -86,26 +88,108 @@ std::vector<double> filter(std::span<const Biquad> sections, std::span<const dou
   return y;
 }
 
-std::vector<double> filtfilt(std::span<const Biquad> sections, std::span<const double> x) {
-  const std::size_t n = x.size();
-  if (n < 2) return std::vector<double>(x.begin(), x.end());
+namespace {
+
+// Samples of odd reflection at each end of a signal of n samples (filtfilt's header).
+std::size_t filtfilt_padding(std::span<const Biquad> sections, std::size_t n) {
   // Slowest pole radius sets how long the start-up transient lasts.
   double slowest = 0.0;
   for (const Biquad& q : sections) slowest = std::max(slowest, std::sqrt(std::abs(q.a2)));
   const double tau = slowest < 1.0 ? -1.0 / std::log(std::max(slowest, 1e-12)) : 1e9;
-  const std::size_t pad = std::min<std::size_t>(n - 1, static_cast<std::size_t>(std::ceil(3.0 * tau)) + 6);
+  return std::min<std::size_t>(n - 1, static_cast<std::size_t>(std::ceil(3.0 * tau)) + 6);
+}
 
+std::vector<double> padded(std::span<const double> x, std::size_t pad) {
+  const std::size_t n = x.size();
   std::vector<double> y;
   y.reserve(n + 2 * pad);
   for (std::size_t i = pad; i >= 1; --i) y.push_back(2.0 * x[0] - x[i]);
   y.insert(y.end(), x.begin(), x.end());
   for (std::size_t i = 1; i <= pad; ++i) y.push_back(2.0 * x[n - 1] - x[n - 1 - i]);
+  return y;
+}
 
+// filter_in_place of kLanes signals of one length at once, sample-major (y[i * kLanes + l]),
+// forward or backward: each lane's arithmetic is filter_in_place's, in its order (vector
+// lanes round as scalars do: no fused multiply-add on the base x86-64 target). Two pairs
+// of lanes, each one SSE2 register, so that states and coefficients stay in registers.
+constexpr std::size_t kLanes = 4;
+using Pair = double __attribute__((vector_size(2 * sizeof(double))));
+
+Pair load_pair(const double* p) {
+  Pair v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+void filter_lanes_in_place(std::span<const Biquad> sections, std::vector<double>& y, bool backward) {
+  const std::size_t n = y.size() / kLanes;
+  if (n == 0) return;
+  double* const data = y.data();
+  for (const Biquad& q : sections) {
+    const double dc = (q.b0 + q.b1 + q.b2) / (1.0 + q.a1 + q.a2);
+    const Pair b0 = {q.b0, q.b0}, b1 = {q.b1, q.b1}, b2 = {q.b2, q.b2}, a1 = {q.a1, q.a1}, a2 = {q.a2, q.a2};
+    const double* first = data + (backward ? n - 1 : 0) * kLanes;
+    const Pair x0 = load_pair(first), x1 = load_pair(first + 2);
+    const Pair y0 = dc * x0, y1 = dc * x1;
+    Pair z1a = y0 - b0 * x0, z2a = b2 * x0 - a2 * y0;
+    Pair z1b = y1 - b0 * x1, z2b = b2 * x1 - a2 * y1;
+    for (std::size_t step = 0; step < n; ++step) {
+      double* v = data + (backward ? n - 1 - step : step) * kLanes;
+      const Pair xa = load_pair(v), xb = load_pair(v + 2);
+      const Pair outa = b0 * xa + z1a, outb = b0 * xb + z1b;
+      z1a = b1 * xa - a1 * outa + z2a;
+      z1b = b1 * xb - a1 * outb + z2b;
+      z2a = b2 * xa - a2 * outa;
+      z2b = b2 * xb - a2 * outb;
+      std::memcpy(v, &outa, sizeof outa);
+      std::memcpy(v + 2, &outb, sizeof outb);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<double> filtfilt(std::span<const Biquad> sections, std::span<const double> x) {
+  const std::size_t n = x.size();
+  if (n < 2) return std::vector<double>(x.begin(), x.end());
+  const std::size_t pad = filtfilt_padding(sections, n);
+  std::vector<double> y = padded(x, pad);
   filter_in_place(sections, y);
   std::reverse(y.begin(), y.end());
   filter_in_place(sections, y);
   std::reverse(y.begin(), y.end());
   return {y.begin() + static_cast<std::ptrdiff_t>(pad), y.begin() + static_cast<std::ptrdiff_t>(pad + n)};
+}
+
+std::vector<std::vector<double>> filtfilt_each(std::span<const Biquad> sections,
+                                               std::span<const std::vector<double>> signals) {
+  std::vector<std::vector<double>> out(signals.size());
+  // Lanes are filled with signals of one length; the rest go one by one.
+  std::map<std::size_t, std::vector<std::size_t>> by_length;
+  for (std::size_t s = 0; s < signals.size(); ++s) by_length[signals[s].size()].push_back(s);
+  for (const auto& [n, members] : by_length) {
+    std::size_t done = 0;
+    if (n >= 2) {
+      const std::size_t pad = filtfilt_padding(sections, n), m = n + 2 * pad;
+      std::vector<double> lanes(m * kLanes);
+      for (; done + kLanes <= members.size(); done += kLanes) {
+        for (std::size_t l = 0; l < kLanes; ++l) {
+          const std::vector<double> y = padded(signals[members[done + l]], pad);
+          for (std::size_t i = 0; i < m; ++i) lanes[i * kLanes + l] = y[i];
+        }
+        filter_lanes_in_place(sections, lanes, false);
+        filter_lanes_in_place(sections, lanes, true);
+        for (std::size_t l = 0; l < kLanes; ++l) {
+          std::vector<double>& o = out[members[done + l]];
+          o.resize(n);
+          for (std::size_t i = 0; i < n; ++i) o[i] = lanes[(pad + i) * kLanes + l];
+        }
+      }
+    }
+    for (; done < members.size(); ++done) out[members[done]] = filtfilt(sections, signals[members[done]]);
+  }
+  return out;
 }
 
 }  // namespace roadfleet

@@ -33,6 +33,22 @@ TEST(Butterworth, LowpassZeroPhaseGainAtCutoffIsHalf) {
   EXPECT_GT(correlation(mid, std::span<const double>(x.data() + 5000, 10000)), 0.999);
 }
 
+TEST(Butterworth, FiltfiltEachIsFiltfiltOfEachBitForBit) {
+  // Lanes of four signals of one length, the rest one by one, lengths mixed.
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0, 1);
+  std::vector<std::vector<double>> signals;
+  for (std::size_t n : {3000u, 3000u, 37u, 3000u, 3000u, 3000u, 1u, 37u, 3000u, 0u}) {
+    std::vector<double> x(n);
+    for (double& v : x) v = noise(rng);
+    signals.push_back(x);
+  }
+  const auto sos = butterworth_highpass(4, 0.01, 20.0);
+  const auto each = filtfilt_each(sos, signals);
+  ASSERT_EQ(each.size(), signals.size());
+  for (std::size_t s = 0; s < signals.size(); ++s) EXPECT_EQ(each[s], filtfilt(sos, signals[s])) << "signal " << s;
+}
+
 TEST(Butterworth, PassbandAndStopband) {
   const double fs = 1000;
   const auto sos = butterworth_lowpass(4, 50, fs);

@@ -23,4 +23,9 @@ inline constexpr double kDriftCutoffWavelength_m = 100.0;
 std::vector<double> remove_drift(std::span<const double> profile_m, double spacing_m,
                                  double cutoff_wavelength_m = kDriftCutoffWavelength_m);
 
+/// remove_drift of each profile, bit for bit, with the high-pass run on several profiles
+/// at once (filtfilt_each): the IRI bootstrap's replicates.
+std::vector<std::vector<double>> remove_drift_each(std::span<const std::vector<double>> profiles_m, double spacing_m,
+                                                   double cutoff_wavelength_m = kDriftCutoffWavelength_m);
+
 }  // namespace roadfleet

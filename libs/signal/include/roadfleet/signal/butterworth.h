@@ -27,4 +27,10 @@ std::vector<double> filter(std::span<const Biquad> sections, std::span<const dou
 /// 3 x the slowest time constant (at most the signal length) to suppress start-up transients.
 std::vector<double> filtfilt(std::span<const Biquad> sections, std::span<const double> x);
 
+/// filtfilt of each signal, bit for bit, computed several signals at a time: one signal's
+/// recursion waits on its previous output, so independent signals in lockstep overlap
+/// (the IRI bootstrap's drift removal of its replicates). Signals of any lengths.
+std::vector<std::vector<double>> filtfilt_each(std::span<const Biquad> sections,
+                                               std::span<const std::vector<double>> signals);
+
 }  // namespace roadfleet
