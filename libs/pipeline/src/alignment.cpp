@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -35,9 +36,17 @@ struct LagSums {
   }
 };
 
+using Pair = double __attribute__((vector_size(2 * sizeof(double))));
+
+Pair load_pair(const double* p) {
+  Pair v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
 // Lags computed together: their sums are independent chains the processor overlaps
 // (one lag's loop waits on its own additions: ~70 % of the fast path's alignment).
-constexpr long kLagsAtOnce = 4;
+constexpr long kLagsAtOnce = 4;  // two pairs below
 
 // Sums of lags k .. k + kLagsAtOnce - 1, overlap(lag) = [j0, j1). The overlaps shrink at
 // both ends as the lag grows, so each lag's own head comes first, then the stretch all
@@ -48,19 +57,24 @@ void correlate_lags(const double* a, const double* b, long k, const Overlap& ove
   for (long l = 0; l < kLagsAtOnce; ++l) std::tie(lo[l], hi[l]) = overlap(k + l);
   const long shared_lo = lo[0], shared_hi = std::max(shared_lo, hi[kLagsAtOnce - 1]);
   for (long l = 0; l < kLagsAtOnce; ++l) sums[l].add(a, b, k + l, lo[l], std::min(shared_lo, hi[l]));
-  double ab[kLagsAtOnce] = {}, aa[kLagsAtOnce] = {}, bb[kLagsAtOnce] = {};
-  for (long l = 0; l < kLagsAtOnce; ++l) ab[l] = sums[l].ab, aa[l] = sums[l].aa, bb[l] = sums[l].bb;
+  // Lags (0, 1) and (2, 3) as pairs in SSE2 registers: each lane adds as the scalar loop
+  // does (no fused multiply-add on the base x86-64 target), in registers.
+  Pair ab01 = {sums[0].ab, sums[1].ab}, ab23 = {sums[2].ab, sums[3].ab};
+  Pair aa01 = {sums[0].aa, sums[1].aa}, aa23 = {sums[2].aa, sums[3].aa};
+  Pair bb01 = {sums[0].bb, sums[1].bb}, bb23 = {sums[2].bb, sums[3].bb};
   for (long j = shared_lo; j < shared_hi; ++j) {
-    const double x = a[j];
-    for (long l = 0; l < kLagsAtOnce; ++l) {
-      const double y = b[j + k + l];
-      ab[l] += x * y;
-      aa[l] += x * x;
-      bb[l] += y * y;
-    }
+    const Pair x = {a[j], a[j]}, xx = x * x;
+    const Pair y01 = load_pair(b + j + k), y23 = load_pair(b + j + k + 2);
+    ab01 += x * y01;
+    ab23 += x * y23;
+    aa01 += xx;
+    aa23 += xx;
+    bb01 += y01 * y01;
+    bb23 += y23 * y23;
   }
+  const Pair ab[2] = {ab01, ab23}, aa[2] = {aa01, aa23}, bb[2] = {bb01, bb23};
   for (long l = 0; l < kLagsAtOnce; ++l) {
-    sums[l].ab = ab[l], sums[l].aa = aa[l], sums[l].bb = bb[l];
+    sums[l].ab = ab[l / 2][l % 2], sums[l].aa = aa[l / 2][l % 2], sums[l].bb = bb[l / 2][l % 2];
     sums[l].add(a, b, k + l, std::max(shared_hi, lo[l]), hi[l]);
   }
 }

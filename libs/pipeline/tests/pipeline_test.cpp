@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -108,6 +109,66 @@ TEST(Alignment, ProfileShiftedBy8mIsFound) {
   EXPECT_GT(r.correlation, 0.9);
   const AlignmentResult none = align_profiles(ref, mov, h, 5.0);  // outside the window
   EXPECT_FALSE(none.valid);
+}
+
+// align_profiles as it was before the lags were summed several at once: one lag at a time.
+AlignmentResult align_profiles_one_lag_at_a_time(std::span<const double> ra, std::span<const double> rb, double h,
+                                                 double max_lag_m, double min_wl, double max_wl) {
+  const BandPassedProfile pa = band_passed_profile(ra, h, min_wl, max_wl), pb = band_passed_profile(rb, h, min_wl, max_wl);
+  const long K = static_cast<long>(std::floor(max_lag_m / h)), n = static_cast<long>(ra.size());
+  std::vector<double> c(2 * K + 1, NAN);
+  const double min_overlap = std::max(8.0, 2.0 * max_wl / h);
+  for (long k = -K; k <= K; ++k) {
+    const long j0 = std::max<long>(static_cast<long>(pa.first), static_cast<long>(pb.first) - k);
+    const long j1 = std::min<long>(static_cast<long>(pa.last), static_cast<long>(pb.last) - k);
+    if (j1 - j0 < min_overlap || j1 > n) continue;
+    double sab = 0, saa = 0, sbb = 0;
+    for (long j = j0; j < j1; ++j) {
+      const double x = pa.values[j], y = pb.values[j + k];
+      sab += x * y;
+      saa += x * x;
+      sbb += y * y;
+    }
+    if (saa > 0 && sbb > 0) c[k + K] = sab / std::sqrt(saa * sbb);
+  }
+  long best = -1;
+  for (long i = 0; i < static_cast<long>(c.size()); ++i)
+    if (std::isfinite(c[i]) && (best < 0 || c[i] > c[best])) best = i;
+  AlignmentResult r;
+  if (best < 0) return r;
+  double frac = 0.0;
+  const bool interior = best > 0 && best + 1 < static_cast<long>(c.size()) && std::isfinite(c[best - 1]) &&
+                        std::isfinite(c[best + 1]);
+  if (interior) {
+    const double den = c[best - 1] - 2 * c[best] + c[best + 1];
+    if (den < 0) frac = 0.5 * (c[best - 1] - c[best + 1]) / den;
+  }
+  r.offset_m = (static_cast<double>(best - K) + frac) * h;
+  r.correlation = c[best];
+  r.valid = interior;
+  return r;
+}
+
+TEST(Alignment, LagsSummedTogetherGiveTheOneLagAtATimeResultBitForBit) {
+  const double h = 0.05;
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> noise(0, 1e-3);
+  for (int trial = 0; trial < 6; ++trial) {
+    const std::size_t n = 1500 + 97 * trial;
+    std::vector<double> a(n), b(n);
+    for (std::size_t j = 0; j < n; ++j) a[j] = noise(rng);
+    for (std::size_t j = 0; j < n; ++j) b[j] = 0.7 * a[(j + 31 * trial) % n] + 0.3 * noise(rng);
+    // NaN ends of different lengths, so the lags' overlaps end unevenly.
+    std::fill(a.begin(), a.begin() + 13 * trial, NAN);
+    std::fill(b.end() - 7 * trial, b.end(), NAN);
+    for (double lag_m : {10.0, 1.5, 0.17}) {
+      const AlignmentResult fast = align_profiles(a, b, h, lag_m, 1.0, 30.0);
+      const AlignmentResult slow = align_profiles_one_lag_at_a_time(a, b, h, lag_m, 1.0, 30.0);
+      EXPECT_EQ(fast.offset_m, slow.offset_m) << trial << " " << lag_m;
+      EXPECT_EQ(fast.correlation, slow.correlation) << trial << " " << lag_m;
+      EXPECT_EQ(fast.valid, slow.valid) << trial << " " << lag_m;
+    }
+  }
 }
 
 TEST(Alignment, WindowedFollowsAChainageStretch) {
