@@ -46,7 +46,15 @@ std::vector<double> apply_events(std::span<const GridSampleEvent> ev, std::span<
 
 std::vector<double> FleetData::grid_m() const { return uniform_grid(grid_start_m, spacing_m, grid_size); }
 
-FleetData prepare_fleet_data(std::span<const FleetPassInput> passes, const FleetDataOptions& options) {
+namespace {
+
+// prepare_fleet_data, with the body kinematics of pass i taken from known_bodies->passes[i]
+// when given.
+FleetData prepare(std::span<const FleetPassInput> passes, const FleetDataOptions& options,
+                  const FleetData* known_bodies) {
+  if (known_bodies && known_bodies->passes.size() != passes.size())
+    throw std::invalid_argument("realigned_fleet_data: " + std::to_string(passes.size()) + " passes, " +
+                                std::to_string(known_bodies->passes.size()) + " before");
   if (passes.empty()) throw std::invalid_argument("prepare_fleet_data: no passes");
   if (!(options.grid_spacing_m > 0)) throw std::invalid_argument("prepare_fleet_data: grid_spacing_m must be > 0");
   FleetData fd;
@@ -78,11 +86,15 @@ FleetData prepare_fleet_data(std::span<const FleetPassInput> passes, const Fleet
         throw std::invalid_argument(where(i, in) + ": front_chainage_m is not monotonic at sample " +
                                     std::to_string(k));
     const auto& opt = options.inverse;
-    const auto a = band_limit(in.accel_mps2, in.dt_s, opt.band_limit_cutoff_hz, opt.band_limit_order);
-    const auto w = hc ? band_limit(in.pitch_rate_radps, in.dt_s, opt.band_limit_cutoff_hz, opt.band_limit_order)
-                      : std::vector<double>{};
-    p.body = integrate_body_kinematics(a, w, in.dt_s, opt.newmark);
-    if (opt.detrend_body_motion) detrend_body_motion(p.body);
+    if (known_bodies) {
+      p.body = known_bodies->passes[i].body;
+    } else {
+      const auto a = band_limit(in.accel_mps2, in.dt_s, opt.band_limit_cutoff_hz, opt.band_limit_order);
+      const auto w = hc ? band_limit(in.pitch_rate_radps, in.dt_s, opt.band_limit_cutoff_hz, opt.band_limit_order)
+                        : std::vector<double>{};
+      p.body = integrate_body_kinematics(a, w, in.dt_s, opt.newmark);
+      if (opt.detrend_body_motion) detrend_body_motion(p.body);
+    }
     p.front_chainage_m = in.front_chainage_m;
     if (hc) p.rear_chainage_m = rear_axle_chainage(p.front_chainage_m, in.wheelbase_m, p.direction);
     const std::size_t s0 = std::min(settling_samples(opt, in.dt_s), n - 2);
@@ -111,6 +123,17 @@ FleetData prepare_fleet_data(std::span<const FleetPassInput> passes, const Fleet
     }
   }
   return fd;
+}
+
+}  // namespace
+
+FleetData prepare_fleet_data(std::span<const FleetPassInput> passes, const FleetDataOptions& options) {
+  return prepare(passes, options, nullptr);
+}
+
+FleetData realigned_fleet_data(const FleetData& before, std::span<const FleetPassInput> passes,
+                               const FleetDataOptions& options) {
+  return prepare(passes, options, &before);
 }
 
 }  // namespace roadfleet

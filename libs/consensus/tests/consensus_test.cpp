@@ -85,6 +85,31 @@ TEST(FleetData, BatchedKernelMatchesScalarInverse) {
   EXPECT_LE(worst, 1e-12);
 }
 
+TEST(FleetData, RealignedIsPreparedAgainBitForBit) {
+  // The section's alignment moves each pass's chainage; its signals stay.
+  const auto v = table4();
+  const RoadProfile road = testing::paper_road(8);
+  std::vector<FleetPassInput> passes;
+  for (std::size_t k = 0; k < 3; ++k) {
+    testing::PassSimulation s;
+    s.recorded_m = 60.0;
+    s.speed_mps = 20.0 + static_cast<double>(k);
+    passes.push_back(testing::simulate_pass(road, "veh-" + std::to_string(k), &v[k], nullptr, s));
+  }
+  FleetDataOptions o;
+  o.inverse.band_limit_cutoff_hz = 30.0;
+  const FleetData before = prepare_fleet_data(passes, o);
+  for (std::size_t k = 0; k < passes.size(); ++k)
+    for (double& c : passes[k].front_chainage_m) c += 0.37 * static_cast<double>(k) - 0.2;
+  const FleetData again = prepare_fleet_data(passes, o), realigned = realigned_fleet_data(before, passes, o);
+  EXPECT_EQ(realigned.grid_start_m, again.grid_start_m);
+  EXPECT_EQ(realigned.grid_size, again.grid_size);
+  const FleetObjective a(again), r(realigned);
+  const std::vector<HalfCarParameters> params(v.begin(), v.begin() + 3);
+  EXPECT_TRUE(a.profiles(params) == r.profiles(params));
+  EXPECT_THROW(realigned_fleet_data(before, std::span(passes).first(2), o), std::invalid_argument);
+}
+
 TEST(FleetObjective, DeterministicAcrossThreadsAndBatches) {
   const auto v = table4();
   const Fleet f = half_car_fleet({v[0], v[1], v[2]}, 30.0);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -300,19 +301,20 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     // Alignment with the parameters known before the consensus (section_alignment.h).
     r.alignments.resize(segs.size());
     double iri_before_search = std::numeric_limits<double>::quiet_NaN();
+    std::optional<FleetData> fd0;  // before the alignment: its body kinematics serve after it
     if (config.alignment.enabled && segs.size() > 1) {
-      const FleetData fd0 = prepare_fleet_data(inputs, profile_band);
+      fd0 = prepare_fleet_data(inputs, profile_band);
       if (!hc && el.n_calibrated < r.n_vehicles && r.n_vehicles >= 2)
-        preliminary_sprung_mass(fd0, el, config, vehicles.current);
-      const ConsensusResult c0 = profiles_with(fd0, vehicles.current, fco.consensus.objective);
+        preliminary_sprung_mass(*fd0, el, config, vehicles.current);
+      const ConsensusResult c0 = profiles_with(*fd0, vehicles.current, fco.consensus.objective);
       iri_before_search = grid_iri_m_per_km(c0);
       std::vector<std::vector<double>> profiles(segs.size());
       for (std::size_t p = 0; p < segs.size(); ++p) profiles[p] = pass_profile(c0.profiles, p, hc);
       std::size_t reference = 0;  // the longest segment: slowest, least noise per metre
       for (std::size_t p = 1; p < segs.size(); ++p)
         if (segs[p].accel_mps2.size() > segs[reference].accel_mps2.size()) reference = p;
-      const SectionAlignment alignment = align_section(profiles, fd0.spacing_m, reference, config.alignment);
-      apply_section_alignment(alignment, fd0.grid_start_m, fd0.spacing_m, inputs);
+      const SectionAlignment alignment = align_section(profiles, fd0->spacing_m, reference, config.alignment);
+      apply_section_alignment(alignment, fd0->grid_start_m, fd0->spacing_m, inputs);
       r.alignments = alignment.passes;
     }
     for (std::size_t p = 0; p < segs.size(); ++p) {
@@ -322,7 +324,8 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
 
     ConsensusResult cr;
     if (el.path == SolvePath::fast_path) {
-      cr = profiles_with(prepare_fleet_data(inputs, profile_band), vehicles.current, fco.consensus.objective);
+      const FleetData aligned = fd0 ? realigned_fleet_data(*fd0, inputs, profile_band) : prepare_fleet_data(inputs, profile_band);
+      cr = profiles_with(aligned, vehicles.current, fco.consensus.objective);
       r.status = SectionStatus::fast_path;
     } else {
       if (hc) fco.consensus.anchor_half_car.assign(r.n_vehicles, std::nullopt);

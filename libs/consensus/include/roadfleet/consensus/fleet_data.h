@@ -81,4 +81,11 @@ struct FleetData {
 /// least two grid points.
 FleetData prepare_fleet_data(std::span<const FleetPassInput> passes, const FleetDataOptions& options = {});
 
+/// prepare_fleet_data of `passes` whose signals (accelerations, pitch rates, dt) and
+/// options are those `before` was prepared from, only their chainages changed (the
+/// section's alignment): the body kinematics, which do not depend on the chainage, are
+/// taken from `before` instead of being integrated again. The same result bit for bit.
+FleetData realigned_fleet_data(const FleetData& before, std::span<const FleetPassInput> passes,
+                               const FleetDataOptions& options);
+
 }  // namespace roadfleet
