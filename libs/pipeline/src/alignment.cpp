@@ -161,6 +161,13 @@ AlignmentResult align_band_passed(const BandPassedProfile& reference, const Band
 
 std::vector<double> align_profiles_windowed(std::span<const double> reference_m, std::span<const double> moving_m,
                                             double spacing_m, const WindowedAlignmentOptions& o) {
+  ReferenceWindows windows;
+  return align_profiles_windowed(reference_m, moving_m, spacing_m, o, windows);
+}
+
+std::vector<double> align_profiles_windowed(std::span<const double> reference_m, std::span<const double> moving_m,
+                                            double spacing_m, const WindowedAlignmentOptions& o,
+                                            ReferenceWindows& windows) {
   const std::size_t n = std::min(reference_m.size(), moving_m.size());
   std::vector<double> out(n, 0.0);
   if (!(o.window_m > 0) || !(o.step_m > 0) || n < 8) return out;
@@ -173,8 +180,16 @@ std::vector<double> align_profiles_windowed(std::span<const double> reference_m,
   if (hi <= lo + 2 * half) return out;
   std::vector<double> centre, offset;
   for (std::size_t c = lo + half; c + half <= hi; c += step) {
-    const AlignmentResult w = align_profiles(reference_m.subspan(c - half, 2 * half), moving_m.subspan(c - half, 2 * half),
-                                             spacing_m, o.max_lag_m, o.min_wavelength_m, o.window_m / 3.0);
+    // align_profiles of the two windows, the reference's band-passed once per first sample.
+    const double max_wavelength_m = o.window_m / 3.0;
+    auto [ref, fresh] = windows.by_first_sample.try_emplace(c - half);
+    if (fresh)
+      ref->second = band_passed_profile(reference_m.subspan(c - half, 2 * half), spacing_m, o.min_wavelength_m,
+                                        max_wavelength_m);
+    const AlignmentResult w = align_band_passed(
+        ref->second,
+        band_passed_profile(moving_m.subspan(c - half, 2 * half), spacing_m, o.min_wavelength_m, max_wavelength_m),
+        spacing_m, o.max_lag_m, max_wavelength_m);
     if (w.valid && w.correlation >= o.min_correlation) {
       centre.push_back(static_cast<double>(c));
       offset.push_back(w.offset_m);

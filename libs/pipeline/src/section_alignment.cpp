@@ -66,6 +66,7 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
   for (std::size_t p = 0; p < P; ++p) moving[p] = band_passed(profiles[p], pair_size(p));
   for (int round = 0; round < std::max(1, o.iterations); ++round) {
     std::map<std::size_t, BandPassedProfile> fixed;  // by pair size
+    if (round == 0) fixed.emplace(pair_size(reference_index), moving[reference_index]);  // the reference pass itself
     for (std::size_t p = 0; p < P; ++p) {
       auto [it, fresh] = fixed.try_emplace(pair_size(p));
       if (fresh) it->second = band_passed(reference, pair_size(p));
@@ -109,8 +110,10 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
   }
 
   // Residuals (step 4) in the aligned frame; offsets relative to the datum.
+  ReferenceWindows reference_windows;  // the reference's windows band-passed once for all passes
   for (std::size_t p = 0; p < P; ++p) {
-    out.residual_m[p] = align_profiles_windowed(reference, shifted_profile(profiles[p], h, offsets[p]), h, o.windowed);
+    out.residual_m[p] =
+        align_profiles_windowed(reference, shifted_profile(profiles[p], h, offsets[p]), h, o.windowed, reference_windows);
     out.passes[p].offset_m = ar[p].valid ? offsets[p] - out.datum_offset_m : offsets[p];
     out.passes[p].correlation = ar[p].correlation;
     out.passes[p].valid = ar[p].valid;

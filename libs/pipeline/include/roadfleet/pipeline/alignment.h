@@ -12,6 +12,7 @@
 // neighbours (sub-sample). offset = k* h: b(x + offset) matches a(x), i.e. subtract
 // `offset` from b's chainage to align it with a.
 #include <cstddef>
+#include <map>
 #include <span>
 #include <vector>
 
@@ -64,5 +65,17 @@ struct WindowedAlignmentOptions {
 
 std::vector<double> align_profiles_windowed(std::span<const double> reference_m, std::span<const double> moving_m,
                                             double spacing_m, const WindowedAlignmentOptions& options);
+
+/// The band-passed windows of one reference, kept between align_profiles_windowed calls
+/// against it with the same spacing and options (a section's passes, whose windows
+/// mostly fall on the same samples): by first sample. Start with an empty one.
+struct ReferenceWindows {
+  std::map<std::size_t, BandPassedProfile> by_first_sample;
+};
+
+/// The same result as above; reference windows band-passed before are taken from `windows`.
+std::vector<double> align_profiles_windowed(std::span<const double> reference_m, std::span<const double> moving_m,
+                                            double spacing_m, const WindowedAlignmentOptions& options,
+                                            ReferenceWindows& windows);
 
 }  // namespace roadfleet
