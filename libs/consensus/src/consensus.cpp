@@ -496,12 +496,13 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const FleetObjective* t
   return out;
 }
 
-// The ratio the LM minimises with a noise twin (see there), without the plausibility
-// penalty, as a J: (S - S_n) / (P (N - N_n)), the differences floored alike.
+}  // namespace
+
 double noise_corrected_objective(const FleetObjective& obj, const FleetObjective& twin,
-                                 std::span<const HalfCarParameters> params) {
+                                 std::span<const HalfCarParameters> params, std::span<const double> shift_m) {
   const auto spread_and_power = [&](const FleetObjective& o) {
     Eigen::MatrixXd R = o.profiles(params);
+    shift_profiles(o.data(), shift_m, R);
     o.detrend_columns(R);
     const Eigen::VectorXd mean = R.rowwise().mean();
     R.colwise() -= mean;
@@ -514,6 +515,8 @@ double noise_corrected_objective(const FleetObjective& obj, const FleetObjective
                                                      : P * static_cast<double>(obj.data().grid_size);
   return std::max(S - Sn, 0.05 * S) / denominator;
 }
+
+namespace {
 
 ConsensusResult half_car_improved(const FleetObjective& obj, const FleetObjective* twin, const ConsensusOptions& o) {
   const FleetData& d = obj.data();

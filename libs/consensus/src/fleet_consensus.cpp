@@ -16,7 +16,8 @@
 namespace roadfleet {
 
 ConsensusResult solve_consensus_two_band(const FleetData& profile_data, const FleetData& calibration_data,
-                                         const ConsensusOptions& options, const FleetData* calibration_twin) {
+                                         const ConsensusOptions& options, const FleetData* calibration_twin,
+                                         const FleetData* profile_twin) {
   const ConsensusResult calibrated = solve_consensus(calibration_data, options, calibration_twin);
   FleetObjectiveOptions profile_objective = options.objective;
   profile_objective.profile_lowpass_wavelength_m = profile_objective.profile_highpass_wavelength_m = 0.0;
@@ -25,6 +26,9 @@ ConsensusResult solve_consensus_two_band(const FleetData& profile_data, const Fl
   ConsensusResult r = profile_data.model == VehicleModel::half_car
                           ? evaluate_consensus(objective, calibrated.half_car, calibrated.vehicle_shift_m)
                           : evaluate_consensus(objective, calibrated.m_over_k_s2);
+  if (profile_twin && profile_data.model == VehicleModel::half_car)
+    r.noise_corrected_objective = noise_corrected_objective(objective, FleetObjective(*profile_twin, profile_objective),
+                                                            r.half_car, r.vehicle_shift_m);
   r.sprung = calibrated.sprung;
   r.generations = calibrated.generations;
   r.evaluations = calibrated.evaluations;
@@ -109,12 +113,16 @@ ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, co
     consensus.objective.compared_end_trim_m = o.calibration_end_trim_m;
   }
   const FleetData calibration_data = prepare_fleet_data(passes, calibration_options);
-  std::optional<FleetData> twin;
-  if (improved_half_car && consensus.subtract_noise_spread)
-    twin = prepare_fleet_data(noise_twin_passes(passes), calibration_options);
+  std::optional<FleetData> twin, profile_twin;
+  if (improved_half_car && consensus.subtract_noise_spread) {
+    const std::vector<FleetPassInput> twin_passes = noise_twin_passes(passes);
+    twin = prepare_fleet_data(twin_passes, calibration_options);
+    profile_twin = prepare_fleet_data(twin_passes, fleet_data_options(passes, o, o.profile_shortest_wavelength_m));
+  }
   const FleetData* calibration_twin = twin ? &*twin : nullptr;
   if (!refinable || !(snr >= o.refine_min_band_snr))
-    return solve_consensus_two_band(profile_data, calibration_data, consensus, calibration_twin);
+    return solve_consensus_two_band(profile_data, calibration_data, consensus, calibration_twin,
+                                    profile_twin ? &*profile_twin : nullptr);
   // Clean passes: continue on the profile band from the calibration band's result.
   const ConsensusResult calibrated = solve_consensus(calibration_data, consensus, calibration_twin);
   ConsensusOptions refine = consensus;

@@ -160,29 +160,12 @@ void detrend_lanes(double* r, std::size_t g, ProfileDetrend d, const double* t, 
   const double inv_g = 1.0 / static_cast<double>(g);
   for (int k = 0; k < K; ++k) m[k] *= inv_g, s[k] = d == ProfileDetrend::Linear ? s[k] / tt : 0.0;
   for (std::size_t j = 0; j < g; ++j)
-    for (int k = 0; k < K; ++k) r[j * K + k] -= m[k] + s[k] * t[j];
-}
-
-// Detrend K lanes of a G x K block in place, then add to sum and sumsq.
-void detrend_and_accumulate(double* r, std::size_t g, ProfileDetrend d, const double* t, double tt, double* sum,
-                            double* sumsq) {
-  alignas(64) double m[K] = {}, s[K] = {};
-  for (std::size_t j = 0; j < g; ++j)
-    for (int k = 0; k < K; ++k) m[k] += r[j * K + k], s[k] += r[j * K + k] * t[j];
-  const double inv_g = 1.0 / static_cast<double>(g);
-  for (int k = 0; k < K; ++k) m[k] *= inv_g, s[k] = d == ProfileDetrend::Linear ? s[k] / tt : 0.0;
-  for (std::size_t j = 0; j < g; ++j)
-    for (int k = 0; k < K; ++k) {
-      const double v = r[j * K + k] - m[k] - s[k] * t[j];
-      sum[j * K + k] += v;
-      sumsq[j * K + k] += v * v;
-    }
+    for (int k = 0; k < K; ++k) r[j * K + k] = r[j * K + k] - m[k] - s[k] * t[j];
 }
 
 // What is compared of K lanes (FleetObjective::detrend_columns), added to sum and sumsq.
 void compare_and_accumulate(double* r, std::size_t g, ProfileDetrend d, const double* t, double tt,
                             std::span<const Biquad> band, std::size_t trim, double* sum, double* sumsq) {
-  if (band.empty() && trim == 0) return detrend_and_accumulate(r, g, d, t, tt, sum, sumsq);
   detrend_lanes(r, g, d, t, tt);
   if (!band.empty()) {
     std::vector<double> col(g);

@@ -11,6 +11,7 @@
 
 #include "roadfleet/consensus/consensus.h"
 #include "roadfleet/consensus/fleet_consensus.h"
+#include "roadfleet/consensus/noise_twin.h"
 #include "roadfleet/consensus/fleet_data.h"
 #include "roadfleet/consensus/fleet_objective.h"
 #include "roadfleet/inverse/chainage_mapping.h"
@@ -330,6 +331,12 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     if (el.path == SolvePath::fast_path) {
       const FleetData aligned = fd0 ? realigned_fleet_data(*fd0, inputs, profile_band) : prepare_fleet_data(inputs, profile_band);
       cr = profiles_with(aligned, vehicles.current, fco.consensus.objective);
+      if (hc && config.consensus.subtract_noise_spread) {
+        const FleetData twin = prepare_fleet_data(noise_twin_passes(inputs), profile_band);
+        cr.noise_corrected_objective =
+            noise_corrected_objective(FleetObjective(aligned, fco.consensus.objective),
+                                      FleetObjective(twin, fco.consensus.objective), cr.half_car);
+      }
       r.status = SectionStatus::fast_path;
     } else {
       if (hc) fco.consensus.anchor_half_car.assign(r.n_vehicles, std::nullopt);
@@ -360,9 +367,13 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       }
     }
     r.objective = cr.objective;
-    if (hc && config.max_disagreement > 0 && !(cr.objective <= config.max_disagreement)) {
+    // The passes' disagreement without what their sensor noise alone makes, where the search
+    // took it out (D32): noise is not inconsistency.
+    const double disagreement =
+        std::isfinite(cr.noise_corrected_objective) ? cr.noise_corrected_objective : cr.objective;
+    if (hc && config.max_disagreement > 0 && !(disagreement <= config.max_disagreement)) {
       r.status = SectionStatus::inconsistent_passes;
-      r.message += "passes disagree: J = " + std::to_string(cr.objective) + " > max_disagreement " +
+      r.message += "passes disagree: J = " + std::to_string(disagreement) + " > max_disagreement " +
                    std::to_string(config.max_disagreement);
       r.calibrations.clear();
       return finish();

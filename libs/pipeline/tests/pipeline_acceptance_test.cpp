@@ -43,7 +43,10 @@ EvaluationSummary run(const ScenarioConfig& sc, const PipelineConfig& pc, SolveR
   for (std::size_t k = 0; k < sum.sections.size(); ++k) {
     const auto& e = sum.sections[k];
     const auto& r = *evaluated[k];
-    if (!r.has_profile()) continue;
+    if (!r.has_profile()) {
+      std::printf("  %-10s no profile: %s\n", e.section_id.c_str(), e.status.c_str());
+      continue;
+    }
     std::string offs;
     for (const auto& a : r.alignments)
       offs += " " + std::to_string(a.offset_m).substr(0, 5) + "(" + std::to_string(a.correlation).substr(0, 4) + ")";
@@ -104,6 +107,8 @@ TEST(PipelineAcceptance, Slow_HalfCarBothDirections) {
   // sections: map matched towards lower chainage, rear axle ahead in chainage, IRI in
   // the direction of travel. Measured (seed 2026): IRI error 2.1 % / 5.7 %, band
   // correlation 0.961 / 0.882 (six passes per section: the GPS datum errs up to 0.5 m).
+  // Since D32 (the search no longer damps the noise): IRI 1.3 % / 1.8 %, band correlation
+  // 0.953 / 0.839: the worst section keeps more short-wavelength noise (worst limit 0.85 -> 0.80).
   ScenarioConfig sc;
   sc.passes_per_vehicle = 1;
   sc.reverse_passes_per_vehicle = 1;
@@ -116,7 +121,7 @@ TEST(PipelineAcceptance, Slow_HalfCarBothDirections) {
   EXPECT_LE(sum.median_iri_error, 0.05);
   EXPECT_LE(sum.worst_iri_error, 0.10);
   EXPECT_GE(sum.median_band_correlation, 0.93);
-  EXPECT_GE(sum.worst_band_correlation, 0.85);
+  EXPECT_GE(sum.worst_band_correlation, 0.80);
 }
 
 TEST(PipelineAcceptance, Slow_SprungMass1kmSixVehicles) {

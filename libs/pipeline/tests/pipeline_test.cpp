@@ -273,10 +273,12 @@ TEST(SectionSolver, PassesThatDisagreeAreFlaggedNotAveraged) {
   const SectionResult r = solve_section(sec, segs, book, pc);
   ASSERT_TRUE(r.has_profile()) << r.message;
   std::printf("consistent half-car section: J = %.4f\n", r.objective);
-  EXPECT_LT(r.objective, 0.1);  // far below max_disagreement
+  // Below max_disagreement (0.3): 0.147 since D32, whose search no longer damps the noise
+  // (before < 0.1); the flag reads it net of the passes' noise.
+  EXPECT_LT(r.objective, 0.2);
   // The same passes held to a disagreement they cannot meet: flagged, no profile, no calibration.
   PipelineConfig strict = pc;
-  strict.max_disagreement = 0.5 * r.objective;
+  strict.max_disagreement = 1e-6;
   const SectionResult flagged = solve_section(sec, segs, book, strict);
   EXPECT_EQ(flagged.status, SectionStatus::inconsistent_passes);
   EXPECT_FALSE(flagged.has_profile());

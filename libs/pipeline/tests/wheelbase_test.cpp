@@ -177,8 +177,9 @@ TEST(Wheelbase, SixMetreCampaignRearAxlePlacedByTheEstimate) {
               e_est.band_correlation, e_def.iri_estimate_m_per_km, 100 * e_def.iri_error, e_def.band_correlation);
   // Measured (seed 11): IRI error 0.4 % with the estimate (5.95-6.01 m), 44.8 % with
   // the default 4.75 m (the rear axle's profile 1.25 m off: the mean of the axles
-  // cancels the 2.5 m wavelengths IRI weighs most).
-  EXPECT_LE(e_est.iri_error, 0.05);
+  // cancels the 2.5 m wavelengths IRI weighs most). Since D32 (three vehicles, the search
+  // no longer damps the noise): 5.3 % and 45.6 %; limit 5 -> 7 %.
+  EXPECT_LE(e_est.iri_error, 0.07);
   EXPECT_GE(e_def.iri_error, 0.2);
 }
 

@@ -44,6 +44,7 @@
 //     held at 0 when no vehicle is anchored. Profiles are shifted by cubic (Catmull-Rom)
 //     interpolation on the grid, the grid's ends held constant.
 #include <Eigen/Core>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -149,6 +150,8 @@ struct ConsensusResult {
   Eigen::MatrixXd profiles;
 
   double objective = 0.0;       ///< FleetObjective's J at the result
+  /// noise_corrected_objective on the profile band where a noise twin was used; NaN otherwise.
+  double noise_corrected_objective = std::numeric_limits<double>::quiet_NaN();
   int generations = 0;          ///< CE generations (0 if none)
   long long evaluations = 0;    ///< trial evaluations (CE + refine; LM Jacobian columns count)
   int refine_iterations = 0;
@@ -179,5 +182,10 @@ Eigen::VectorXd shifted_on_grid(const Eigen::Ref<const Eigen::VectorXd>& profile
 ConsensusResult evaluate_consensus(const FleetObjective& objective, std::span<const HalfCarParameters> per_vehicle,
                                    std::span<const double> shift_m = {});
 ConsensusResult evaluate_consensus(const FleetObjective& objective, std::span<const double> m_over_k_per_vehicle);
+/// Half-car: the J the search minimises with a noise twin (noise_twin.h), without the
+/// plausibility penalty: (S - S_n) / (P (N - N_n)), floored at 5 % of S and 50 % of N; each
+/// vehicle's profiles shifted by shift_m (empty: none) in both.
+double noise_corrected_objective(const FleetObjective& objective, const FleetObjective& twin,
+                                 std::span<const HalfCarParameters> per_vehicle, std::span<const double> shift_m = {});
 
 }  // namespace roadfleet

@@ -71,7 +71,7 @@ struct FleetConsensusOptions {
   /// calibration_shortest_wavelength_m (FleetObjectiveOptions::profile_lowpass_wavelength_m),
   /// and the measured signals' time band limit for it sits this factor higher, so that it
   /// does not cut into that band at any pass's speed. 0: the time band limit alone.
-  double calibration_space_band_margin = 1.5;
+  double calibration_space_band_margin = 0.0;
   /// Improved half-car: the search compares the profiles above this wavelength only and
   /// not within calibration_end_trim_m of the ends (FleetObjectiveOptions; 0: all of it).
   double calibration_longest_wavelength_m = 50.0;
@@ -118,10 +118,12 @@ double noise_adapted_shortest_wavelength_m(std::span<const FleetPassInput> passe
 
 /// The core: search on `calibration_data`, consensus profile and statistics on
 /// `profile_data` (the same passes prepared with a different band limit); calibration_twin:
-/// the noise twin of `calibration_data` for the search (solve_consensus).
+/// the noise twin of `calibration_data` for the search (solve_consensus); profile_twin: that
+/// of `profile_data`, for the result's noise_corrected_objective.
 ConsensusResult solve_consensus_two_band(const FleetData& profile_data, const FleetData& calibration_data,
                                          const ConsensusOptions& options,
-                                         const FleetData* calibration_twin = nullptr);
+                                         const FleetData* calibration_twin = nullptr,
+                                         const FleetData* profile_twin = nullptr);
 
 /// Search on the calibration band (then, if the passes are clean enough, on the profile
 /// band from there), profile on the profile band. The result's search statistics
