@@ -6,9 +6,8 @@
 // profile of a pass is the profile of the road plus the profile of the pass's sensor noise
 // n_p, through the trial's own noise gain. The spread of Eq. 33 therefore holds the noise's
 // spread, sum_p |n_p(theta) - mean n(theta)|^2, and a search that minimises it prefers
-// parameters that damp the short wavelengths where the inverse amplifies the noise: the
-// IRI comes out low (issue 12: with the noise removed, campaign seeds 193, 208, 217 and 225
-// move from +23, -21, -14, +102 % to -6, -11, -6, -6 %).
+// parameters that damp the short wavelengths where the inverse amplifies the noise, and the
+// IRI comes out low (docs/decisions.md D32).
 //
 // The twin of a pass keeps its chainage, speed and wheelbase and replaces each measured
 // signal by white Gaussian noise of the density of that signal's own noise floor
