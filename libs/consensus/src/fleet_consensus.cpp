@@ -14,14 +14,22 @@
 #include "roadfleet/signal/statistics.h"
 
 namespace roadfleet {
+namespace {
+
+// The objective options without the calibration's compared band (FleetObjectiveOptions):
+// the profile band's profiles are compared whole.
+FleetObjectiveOptions whole_profiles(FleetObjectiveOptions o) {
+  o.profile_lowpass_wavelength_m = o.profile_highpass_wavelength_m = o.compared_end_trim_m = 0.0;
+  return o;
+}
+
+}  // namespace
 
 ConsensusResult solve_consensus_two_band(const FleetData& profile_data, const FleetData& calibration_data,
                                          const ConsensusOptions& options, const FleetData* calibration_twin,
                                          const FleetData* profile_twin) {
   const ConsensusResult calibrated = solve_consensus(calibration_data, options, calibration_twin);
-  FleetObjectiveOptions profile_objective = options.objective;
-  profile_objective.profile_lowpass_wavelength_m = profile_objective.profile_highpass_wavelength_m = 0.0;
-  profile_objective.compared_end_trim_m = 0.0;
+  const FleetObjectiveOptions profile_objective = whole_profiles(options.objective);
   const FleetObjective objective(profile_data, profile_objective);
   ConsensusResult r = profile_data.model == VehicleModel::half_car
                           ? evaluate_consensus(objective, calibrated.half_car, calibrated.vehicle_shift_m)
@@ -92,8 +100,8 @@ double noise_adapted_shortest_wavelength_m(std::span<const FleetPassInput> passe
 }
 
 ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, const FleetConsensusOptions& o) {
-  const FleetData profile_data =
-      prepare_fleet_data(passes, fleet_data_options(passes, o, o.profile_shortest_wavelength_m));
+  const FleetDataOptions profile_options = fleet_data_options(passes, o, o.profile_shortest_wavelength_m);
+  const FleetData profile_data = prepare_fleet_data(passes, profile_options);
   const bool improved_half_car =
       profile_data.model == VehicleModel::half_car && o.consensus.mode == ConsensusMode::Improved;
   const bool refinable = improved_half_car && o.refine_min_band_snr > 0;
@@ -113,23 +121,23 @@ ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, co
     consensus.objective.compared_end_trim_m = o.calibration_end_trim_m;
   }
   const FleetData calibration_data = prepare_fleet_data(passes, calibration_options);
-  std::optional<FleetData> twin, profile_twin;
-  if (improved_half_car && consensus.subtract_noise_spread) {
-    const std::vector<FleetPassInput> twin_passes = noise_twin_passes(passes);
-    twin = prepare_fleet_data(twin_passes, calibration_options);
-    profile_twin = prepare_fleet_data(twin_passes, fleet_data_options(passes, o, o.profile_shortest_wavelength_m));
-  }
+  const bool twinned = improved_half_car && consensus.subtract_noise_spread;
+  const std::vector<FleetPassInput> twin_passes = twinned ? noise_twin_passes(passes) : std::vector<FleetPassInput>{};
+  std::optional<FleetData> twin;
+  if (twinned) twin = prepare_fleet_data(twin_passes, calibration_options);
   const FleetData* calibration_twin = twin ? &*twin : nullptr;
-  if (!refinable || !(snr >= o.refine_min_band_snr))
+  if (!refinable || !(snr >= o.refine_min_band_snr)) {
+    std::optional<FleetData> profile_twin;
+    if (twinned) profile_twin = prepare_fleet_data(twin_passes, profile_options);
     return solve_consensus_two_band(profile_data, calibration_data, consensus, calibration_twin,
                                     profile_twin ? &*profile_twin : nullptr);
+  }
   // Clean passes: continue on the profile band from the calibration band's result.
   const ConsensusResult calibrated = solve_consensus(calibration_data, consensus, calibration_twin);
   ConsensusOptions refine = consensus;
   refine.half_car_start.assign(calibrated.half_car.begin(), calibrated.half_car.end());
   refine.half_car_start_templates.clear();
-  refine.objective.profile_lowpass_wavelength_m = refine.objective.profile_highpass_wavelength_m = 0.0;
-  refine.objective.compared_end_trim_m = 0.0;
+  refine.objective = whole_profiles(refine.objective);
   ConsensusResult r = solve_consensus(profile_data, refine);
   r.generations += calibrated.generations;
   r.evaluations += calibrated.evaluations;
