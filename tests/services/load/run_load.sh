@@ -124,13 +124,17 @@ import csv, sys
 rows = [r for r in csv.DictReader(open(sys.argv[1])) if int(r["passes_accepted"]) >= 0]  # -1: no sample
 rate, duration, samples, vehicles = float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5])
 steady = max(duration / 3, vehicles / rate + 10)
-def at(t):  # last sample at or before t
+def at_or_before(t):  # last sample at or before t
     best = rows[0]
     for r in rows:
         if float(r["t_s"]) <= t: best = r
     return best
-a, b = at(steady), at(duration)
+def at_or_after(t):  # first sample at or after t (a sample taken late must not reach back into warm-up)
+    return next((r for r in rows if float(r["t_s"]) >= t), rows[-1])
+a, b = at_or_after(steady), at_or_before(duration)
 ta, tb = float(a["t_s"]), float(b["t_s"])
+if tb <= ta:
+    sys.exit(f"no steady window: first sample after t={steady:.0f} s is at {ta:.0f} s, last before the end at {tb:.0f} s")
 acc = (int(b["passes_accepted"]) - int(a["passes_accepted"])) / (tb - ta)
 ok = True
 print(f"rate: offered {rate:.2f} passes/s, accepted {acc:.2f} passes/s from t={ta:.0f} to {tb:.0f} s; "
