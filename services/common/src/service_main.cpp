@@ -251,4 +251,9 @@ void keep_freed_memory_for_reuse() {
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
 }
 
+std::size_t heap_in_use_bytes() {
+  const struct mallinfo2 m = mallinfo2();
+  return m.uordblks + m.hblkhd;
+}
+
 }  // namespace roadfleet::services

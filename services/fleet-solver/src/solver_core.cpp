@@ -14,6 +14,7 @@
 #include "roadfleet/pipeline/known_vehicles.h"
 #include "roadfleet/pipeline/wheelbase.h"
 #include "roadfleet/services/section_result_convert.h"
+#include "roadfleet/services/service_main.h"
 #include "roadfleet/sqlite/database.h"
 
 namespace roadfleet::services {
@@ -790,7 +791,7 @@ void SolverCore::solve_loop() {
     }
     lk.lock();
     in_flight_.erase(job->section_id);
-    --solves_busy_;
+    if (--solves_busy_ == 0) stats_.heap_between_solves_bytes = heap_in_use_bytes();
     cv_.notify_all();
   }
 }
@@ -1075,6 +1076,7 @@ std::vector<std::pair<std::string, double>> SolverStats::health_counters() const
           {"queued_bytes", d(queued_bytes)},
           {"revisions_learned", d(revisions_learned)},   {"revision_conflicts", d(revision_conflicts)},
           {"storage_errors", d(storage_errors)},         {"segments_in_window", d(segments_in_window)},
+          {"heap_between_solves_mib", d(heap_between_solves_bytes) / (1 << 20)},
           // timings (solver_core.h)
           {"convert_seconds_total", convert_seconds_total}, {"match_seconds_total", match_seconds_total},
           {"encode_seconds_total", encode_seconds_total},   {"commit_seconds_total", commit_seconds_total},

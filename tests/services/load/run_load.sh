@@ -11,10 +11,13 @@
 #     driven once, so per-vehicle state - calibrations, their DDS instances - is complete,
 #     and every section has more passes than the fleet-solver's max_section_passes, so its
 #     solves no longer grow); from there to the end of the release the
-#     VmRSS of the fleet-solver, the profile-store and each agent grows by <= 16 MiB, small
-#     against the pass data arriving meanwhile (printed: 16 bytes per sample, acceleration
-#     and pitch rate; ~47 MiB in the default run). The solver keeps no pass data in memory
-#     (docs/decisions.md D24).
+#     VmRSS of the profile-store and each agent, and the fleet-solver's heap in use between
+#     solves (health counter heap_between_solves_mib), grow by <= 16 MiB, small against the
+#     pass data arriving meanwhile (printed: 16 bytes per sample, acceleration and pitch
+#     rate; ~47 MiB in the default run). The solver keeps no pass data in memory (D24). Its
+#     VmRSS is printed, not checked: glibc keeps each solve thread's freed peak (a 32-pass
+#     consensus works in ~90 MiB), so it steps up whenever two solves first peak together,
+#     at any time of a run (CI: +24 MiB at t = 168 s of 240, with a flat heap).
 # Usage: run_load.sh --fleetctl F --solver S --store P --agents A --source-dir DIR
 #          [--vehicles 100] [--processes 4] [--rate 1] [--duration-s 240] [--keep]
 vehicles=100 processes=4 rate=1 duration=240
@@ -79,25 +82,27 @@ for k in $(seq 0 $((processes - 1))); do
   agent_pids+=($!); pids+=($!)
 done
 t0=$(date +%s.%N)
-echo "t_s,solver_rss_mib,store_rss_mib,agents_rss_mib,passes_accepted,queue_length" > "$work/rss.csv"
+echo "t_s,solver_rss_mib,store_rss_mib,agents_rss_mib,passes_accepted,queue_length,solver_heap_mib" > "$work/rss.csv"
 sample() {
-  local t now st acc q agents_rss=""
+  local t now st acc q heap agents_rss=""
   now=$(date +%s.%N); t=$(awk -v a="$t0" -v b="$now" 'BEGIN { printf "%.0f", b - a }')
   # A status snapshot can miss the solver's health sample under load: read it again (up
   # to 3 times) and leave a missing sample as -1, which the checks below skip.
   for _ in 1 2 3; do
     st=$("$fleetctl" status --json --timeout 2 2>/dev/null || echo '[]')
-    read -r acc q < <(python3 -c '
+    read -r acc q heap < <(python3 -c '
 import json, sys
 for s in json.loads(sys.argv[1]):
     if s.get("service_kind") == "fleet-solver":
-        c = s["counters"]; print(int(c.get("passes_accepted", -1)), int(c.get("queue_length", -1))); break
+        c = s["counters"]
+        print(int(c.get("passes_accepted", -1)), int(c.get("queue_length", -1)), "%.1f" % c.get("heap_between_solves_mib", -1))
+        break
 else:
-    print(-1, -1)' "$st")
+    print(-1, -1, -1)' "$st")
     [[ $acc != -1 ]] && break
   done
   for p in "${agent_pids[@]}"; do agents_rss+="$(rss "$p") "; done
-  echo "$t,$(rss "$solver_pid"),$(rss "$store_pid"),${agents_rss% },$acc,$q" | tee -a "$work/rss.csv"
+  echo "$t,$(rss "$solver_pid"),$(rss "$store_pid"),${agents_rss% },$acc,$q,$heap" | tee -a "$work/rss.csv"
 }
 running=1
 while [[ $running == 1 ]]; do
@@ -142,14 +147,16 @@ print(f"rate: offered {rate:.2f} passes/s, accepted {acc:.2f} passes/s from t={t
 ok &= acc >= 0.9 * rate and int(b["queue_length"]) <= rate * 10
 arrived = (int(b["passes_accepted"]) - int(a["passes_accepted"])) * samples * 16 / 2**20
 ds = float(b["solver_rss_mib"]) - float(a["solver_rss_mib"])
+dh = float(b["solver_heap_mib"]) - float(a["solver_heap_mib"])
 dp = float(b["store_rss_mib"]) - float(a["store_rss_mib"])
 dag = [float(y) - float(x) for x, y in zip(a["agents_rss_mib"].split(), b["agents_rss_mib"].split())]
-print(f"memory from t={ta:.0f} to {tb:.0f} s: fleet-solver {float(a['solver_rss_mib']):.1f} -> "
-      f"{float(b['solver_rss_mib']):.1f} MiB ({ds:+.1f}), profile-store "
+print(f"memory from t={ta:.0f} to {tb:.0f} s: fleet-solver heap between solves {float(a['solver_heap_mib']):.1f} -> "
+      f"{float(b['solver_heap_mib']):.1f} MiB ({dh:+.1f}; VmRSS {float(a['solver_rss_mib']):.1f} -> "
+      f"{float(b['solver_rss_mib']):.1f} MiB, {ds:+.1f}, not checked), profile-store "
       f"{float(a['store_rss_mib']):.1f} -> {float(b['store_rss_mib']):.1f} MiB ({dp:+.1f}), agents "
       + ", ".join(f"{d:+.1f}" for d in dag) + f" MiB; pass data arrived meanwhile {arrived:.1f} MiB; bound +16 MiB each")
 print("agents from t=%.0f to %.0f s: " % (ta, tb) + ", ".join(f"{x} -> {y}" for x, y in zip(a["agents_rss_mib"].split(), b["agents_rss_mib"].split())) + " MiB")
-ok &= ds <= 16 and dp <= 16 and all(d <= 16 for d in dag)
+ok &= float(a["solver_heap_mib"]) > 0 and dh <= 16 and dp <= 16 and all(d <= 16 for d in dag)
 sys.exit(0 if ok else 1)
 PY
 kill -TERM "$solver_pid" "$store_pid"; wait "$solver_pid" "$store_pid" || fail "a service did not exit cleanly"

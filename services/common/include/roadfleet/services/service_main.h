@@ -70,6 +70,11 @@ void set_log_level(const std::string& level);
 /// the inverse's time (libs/inverse/bench: 5000-sample half-car 370 us -> 163 us).
 void keep_freed_memory_for_reuse();
 
+/// Heap in use by the process's live allocations, all arenas (glibc mallinfo2: small
+/// blocks in use plus mmapped ones). Unlike VmRSS it does not keep the peaks that
+/// keep_freed_memory_for_reuse holds on to, so it is what a leak check reads.
+std::size_t heap_in_use_bytes();
+
 /// Publishes fleet::Health for one service every `period` (own thread) and on demand.
 /// Counters are set from any thread. The destructor publishes state "stopping".
 class HealthPublisher {

@@ -169,11 +169,16 @@ struct SolverStats {
   std::uint64_t fast_path_solves = 0;  ///< solves on the calibrated fast path (also in solves)
   double fast_path_seconds_total = 0.0;
   std::size_t peak_solves_in_flight = 0;  ///< most sections solved at the same time (not a health counter)
+  /// Heap in use (heap_in_use_bytes, service_main.h) when the last solve that left no other
+  /// solve running ended: the solver's retained memory, without a solve's working set
+  /// (tens of MiB) and without the freed peaks that VmRSS keeps (0: no solve yet).
+  std::size_t heap_between_solves_bytes = 0;
   /// fleet/health counters: passes_received, passes_accepted, passes_rejected,
   /// passes_duplicate, chunks_received, sections_solved, sections_with_data,
   /// solve_seconds_total, queue_length, partial_passes, chunks_oversized, chunks_refused,
   /// partial_passes_expired, passes_conflicting, resolves_refused, partial_bytes, queued_bytes,
-  /// revisions_learned, revision_conflicts, storage_errors, segments_in_window; the timings
+  /// revisions_learned, revision_conflicts, storage_errors, segments_in_window,
+  /// heap_between_solves_mib; the timings
   /// convert_seconds_total, match_seconds_total, encode_seconds_total, commit_seconds_total,
   /// commits, load_seconds_total, fast_path_solves, fast_path_seconds_total.
   std::vector<std::pair<std::string, double>> health_counters() const;
