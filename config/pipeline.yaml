@@ -15,6 +15,8 @@ vehicle_shift_min_band_snr: 50   # half-car search also shifts each vehicle's pr
 calibration_space_band_margin: 0   # 1.5: half-car search cuts the calibration band in space on the grid, the time band limit this much wider (D32; off: on seeds 251-280 it let mixed fleets amplify)
 calibration_longest_wavelength_m: 50  # ... and high-passed at this wavelength: integration drift is not disagreement (D32; 0: off)
 calibration_end_trim_m: 10            # ... and not compared this close to the grid's ends (D32)
+calibration_band_edges_m: []          # ... and J averaged over the bands between these wavelengths, each normalised by its own power (D34) ...
+calibration_bands_min_vehicles: 6     # ... where the section has this many vehicles and its passes' band SNR at 1 m is >= 3
 calibration_refine_min_band_snr: 0   # 50: half-car search continued on the 1 m band where the passes are this clean (D22); off: on held-out seeds it helps mixed fleets, hurts near-nominal ones
 settle_time_s: 0.3            # leading inverse samples discarded (unknown initial state)
 drift_cutoff_wavelength_m: 100.0  # remove_drift high-pass: gain 0.9999 at 30 m, keeps the IRI band 1.3-30 m

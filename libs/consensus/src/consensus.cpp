@@ -315,33 +315,60 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const FleetObjective* t
         sum += plausibility_residuals(th.segment<NG>(NB * map.slot[v]), map.L[v], map.ms, plausible).squaredNorm();
     return P * sum;
   };
-  // Spread residuals of one objective at th (R <- R - mean), returns |E|^2.
-  const auto spread = [&](const FleetObjective& o, Eigen::MatrixXd& R, Eigen::VectorXd& mu) {
-    R = o.profiles(params);
+  // With compared bands (FleetObjectiveOptions::band_edges_m) everything below is per band
+  // b, J = sum_b w_b S_b with w_b = 1 / (B N_b): a linear filter commutes with the spread,
+  // so band b's residuals and derivatives are the band-pass of the whole ones.
+  const std::size_t B = obj.band_count();
+  const auto in_band = [&](const Eigen::MatrixXd& x, std::size_t b, Eigen::MatrixXd& tmp) -> const Eigen::MatrixXd& {
+    if (!obj.splits_bands()) return x;
+    tmp = obj.compared_band(x, b);
+    return tmp;
+  };
+  // Spread residuals of one objective at th per band (E_b = R_b - mean_b); S_b = |E_b|^2.
+  const auto spread = [&](const FleetObjective& o, std::vector<Eigen::MatrixXd>& E, std::vector<Eigen::VectorXd>& mu,
+                          std::vector<double>& S) {
+    Eigen::MatrixXd R = o.profiles(params);
     if (shifts) shift_profiles(d, shift, R);
     o.detrend_columns(R);
     ++out.evaluations;
-    mu = R.rowwise().mean();
-    R.colwise() -= mu;
-    return R.squaredNorm();
+    E.resize(B), mu.resize(B), S.resize(B);
+    for (std::size_t b = 0; b < B; ++b) {
+      E[b] = o.splits_bands() ? o.compared_band(R, b) : std::move(R);
+      mu[b] = E[b].rowwise().mean();
+      E[b].colwise() -= mu[b];
+      S[b] = E[b].squaredNorm();
+    }
   };
   struct Residuals {
-    Eigen::MatrixXd E, En;      // data and twin spread residuals
-    Eigen::VectorXd mean, mean_n;
-    double N = 1.0;             // the normaliser in use: max(N - N_n, N / 2), or 1
-    void swap(Residuals& o) { E.swap(o.E), En.swap(o.En), mean.swap(o.mean), mean_n.swap(o.mean_n), std::swap(N, o.N); }
+    std::vector<Eigen::MatrixXd> E, En;      // data and twin spread residuals per band
+    std::vector<Eigen::VectorXd> mean, mean_n;
+    // Per band: w_b = 1 / (B N_b) with N_b the normaliser in use (max(N - N_n, N / 2), or 1),
+    // and ratio_b = S_b / N_b (S_b net of the twin's).
+    std::vector<double> w, ratio;
+    void swap(Residuals& o) {
+      E.swap(o.E), En.swap(o.En), mean.swap(o.mean), mean_n.swap(o.mean_n), w.swap(o.w), ratio.swap(o.ratio);
+    }
   };
+  std::vector<double> Sd, Sn;
   auto residual = [&](const Eigen::VectorXd& th, Residuals& r) {
     map.to_params(th.data(), params.data());
     shifts_of(th);
-    double Sv = spread(obj, r.E, r.mean), Nv = r.mean.squaredNorm();
-    if (twin) {
-      const double Sn = spread(*twin, r.En, r.mean_n), Nn = r.mean_n.squaredNorm();
-      Sv = std::max(Sv - Sn, 0.05 * Sv);
-      Nv = std::max(Nv - Nn, 0.5 * Nv);
+    spread(obj, r.E, r.mean, Sd);
+    if (twin) spread(*twin, r.En, r.mean_n, Sn);
+    r.w.assign(B, 0.0), r.ratio.assign(B, 0.0);
+    double cost = 0.0;
+    for (std::size_t b = 0; b < B; ++b) {
+      double Sv = Sd[b], Nv = r.mean[b].squaredNorm();
+      if (twin) {
+        Sv = std::max(Sv - Sn[b], 0.05 * Sv);
+        Nv = std::max(Nv - r.mean_n[b].squaredNorm(), 0.5 * Nv);
+      }
+      const double N = normalised ? Nv : 1.0;
+      r.w[b] = 1.0 / (static_cast<double>(B) * N);
+      r.ratio[b] = Sv / N;
+      cost += Sv * r.w[b];
     }
-    r.N = normalised ? Nv : 1.0;
-    return Sv / r.N + penalty(th);
+    return cost + penalty(th);
   };
   Residuals cur, trial;
   double S = residual(x, cur);
@@ -350,7 +377,8 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const FleetObjective* t
   std::vector<double> bf(Gs * FleetObjective::kLanes), br(Gs * FleetObjective::kLanes);
   Eigen::MatrixXd A(n, n);
   Eigen::VectorXd g(n);
-  std::vector<Eigen::MatrixXd> M(V), Mn(V);
+  std::vector<Eigen::MatrixXd> M(V), Mn(V), Mb(V);
+  Eigen::MatrixXd band_tmp, band_tmp_n;
   // The two profiles' derivatives of pass pi (Dax, G x NB each, detrended) by forward
   // differences of the lanes (0 = base, 1..NG = perturbed groups, in blocks of kLanes).
   std::array<HalfCarParameters, NG + 1> lanes;
@@ -411,47 +439,50 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const FleetObjective* t
         if (d.passes[pi].vehicle != v) continue;
         pass_derivatives(obj, pi, shift[v]);
         for (int axle = 0; axle < 2; ++axle) {
-          const auto& D = Dax[axle];
           const auto col = static_cast<Eigen::Index>(2 * pi + axle);
-          A.block(NB * s, NB * s, NB, NB) += D.transpose() * D;
-          g.segment(NB * s, NB) += D.transpose() * cur.E.col(col);
-          M[v] += D;
+          for (std::size_t b = 0; b < B; ++b) {
+            const Eigen::MatrixXd& D = in_band(Dax[axle], b, band_tmp);
+            A.block(NB * s, NB * s, NB, NB) += cur.w[b] * (D.transpose() * D);
+            g.segment(NB * s, NB) += cur.w[b] * (D.transpose() * cur.E[b].col(col));
+          }
+          M[v] += Dax[axle];
         }
         if (!twin) continue;
         pass_derivatives(*twin, pi, shift[v]);
         for (int axle = 0; axle < 2; ++axle) {
           const auto col = static_cast<Eigen::Index>(2 * pi + axle);
-          g.segment(NB * s, NB) -= Dax[axle].transpose() * cur.En.col(col);
+          for (std::size_t b = 0; b < B; ++b)
+            g.segment(NB * s, NB) -= cur.w[b] * (in_band(Dax[axle], b, band_tmp).transpose() * cur.En[b].col(col));
           Mn[v] += Dax[axle];
         }
       }
     }
-    for (std::size_t v = 0; v < V; ++v) {
-      if (map.slot[v] < 0) continue;
-      for (std::size_t w = 0; w < V; ++w) {
-        if (map.slot[w] < 0) continue;
-        A.block(NB * map.slot[v], NB * map.slot[w], NB, NB) -= M[v].transpose() * M[w] / P;
-      }
-    }
-    if (normalised) {  // S / N = current ratio; g <- g - (S/N) M^T mean / P (and the twin's off it)
-      const double ratio = S - penalty(x);
+    for (std::size_t b = 0; b < B; ++b) {
+      for (std::size_t v = 0; v < V; ++v)
+        if (map.slot[v] >= 0) Mb[v] = in_band(M[v], b, band_tmp);
       for (std::size_t v = 0; v < V; ++v) {
         if (map.slot[v] < 0) continue;
-        Eigen::VectorXd dN = M[v].transpose() * cur.mean;
-        if (twin) dN -= Mn[v].transpose() * cur.mean_n;
-        g.segment(NB * map.slot[v], NB) -= ratio * dN / P;
+        for (std::size_t w = 0; w < V; ++w) {
+          if (map.slot[w] < 0) continue;
+          A.block(NB * map.slot[v], NB * map.slot[w], NB, NB) -= cur.w[b] * (Mb[v].transpose() * Mb[w]) / P;
+        }
+      }
+      if (!normalised) continue;
+      // w_b S_b / N_b: g <- g - w_b (S_b / N_b) M_b^T mean_b / P (and the twin's off it)
+      for (std::size_t v = 0; v < V; ++v) {
+        if (map.slot[v] < 0) continue;
+        Eigen::VectorXd dN = Mb[v].transpose() * cur.mean[b];
+        if (twin) dN -= in_band(Mn[v], b, band_tmp_n).transpose() * cur.mean_n[b];
+        g.segment(NB * map.slot[v], NB) -= cur.w[b] * cur.ratio[b] * dN / P;
       }
     }
     if (plausible.weight > 0) {
-      // A and g are those of the spread (the 1 / N of S / N factored out): the penalty's
-      // Gauss-Newton terms enter times N.
-      const double N = cur.N;
       for (std::size_t v = 0; v < V; ++v) {
         const int sl = map.slot[v];
         if (sl < 0) continue;
         const PlausibilityTerm t = plausibility_term(x.segment<NG>(NB * sl), map.L[v], map.ms, plausible);
-        A.block<NG, NG>(NB * sl, NB * sl) += N * P * t.J.transpose() * t.J;
-        g.segment<NG>(NB * sl) += N * P * t.J.transpose() * t.r;
+        A.block<NG, NG>(NB * sl, NB * sl) += P * t.J.transpose() * t.J;
+        g.segment<NG>(NB * sl) += P * t.J.transpose() * t.r;
       }
     }
     bool accepted = false;
@@ -500,20 +531,31 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const FleetObjective* t
 
 double noise_corrected_objective(const FleetObjective& obj, const FleetObjective& twin,
                                  std::span<const HalfCarParameters> params, std::span<const double> shift_m) {
+  // Per compared band (FleetObjectiveOptions::band_edges_m): spread and mean power.
   const auto spread_and_power = [&](const FleetObjective& o) {
     Eigen::MatrixXd R = o.profiles(params);
     shift_profiles(o.data(), shift_m, R);
     o.detrend_columns(R);
-    const Eigen::VectorXd mean = R.rowwise().mean();
-    R.colwise() -= mean;
-    return std::pair{R.squaredNorm(), mean.squaredNorm()};
+    std::vector<std::pair<double, double>> out;
+    for (std::size_t b = 0; b < o.band_count(); ++b) {
+      Eigen::MatrixXd Rb = o.compared_band(R, b);
+      const Eigen::VectorXd mean = Rb.rowwise().mean();
+      Rb.colwise() -= mean;
+      out.emplace_back(Rb.squaredNorm(), mean.squaredNorm());
+    }
+    return out;
   };
-  const auto [S, N] = spread_and_power(obj);
-  const auto [Sn, Nn] = spread_and_power(twin);
+  const auto data = spread_and_power(obj), noise = spread_and_power(twin);
   const double P = static_cast<double>(obj.data().profile_count());
-  const double denominator = obj.options().normalise ? P * std::max(N - Nn, 0.5 * N)
-                                                     : P * static_cast<double>(obj.data().grid_size);
-  return std::max(S - Sn, 0.05 * S) / denominator;
+  double cost = 0.0;
+  for (std::size_t b = 0; b < data.size(); ++b) {
+    const auto [S, N] = data[b];
+    const auto [Sn, Nn] = noise[b];
+    const double denominator = obj.options().normalise ? P * std::max(N - Nn, 0.5 * N)
+                                                       : P * static_cast<double>(obj.data().grid_size);
+    cost += std::max(S - Sn, 0.05 * S) / denominator / static_cast<double>(data.size());
+  }
+  return cost;
 }
 
 namespace {

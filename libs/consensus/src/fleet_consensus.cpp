@@ -20,6 +20,7 @@ namespace {
 // the profile band's profiles are compared whole.
 FleetObjectiveOptions whole_profiles(FleetObjectiveOptions o) {
   o.profile_lowpass_wavelength_m = o.profile_highpass_wavelength_m = o.compared_end_trim_m = 0.0;
+  o.band_edges_m.clear();
   return o;
 }
 
@@ -107,6 +108,10 @@ ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, co
   const bool refinable = improved_half_car && o.refine_min_band_snr > 0;
   const bool shift_gated = improved_half_car && o.consensus.search_vehicle_shift && o.shift_min_band_snr > 0;
   const double snr = refinable || shift_gated ? median_band_snr(passes, o.profile_shortest_wavelength_m) : 0.0;
+  // The per-band objective's gate (calibration_band_edges_m), read at 1 m as D28's criterion.
+  const bool banded = improved_half_car && o.calibration_band_edges_m.size() >= 2 &&
+                      profile_data.vehicle_count() >= o.calibration_bands_min_vehicles &&
+                      median_band_snr(passes, 1.0) >= kCleanBandMinSnr;
   ConsensusOptions consensus = o.consensus;
   if (shift_gated && !(snr >= o.shift_min_band_snr)) consensus.search_vehicle_shift = false;
   if (!(o.calibration_shortest_wavelength_m > 0) ||
@@ -119,6 +124,7 @@ ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, co
   if (improved_half_car) {
     consensus.objective.profile_highpass_wavelength_m = o.calibration_longest_wavelength_m;
     consensus.objective.compared_end_trim_m = o.calibration_end_trim_m;
+    if (banded) consensus.objective.band_edges_m = o.calibration_band_edges_m;
   }
   const FleetData calibration_data = prepare_fleet_data(passes, calibration_options);
   const bool twinned = improved_half_car && consensus.subtract_noise_spread;

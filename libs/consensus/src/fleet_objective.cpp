@@ -109,8 +109,9 @@ void half_car_kernel(const BodyKinematics& body, NewmarkConstants nm, const Lane
 
 // Per-thread accumulators for one block of K trials: G x K each, lane-minor.
 struct Workspace {
-  std::vector<double> front, rear, sum, sumsq;
-  explicit Workspace(std::size_t g) : front(g * K), rear(g * K), sum(g * K), sumsq(g * K) {}
+  std::vector<double> front, rear, sum, sumsq;  // sum, sumsq: one G x K block per band
+  Workspace(std::size_t g, std::size_t bands)
+      : front(g * K), rear(g * K), sum(g * K * bands), sumsq(g * K * bands) {}
 };
 
 }  // namespace
@@ -126,6 +127,17 @@ FleetObjective::FleetObjective(const FleetData& data, FleetObjectiveOptions opti
     for (const Biquad& b : butterworth_highpass(2, 1.0 / options_.profile_highpass_wavelength_m, fs)) band_.push_back(b);
   trim_ = static_cast<std::size_t>(std::floor(std::max(options_.compared_end_trim_m, 0.0) / data.spacing_m));
   if (2 * trim_ + 2 > g) throw std::invalid_argument("FleetObjective: compared_end_trim_m leaves fewer than 2 grid points");
+  const auto& e = options_.band_edges_m;
+  if (e.size() == 1 || !std::is_sorted(e.begin(), e.end()) || std::adjacent_find(e.begin(), e.end()) != e.end() ||
+      (!e.empty() && !(e.front() > 2 * data.spacing_m)))
+    throw std::invalid_argument("FleetObjective: band_edges_m needs >= 2 increasing wavelengths above 2 grid spacings");
+  for (std::size_t b = 0; b + 1 < e.size(); ++b) {
+    std::vector<Biquad> s = butterworth_highpass(2, 1.0 / e[b + 1], fs);
+    if (b > 0)
+      for (const Biquad& q : butterworth_lowpass(2, 1.0 / e[b], fs)) s.push_back(q);
+    split_.push_back(std::move(s));
+    step_.push_back(b == 0 ? 1 : std::max<std::size_t>(1, static_cast<std::size_t>(e[b] / (4 * data.spacing_m))));
+  }
   centred_index_.resize(g);
   const double mid = 0.5 * static_cast<double>(g - 1);
   for (std::size_t j = 0; j < g; ++j) {
@@ -138,18 +150,25 @@ namespace {
 
 // Eq. 32-33 for the block's trials from the accumulated sums: J = spread / (P · power),
 // spread = sum_j (sum r^2 - (sum r)^2 / P), power = sum_j (sum r / P)^2; unnormalised:
-// spread / (P · G).
-void write_costs(const Workspace& ws, std::size_t G, double P, bool normalise, std::span<double> cost) {
-  alignas(64) double spread[K] = {}, power[K] = {};
-  for (std::size_t j = 0; j < G; ++j)
-    for (int k = 0; k < K; ++k) {
-      const double s = ws.sum[j * K + k];
-      spread[k] += ws.sumsq[j * K + k] - s * s / P;
-      power[k] += s * s / (P * P);
-    }
-  for (std::size_t k = 0; k < cost.size(); ++k)
-    cost[k] = normalise ? std::max(spread[k], 0.0) / (P * power[k])
-                        : std::max(spread[k], 0.0) / (P * static_cast<double>(G));
+// spread / (P · G). With several bands, the mean of the bands' J.
+void write_costs(const Workspace& ws, std::size_t G, std::size_t bands, double P, bool normalise,
+                 std::span<double> cost) {
+  std::fill(cost.begin(), cost.end(), 0.0);
+  for (std::size_t b = 0; b < bands; ++b) {
+    const double* sum = ws.sum.data() + b * G * K;
+    const double* sumsq = ws.sumsq.data() + b * G * K;
+    alignas(64) double spread[K] = {}, power[K] = {};
+    for (std::size_t j = 0; j < G; ++j)
+      for (int k = 0; k < K; ++k) {
+        const double s = sum[j * K + k];
+        spread[k] += sumsq[j * K + k] - s * s / P;
+        power[k] += s * s / (P * P);
+      }
+    for (std::size_t k = 0; k < cost.size(); ++k)
+      cost[k] += (normalise ? std::max(spread[k], 0.0) / (P * power[k])
+                            : std::max(spread[k], 0.0) / (P * static_cast<double>(G))) /
+                 static_cast<double>(bands);
+  }
 }
 
 // Detrend K lanes of a G x K block in place.
@@ -165,7 +184,8 @@ void detrend_lanes(double* r, std::size_t g, ProfileDetrend d, const double* t, 
 
 // What is compared of K lanes (FleetObjective::detrend_columns), added to sum and sumsq.
 void compare_and_accumulate(double* r, std::size_t g, ProfileDetrend d, const double* t, double tt,
-                            std::span<const Biquad> band, std::size_t trim, double* sum, double* sumsq) {
+                            std::span<const Biquad> band, std::span<const std::vector<Biquad>> split,
+                            std::span<const std::size_t> step, std::size_t trim, double* sum, double* sumsq) {
   detrend_lanes(r, g, d, t, tt);
   if (!band.empty()) {
     std::vector<double> col(g);
@@ -175,12 +195,25 @@ void compare_and_accumulate(double* r, std::size_t g, ProfileDetrend d, const do
       for (std::size_t j = 0; j < g; ++j) r[j * K + k] = y[j];
     }
   }
-  for (std::size_t j = trim; j < g - trim; ++j)
-    for (int k = 0; k < K; ++k) {
-      const double v = r[j * K + k];
-      sum[j * K + k] += v;
-      sumsq[j * K + k] += v * v;
-    }
+  const auto accumulate = [&](const double* x, double* s, double* s2, std::size_t every) {
+    for (std::size_t j = trim; j < g - trim; j += every)
+      for (int k = 0; k < K; ++k) {
+        const double v = x[j * K + k];
+        s[j * K + k] += v;
+        s2[j * K + k] += v * v;
+      }
+  };
+  if (split.empty()) return accumulate(r, sum, sumsq, 1);
+  std::vector<std::vector<double>> cols(K, std::vector<double>(g));
+  for (int k = 0; k < K; ++k)
+    for (std::size_t j = 0; j < g; ++j) cols[k][j] = r[j * K + k];
+  std::vector<double> lanes(g * K);
+  for (std::size_t b = 0; b < split.size(); ++b) {
+    const auto y = filtfilt_each(split[b], cols);  // the lanes' recursions overlap
+    for (int k = 0; k < K; ++k)
+      for (std::size_t j = 0; j < g; ++j) lanes[j * K + k] = y[k][j];
+    accumulate(lanes.data(), sum + b * g * K, sumsq + b * g * K, step[b]);
+  }
 }
 
 }  // namespace
@@ -191,7 +224,7 @@ void FleetObjective::run_blocks(std::size_t trials, const Block& block) const {
   unsigned threads = options_.threads ? options_.threads : std::max(1u, std::thread::hardware_concurrency());
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, blocks));
   auto work = [&](unsigned t) {
-    Workspace ws(data_->grid_size);
+    Workspace ws(data_->grid_size, band_count());
     // contiguous block ranges per thread
     const std::size_t b0 = blocks * t / threads, b1 = blocks * (t + 1) / threads;
     for (std::size_t b = b0; b < b1; ++b) block(b, ws);
@@ -234,10 +267,10 @@ void FleetObjective::evaluate(std::span<const HalfCarParameters> params, std::sp
                       p.rear_events.data(), p.rear_events.data() + p.rear_events.size(), ws.front.data(),
                       ws.rear.data());
       for (double* r : {ws.front.data(), ws.rear.data()})
-        compare_and_accumulate(r, G, options_.detrend, centred_index_.data(), centred_index_sq_, band_, trim_,
+        compare_and_accumulate(r, G, options_.detrend, centred_index_.data(), centred_index_sq_, band_, split_, step_, trim_,
                                ws.sum.data(), ws.sumsq.data());
     }
-    write_costs(ws, G, P, options_.normalise, cost.subspan(t0, nt));
+    write_costs(ws, G, band_count(), P, options_.normalise, cost.subspan(t0, nt));
   });
 }
 
@@ -260,10 +293,10 @@ void FleetObjective::evaluate(std::span<const double> m_over_k, std::span<double
       double* r = ws.front.data();
       for (std::size_t j = 0; j < G; ++j)
         for (int k = 0; k < K; ++k) r[j * K + k] = x[j] + c[k] * a[j];  // Eq. 16
-      compare_and_accumulate(r, G, options_.detrend, centred_index_.data(), centred_index_sq_, band_, trim_,
+      compare_and_accumulate(r, G, options_.detrend, centred_index_.data(), centred_index_sq_, band_, split_, step_, trim_,
                              ws.sum.data(), ws.sumsq.data());
     }
-    write_costs(ws, G, P, options_.normalise, cost.subspan(t0, nt));
+    write_costs(ws, G, band_count(), P, options_.normalise, cost.subspan(t0, nt));
   });
 }
 
@@ -335,23 +368,48 @@ void FleetObjective::detrend_columns(Eigen::MatrixXd& r) const {
   }
   if (band_.empty() && trim_ == 0) return;
   const auto trim = static_cast<Eigen::Index>(trim_);
+  if (!band_.empty()) {  // filtfilt_each: filtfilt's values, the columns' recursions overlapped
+    std::vector<std::vector<double>> cols(static_cast<std::size_t>(r.cols()));
+    for (Eigen::Index p = 0; p < r.cols(); ++p)
+      cols[static_cast<std::size_t>(p)].assign(r.col(p).data(), r.col(p).data() + r.rows());
+    const auto y = filtfilt_each(band_, cols);
+    for (Eigen::Index p = 0; p < r.cols(); ++p)
+      r.col(p) = Eigen::Map<const Eigen::VectorXd>(y[static_cast<std::size_t>(p)].data(), r.rows());
+  }
+  if (!split_.empty()) return;  // compared_band leaves the ends out after its own filter
   for (Eigen::Index p = 0; p < r.cols(); ++p) {
-    if (!band_.empty()) {
-      const std::vector<double> y = filtfilt(band_, std::span<const double>(r.col(p).data(), r.rows()));
-      r.col(p) = Eigen::Map<const Eigen::VectorXd>(y.data(), r.rows());
-    }
     r.col(p).head(trim).setZero();
     r.col(p).tail(trim).setZero();
   }
 }
 
+Eigen::MatrixXd FleetObjective::compared_band(const Eigen::MatrixXd& r, std::size_t b) const {
+  if (split_.empty()) return r;
+  if (b >= split_.size()) throw std::invalid_argument("FleetObjective::compared_band: no such band");
+  const auto G = static_cast<std::size_t>(r.rows()), step = step_[b];
+  const std::size_t n = (G - 2 * trim_ + step - 1) / step;  // j = trim, trim + step, ... < G - trim
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(n), r.cols());
+  std::vector<std::vector<double>> cols(static_cast<std::size_t>(r.cols()));
+  for (Eigen::Index p = 0; p < r.cols(); ++p) cols[static_cast<std::size_t>(p)].assign(r.col(p).data(), r.col(p).data() + G);
+  const auto y = filtfilt_each(split_[b], cols);  // the columns' recursions overlap
+  for (Eigen::Index p = 0; p < r.cols(); ++p)
+    for (std::size_t i = 0; i < n; ++i) out(static_cast<Eigen::Index>(i), p) = y[static_cast<std::size_t>(p)][trim_ + i * step];
+  return out;
+}
+
 double FleetObjective::cost_of_profiles(Eigen::MatrixXd r) const {
   const auto G = r.rows(), P = r.cols();
   detrend_columns(r);
-  const Eigen::VectorXd mean = r.rowwise().mean();
-  const double spread = (r.colwise() - mean).squaredNorm();
-  return options_.normalise ? spread / (static_cast<double>(P) * mean.squaredNorm())
-                            : spread / static_cast<double>(P * G);
+  const auto B = static_cast<double>(band_count());
+  double cost = 0.0;
+  for (std::size_t b = 0; b < band_count(); ++b) {
+    const Eigen::MatrixXd rb = compared_band(r, b);
+    const Eigen::VectorXd mean = rb.rowwise().mean();
+    const double spread = (rb.colwise() - mean).squaredNorm();
+    cost += (options_.normalise ? spread / (static_cast<double>(P) * mean.squaredNorm())
+                                : spread / static_cast<double>(P * G)) / B;
+  }
+  return cost;
 }
 
 }  // namespace roadfleet

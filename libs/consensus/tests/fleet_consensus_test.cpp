@@ -101,6 +101,42 @@ TEST(FleetObjective, ComparedBandMakesTheFleetAgreeAtTheTruth) {
   EXPECT_NEAR(compared.cost_of_profiles(compared.profiles(fleet)), j_ends, 1e-9 * j_time);
 }
 
+// Per-band normalisation (FleetObjectiveOptions::band_edges_m, D34). The Table 4 fleet at
+// SNR 30 with the true parameters; then every profile's content shorter than 3 m damped by
+// 30 % alike, as parameters that damp that band in every vehicle would. One ratio S / N
+// rewards it (the short band's spread is large against its share of N); the mean of the
+// bands' ratios barely moves.
+TEST(FleetObjective, PerBandRatiosDoNotRewardDampingABandInEveryProfile) {
+  const auto fleet = table4_fleet();
+  const RoadProfile road = testing::paper_road(11, 260, 0.01, Iso8608Class::B);
+  const auto passes = fleet_passes(fleet, road, 30);
+  FleetConsensusOptions o;
+  const FleetData data = prepare_fleet_data(passes, fleet_data_options(passes, o, 1.5));
+  FleetObjectiveOptions one, bands;
+  one.profile_highpass_wavelength_m = bands.profile_highpass_wavelength_m = 50.0;
+  one.compared_end_trim_m = bands.compared_end_trim_m = 10.0;
+  bands.band_edges_m = {1.5, 3, 6, 12, 24, 50};
+  const FleetObjective j_one(data, one), j_bands(data, bands);
+  EXPECT_EQ(j_bands.band_count(), 5u);
+  const Eigen::MatrixXd truth = j_one.profiles(fleet);
+  Eigen::MatrixXd damped = truth;
+  const auto short_band = butterworth_highpass(2, 1.0 / 3.0, 1.0 / data.spacing_m);
+  for (Eigen::Index p = 0; p < damped.cols(); ++p) {
+    const std::vector<double> s = filtfilt(short_band, std::span<const double>(truth.col(p).data(), truth.rows()));
+    damped.col(p) -= 0.3 * Eigen::Map<const Eigen::VectorXd>(s.data(), truth.rows());
+  }
+  const double one_truth = j_one.cost_of_profiles(truth), one_damped = j_one.cost_of_profiles(damped);
+  const double bands_truth = j_bands.cost_of_profiles(truth), bands_damped = j_bands.cost_of_profiles(damped);
+  std::printf("J at the truth -> with < 3 m damped 30 %% in every profile: one ratio %.4f -> %.4f (%+.1f %%), "
+              "per band %.4f -> %.4f (%+.1f %%)\n", one_truth, one_damped, 100 * (one_damped / one_truth - 1),
+              bands_truth, bands_damped, 100 * (bands_damped / bands_truth - 1));
+  EXPECT_LT(one_damped, 0.9 * one_truth) << "one ratio rewards the damping";
+  // Not zero: the damping filter's edge is not a band edge, so it also reaches the 3-6 m band.
+  EXPECT_LT(std::abs(bands_damped / bands_truth - 1), 0.4 * std::abs(one_damped / one_truth - 1));
+  // The batched kernel (the search's trials) and the profiles' own statistics agree.
+  EXPECT_NEAR(j_bands(fleet), bands_truth, 1e-9 * bands_truth);
+}
+
 TEST(FleetConsensus, CalibrationBandRemovesNoiseBias) {
   const auto fleet = table4_fleet();
   const RoadProfile road = testing::paper_road(11, 260, 0.01, Iso8608Class::B);

@@ -1,5 +1,6 @@
 #include "roadfleet/pipeline/pipeline_config.h"
 
+#include <algorithm>
 #include <set>
 
 #include "roadfleet/vehicle/reference_vehicles.h"
@@ -55,7 +56,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   const Reader r{source};
   r.check_keys(node, "",
                {"grid_spacing_m", "section_margin_m", "min_coverage_margin_m", "road_end_allowance_m", "min_distinct_vehicles",
-                "map_matching", "shortest_wavelength_m", "profile_band_min_snr", "calibration_shortest_wavelength_m", "calibration_refine_min_band_snr", "calibration_space_band_margin", "calibration_longest_wavelength_m", "calibration_end_trim_m", "vehicle_shift_min_band_snr", "settle_time_s", "drift_cutoff_wavelength_m", "consensus",
+                "map_matching", "shortest_wavelength_m", "profile_band_min_snr", "calibration_shortest_wavelength_m", "calibration_refine_min_band_snr", "calibration_space_band_margin", "calibration_longest_wavelength_m", "calibration_end_trim_m", "calibration_band_edges_m", "calibration_bands_min_vehicles", "vehicle_shift_min_band_snr", "settle_time_s", "drift_cutoff_wavelength_m", "consensus",
                 "alignment", "iri", "default_wheelbase_m", "wheelbase_m", "wheelbase_estimate", "fast_path", "min_fast_path_passes", "max_disagreement", "calibration_merge",
                 "calibrate_sections", "threads", "iri_interval", "interval_min_vehicles", "max_relative_interval_width",
                 "junction_tolerance_m", "junction_continuation_m"});
@@ -84,6 +85,18 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
     r.fail("calibration_longest_wavelength_m", "must be 0 (off) or >= 30 (the IRI band reaches 30 m)");
   r.get(node, "", "calibration_end_trim_m", c.calibration_end_trim_m);
   if (!(c.calibration_end_trim_m >= 0)) r.fail("calibration_end_trim_m", "must be >= 0");
+  if (const auto n = node["calibration_band_edges_m"]) {
+    try {
+      c.calibration_band_edges_m = n.as<std::vector<double>>();
+    } catch (const YAML::Exception&) {
+      r.fail("calibration_band_edges_m", "expected a list of wavelengths (m)");
+    }
+    const auto& e = c.calibration_band_edges_m;
+    if (e.size() == 1 || !std::is_sorted(e.begin(), e.end()) || std::adjacent_find(e.begin(), e.end()) != e.end() ||
+        (!e.empty() && !(e.front() > 0)))
+      r.fail("calibration_band_edges_m", "expected [] or >= 2 increasing wavelengths > 0");
+  }
+  r.get(node, "", "calibration_bands_min_vehicles", c.calibration_bands_min_vehicles);
   r.get(node, "", "vehicle_shift_min_band_snr", c.vehicle_shift_min_band_snr);
   if (!(c.vehicle_shift_min_band_snr >= 0)) r.fail("vehicle_shift_min_band_snr", "must be >= 0");
   r.get(node, "", "settle_time_s", c.settle_time_s);

@@ -299,6 +299,8 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     fco.calibration_space_band_margin = config.calibration_space_band_margin;
     fco.calibration_longest_wavelength_m = config.calibration_longest_wavelength_m;
     fco.calibration_end_trim_m = config.calibration_end_trim_m;
+    fco.calibration_band_edges_m = config.calibration_band_edges_m;
+    fco.calibration_bands_min_vehicles = config.calibration_bands_min_vehicles;
     fco.shift_min_band_snr = config.vehicle_shift_min_band_snr;
     fco.max_speed_mps = vmax;
     const FleetDataOptions profile_band = fleet_data_options(inputs, fco, fco.profile_shortest_wavelength_m);

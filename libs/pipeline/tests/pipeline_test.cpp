@@ -42,6 +42,7 @@ TEST(PipelineConfig, DefaultFileMatchesDefaults) {
   EXPECT_EQ(c.consensus.sprung_initial, d.consensus.sprung_initial);
   EXPECT_EQ(c.consensus.half_car_start_templates, d.consensus.half_car_start_templates);
   EXPECT_EQ(c.consensus.plausibility_weight, d.consensus.plausibility_weight);
+  EXPECT_EQ(c.calibration_band_edges_m, d.calibration_band_edges_m);
   const auto& cr = c.consensus.plausible_ranges;
   const auto& dr = d.consensus.plausible_ranges;
   for (const auto& [a, b] : {std::pair{cr.suspension_frequency_hz, dr.suspension_frequency_hz},
@@ -84,6 +85,17 @@ TEST(PipelineConfig, ErrorsNameFileAndKey) {
   EXPECT_EQ(ranges.consensus.plausibility_weight, 0.0);
   EXPECT_EQ(ranges.consensus.plausible_ranges.damping_ratio.min, 0.1);
   EXPECT_EQ(ranges.consensus.plausible_ranges.damping_ratio.max, 0.5);
+  for (const char* bad : {"calibration_band_edges_m: [3]", "calibration_band_edges_m: [3, 1.5]",
+                          "calibration_band_edges_m: [0, 3]", "calibration_band_edges_m: abc"}) {
+    try {
+      parse_pipeline_config(YAML::Load(bad), "cfg.yaml");
+      FAIL() << bad;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("cfg.yaml: calibration_band_edges_m"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(parse_pipeline_config(YAML::Load("calibration_band_edges_m: [1.5, 3, 50]"), "x").calibration_band_edges_m,
+            (std::vector<double>{1.5, 3, 50}));
   const auto c = parse_pipeline_config(YAML::Load("wheelbase_m: {veh-01: 4.1}\nmin_distinct_vehicles: 2"), "x");
   EXPECT_EQ(wheelbase_for(c, "veh-01"), 4.1);
   EXPECT_EQ(wheelbase_for(c, "veh-02"), 4.75);

@@ -76,6 +76,16 @@ struct FleetConsensusOptions {
   /// not within calibration_end_trim_m of the ends (FleetObjectiveOptions; 0: all of it).
   double calibration_longest_wavelength_m = 50.0;
   double calibration_end_trim_m = 10.0;
+  /// Improved half-car: J averaged over the bands between these wavelengths, each band
+  /// normalised by its own power (FleetObjectiveOptions::band_edges_m; empty: one band),
+  /// where the section has at least calibration_bands_min_vehicles vehicles and its passes'
+  /// median band SNR at 1 m is at least kCleanBandMinSnr. Why the gate: per band, a gain
+  /// common to all vehicles no longer lowers J, so only the differences between the
+  /// vehicles' dynamics fix it; with 3-4 vehicles, or passes mostly noise at short
+  /// wavelengths (recorder SNR 10: band SNR 0.4-2.5, D28), that left fleets amplified
+  /// (seeds 281-310: S286, 4 vehicles, +1 -> +52 %; S306, SNR 10, +6 -> +19 %; D34).
+  std::vector<double> calibration_band_edges_m;
+  std::size_t calibration_bands_min_vehicles = 6;
   /// Speed that sets the band limits (cut-off = kBandLimitSpeedMargin x speed / shortest
   /// wavelength); 0: the passes' highest speed from their chainage (max_speed_mps).
   double max_speed_mps = 0.0;

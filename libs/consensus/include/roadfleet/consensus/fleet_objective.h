@@ -58,6 +58,16 @@ struct FleetObjectiveOptions {
   /// Grid points this close to either end are not compared: the inverse's unknown initial
   /// state and the filters' end effects live there.
   double compared_end_trim_m = 0.0;
+  /// >= 2 increasing wavelengths (m): J is the mean over the bands between them of each
+  /// band's own normalised spread, J = (1/B) sum_b S_b / (P N_b) (normalise only). The
+  /// band below the first edge is "shorter than edges[1]" (no cut in space; see
+  /// profile_lowpass_wavelength_m), the others zero-phase Butterworth band-passes.
+  /// Why: with one ratio S / N the wavelengths where the passes agree least relative to
+  /// their power pull the search to damp them in every vehicle alike (N, dominated by the
+  /// long wavelengths of a road's n^-2 spectrum, hardly moves): IRI came out 7 % low with
+  /// body frequencies right and tyres 10-20 % too stiff (seed 297). Per band, a gain common
+  /// to all profiles leaves J unchanged (D34). Empty: one band.
+  std::vector<double> band_edges_m;
   /// Threads over blocks of trials (0 = hardware concurrency).
   unsigned threads = 1;
 };
@@ -91,10 +101,19 @@ class FleetObjective {
   /// lanes beyond lanes.size() repeat the last one.
   void pass_profiles(std::size_t pass, std::span<const HalfCarParameters> lanes, double* front, double* rear) const;
   /// Each column minus its mean or least-squares line, as configured (step 2), then
-  /// filtered and its trimmed ends set to zero (the options above): what is compared.
+  /// filtered and its trimmed ends set to zero (the options above): what is compared
+  /// (with band_edges_m the ends are kept: compared_band filters, then leaves them out).
   void detrend_columns(Eigen::MatrixXd& profiles) const;
   /// Cost from profiles already on the grid (G x P), detrended as configured first.
   double cost_of_profiles(Eigen::MatrixXd profiles) const;
+  /// Bands J is averaged over (band_edges_m; 1 without).
+  std::size_t band_count() const { return split_.empty() ? 1 : split_.size(); }
+  bool splits_bands() const { return !split_.empty(); }
+  /// Band b of columns already through detrend_columns: the compared grid points only (the
+  /// trimmed ends left out), every step-th of them in band b > 0, which holds nothing
+  /// shorter than edges[b] (step = edges[b] / (4 spacing)): a band's S_b / N_b does not
+  /// depend on how densely its band-limited profiles are sampled. Without bands: a copy.
+  Eigen::MatrixXd compared_band(const Eigen::MatrixXd& detrended, std::size_t b) const;
 
  private:
   template <class Block>
@@ -104,6 +123,8 @@ class FleetObjective {
   FleetObjectiveOptions options_;
   std::vector<Biquad> band_;           // low- and high-pass sections on the grid; empty: none
   std::size_t trim_ = 0;               // grid points not compared at each end
+  std::vector<std::vector<Biquad>> split_;  // band_edges_m's bands; empty: one band
+  std::vector<std::size_t> step_;           // grid points per compared sample, per band
   std::vector<double> centred_index_;  // t_g - mean, for the linear detrend
   double centred_index_sq_ = 0.0;
 };

@@ -87,6 +87,9 @@ struct PipelineConfig {
   /// FleetConsensusOptions::calibration_longest_wavelength_m, calibration_end_trim_m.
   double calibration_longest_wavelength_m = FleetConsensusOptions{}.calibration_longest_wavelength_m;
   double calibration_end_trim_m = FleetConsensusOptions{}.calibration_end_trim_m;
+  /// FleetConsensusOptions::calibration_band_edges_m.
+  std::vector<double> calibration_band_edges_m = FleetConsensusOptions{}.calibration_band_edges_m;
+  std::size_t calibration_bands_min_vehicles = FleetConsensusOptions{}.calibration_bands_min_vehicles;
   /// Each vehicle's profiles shifted along the road in the half-car search where the
   /// passes' median band SNR is at least this (consensus.h search_vehicle_shift,
   /// fleet_consensus.h; D27); 0: always (consensus.search_vehicle_shift false: never).
