@@ -59,9 +59,10 @@ struct FleetObjectiveOptions {
   /// state and the filters' end effects live there.
   double compared_end_trim_m = 0.0;
   /// >= 2 increasing wavelengths (m): J is the mean over the bands between them of each
-  /// band's own normalised spread, J = (1/B) sum_b S_b / (P N_b) (normalise only). The
-  /// band below the first edge is "shorter than edges[1]" (no cut in space; see
-  /// profile_lowpass_wavelength_m), the others zero-phase Butterworth band-passes.
+  /// band's own normalised spread, J = (1/B) sum_b S_b / (P N_b) (normalise only). Band 0
+  /// holds everything shorter than edges[1] (a high-pass: edges[0] only names it, no cut in
+  /// space, see profile_lowpass_wavelength_m); band b > 0 is the zero-phase Butterworth
+  /// band-pass [edges[b], edges[b+1]].
   /// Why: with one ratio S / N the wavelengths where the passes agree least relative to
   /// their power pull the search to damp them in every vehicle alike (N, dominated by the
   /// long wavelengths of a road's n^-2 spectrum, hardly moves): IRI came out 7 % low with
