@@ -48,12 +48,38 @@ harness_init() {
   done
   [[ -d ${src:-} ]] || { echo "$name: --source-dir: directory missing or not found" >&2; exit 2; }
   src=$(cd "$src" && pwd)
-  export ROADFLEET_DDS_DOMAIN=$(( ($$ + salt) % 230 ))
+  reserve_dds_domain "$salt"
   work=$(mktemp -d "/tmp/rf_$name.XXXXXX")
   trap harness_cleanup EXIT
 }
 
+# reserve_dds_domain SALT: exports ROADFLEET_DDS_DOMAIN, a domain no other test on this machine
+# holds, from (pid + SALT) % 230 on. Tests run in parallel (ctest -j), and two on one domain
+# see each other's services (CI: the scale-out test's agents matched the load test's solver
+# as a fourth reader of fleet/passes and waited for a third in vain). The hold is a directory
+# /tmp/roadfleet-dds-domain-N.lock with the holder's pid; a holder that is gone frees it.
+harness_domain_lock=
+reserve_dds_domain() {
+  local d0=$(( ($$ + $1) % 230 )) i d lock owner
+  for ((i = 0; i < 230; ++i)); do
+    d=$(( (d0 + i) % 230 )) lock=/tmp/roadfleet-dds-domain-$d.lock
+    owner=$(cat "$lock/pid" 2>/dev/null || true)
+    if [[ -n $owner ]] && ! kill -0 "$owner" 2>/dev/null; then rm -rf "$lock"; fi
+    if mkdir "$lock" 2>/dev/null; then
+      echo $$ > "$lock/pid"
+      harness_domain_lock=$lock
+      export ROADFLEET_DDS_DOMAIN=$d
+      return 0
+    fi
+  done
+  echo "no free DDS domain (230 held: /tmp/roadfleet-dds-domain-*.lock)" >&2
+  exit 2
+}
+
+release_dds_domain() { if [[ -n $harness_domain_lock ]]; then rm -rf "$harness_domain_lock"; fi; }
+
 harness_cleanup() {
+  release_dds_domain
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
   for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
   if [[ $keep == 0 && $keep_always == 0 ]]; then rm -rf "$work"; else echo "logs kept in $work"; fi

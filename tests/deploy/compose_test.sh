@@ -15,11 +15,16 @@ if ! command -v docker > /dev/null || ! docker info > /dev/null 2>&1 || ! docker
 fi
 work=$(mktemp -d /tmp/rf_compose.XXXXXX)
 project=rfdeploy$$
-export ROADFLEET_DDS_DOMAIN=$(( ($$ + 211) % 230 )) ROADFLEET_DEPLOY=lan
+source "$src/tests/harness.sh"
+reserve_dds_domain 211
+export ROADFLEET_DEPLOY=lan
 "$fleetctl" simulate --out "$work/sc" --config "$src/tests/services/faults/faults_scenario.yaml" > "$work/simulate.log" 2>&1
 export ROADFLEET_ROADS=$work/sc/roads.geojson
 dc() { docker compose -p "$project" -f "$src/deploy/compose.yaml" "$@"; }
-cleanup() { dc logs --no-color > "$work/compose.log" 2>&1 || true; dc down -v > /dev/null 2>&1 || true; echo "logs in $work"; }
+cleanup() {
+  dc logs --no-color > "$work/compose.log" 2>&1 || true; dc down -v > /dev/null 2>&1 || true; echo "logs in $work"
+  release_dds_domain
+}
 trap cleanup EXIT
 t0=$(date +%s)
 dc build > "$work/build.log" 2>&1 || { tail -n 30 "$work/build.log"; echo "FAIL: image build"; exit 1; }

@@ -24,6 +24,7 @@ Exit 77 (CTest SKIP_RETURN_CODE) when Chromium cannot start, with the reason.
 Python standard library only.
 """
 import argparse
+import atexit
 import json
 import os
 import re
@@ -94,6 +95,30 @@ def get(url, timeout=5):
         return json.loads(r.read().decode())
 
 
+def reserve_dds_domain(salt):
+    """A DDS domain no other test on this machine holds (as tests/harness.sh's
+    reserve_dds_domain, same lock directories); released at exit."""
+    d0 = (os.getpid() + salt) % 230
+    for i in range(230):
+        d = (d0 + i) % 230
+        lock = "/tmp/roadfleet-dds-domain-%d.lock" % d
+        try:
+            os.kill(int(open(os.path.join(lock, "pid")).read()), 0)
+        except ProcessLookupError:
+            shutil.rmtree(lock, ignore_errors=True)  # its holder is gone
+        except (OSError, ValueError):
+            pass  # free, or being taken (no pid written yet)
+        try:
+            os.mkdir(lock)
+        except FileExistsError:
+            continue
+        with open(os.path.join(lock, "pid"), "w") as f:
+            f.write(str(os.getpid()))
+        atexit.register(shutil.rmtree, lock, True)
+        return d
+    sys.exit("no free DDS domain (230 held: /tmp/roadfleet-dds-domain-*.lock)")
+
+
 def run(a, work, procs, browsers):
     # 0. Can Chromium start at all?
     profile_dir = os.path.join(work, "chromium")
@@ -107,7 +132,7 @@ def run(a, work, procs, browsers):
         sys.exit(SKIP)
 
     env = dict(os.environ)
-    env["ROADFLEET_DDS_DOMAIN"] = str((os.getpid() + 57) % 230)
+    env["ROADFLEET_DDS_DOMAIN"] = str(reserve_dds_domain(57))
     env["ROADFLEET_DDS_PROFILE"] = "rf_participant_udp_loopback"
     src = a.source_dir
     scenario = os.path.join(src, "tests/services/e2e/small_scenario.yaml")

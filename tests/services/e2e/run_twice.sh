@@ -10,9 +10,10 @@
 set -euo pipefail
 src=$(cd "$(dirname "$0")/../../.." && pwd)
 [[ -n ${ROADFLEET_BUILD_DIR:-} ]] || { echo "run_twice.sh: ROADFLEET_BUILD_DIR not set"; exit 2; }
-export ROADFLEET_DDS_DOMAIN=$(( ($$ + 97) % 230 ))
+source "$src/tests/harness.sh"
+reserve_dds_domain 97
 work=$(mktemp -d /tmp/rf_twice.XXXXXX)
-trap 'rm -rf "$work"' EXIT
+trap 'rm -rf "$work"; release_dds_domain' EXIT
 if ! "$src/tools/campaign_twice.sh" --first "$src/tests/services/e2e/small_scenario.yaml" \
     --later "$src/tests/services/e2e/small_deteriorated.yaml" --out "$work/out" --timeout 200; then
   for f in "$work"/out/logs/*.log; do echo "== $f"; grep -v "partly covered" "$f" | tail -n 10; done

@@ -12,6 +12,7 @@ cleanup() {  # the harness's cleanup for processes by name and the test mounts
   for n in "${!pid_of[@]}"; do wait "${pid_of[$n]}" 2>/dev/null || true; done
   for m in "${mounts[@]}"; do umount "$m" 2>/dev/null || umount -l "$m" 2>/dev/null || true; done
   if [[ $keep == 0 && $keep_always == 0 ]]; then rm -rf "$work"; else echo "logs kept in $work"; fi
+  release_dds_domain
 }
 trap cleanup EXIT
 log() { echo "[$(date +%H:%M:%S)] $*"; }

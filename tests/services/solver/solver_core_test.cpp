@@ -440,10 +440,12 @@ TEST(SolverStats, HealthCountersNameEveryStatistic) {
   s.passes_accepted = 3;
   s.solve_seconds_total = 1.5;
   s.queue_length = 2;
+  s.heap_between_solves_bytes = 3 << 20;
   const auto h = s.health_counters();
-  ASSERT_EQ(h.size(), 29u);
+  ASSERT_EQ(h.size(), 30u);
   const std::map<std::string, double> m(h.begin(), h.end());
-  EXPECT_EQ(m.size(), 29u);  // distinct names
+  EXPECT_EQ(m.size(), 30u);  // distinct names
+  EXPECT_EQ(m.at("heap_between_solves_mib"), 3.0);
   for (const char* hostile : {"chunks_oversized", "chunks_refused", "partial_passes_expired", "passes_conflicting",
                               "resolves_refused", "partial_bytes", "queued_bytes"})
     EXPECT_EQ(m.count(hostile), 1u) << hostile;
