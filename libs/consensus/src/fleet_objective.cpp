@@ -128,8 +128,7 @@ FleetObjective::FleetObjective(const FleetData& data, FleetObjectiveOptions opti
   trim_ = static_cast<std::size_t>(std::floor(std::max(options_.compared_end_trim_m, 0.0) / data.spacing_m));
   if (2 * trim_ + 2 > g) throw std::invalid_argument("FleetObjective: compared_end_trim_m leaves fewer than 2 grid points");
   const auto& e = options_.band_edges_m;
-  if (e.size() == 1 || !std::is_sorted(e.begin(), e.end()) || std::adjacent_find(e.begin(), e.end()) != e.end() ||
-      (!e.empty() && !(e.front() > 2 * data.spacing_m)))
+  if (!valid_band_edges(e, 2 * data.spacing_m))
     throw std::invalid_argument("FleetObjective: band_edges_m needs >= 2 increasing wavelengths above 2 grid spacings");
   for (std::size_t b = 0; b + 1 < e.size(); ++b) {
     std::vector<Biquad> s = butterworth_highpass(2, 1.0 / e[b + 1], fs);

@@ -1,6 +1,5 @@
 #include "roadfleet/pipeline/pipeline_config.h"
 
-#include <algorithm>
 #include <set>
 
 #include "roadfleet/vehicle/reference_vehicles.h"
@@ -91,9 +90,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
     } catch (const YAML::Exception&) {
       r.fail("calibration_band_edges_m", "expected a list of wavelengths (m)");
     }
-    const auto& e = c.calibration_band_edges_m;
-    if (e.size() == 1 || !std::is_sorted(e.begin(), e.end()) || std::adjacent_find(e.begin(), e.end()) != e.end() ||
-        (!e.empty() && !(e.front() > 0)))
+    if (!valid_band_edges(c.calibration_band_edges_m, 0.0))
       r.fail("calibration_band_edges_m", "expected [] or >= 2 increasing wavelengths > 0");
   }
   r.get(node, "", "calibration_bands_min_vehicles", c.calibration_bands_min_vehicles);

@@ -73,6 +73,16 @@ struct FleetObjectiveOptions {
   unsigned threads = 1;
 };
 
+/// band_edges_m as FleetObjectiveOptions takes it: empty, or >= 2 strictly increasing
+/// wavelengths, the first above min_wavelength_m.
+inline bool valid_band_edges(std::span<const double> e, double min_wavelength_m) {
+  if (e.empty()) return true;
+  if (e.size() == 1 || !(e.front() > min_wavelength_m)) return false;
+  for (std::size_t i = 1; i < e.size(); ++i)
+    if (!(e[i] > e[i - 1])) return false;
+  return true;
+}
+
 class FleetObjective {
  public:
   /// Trials per vectorised sweep over a pass.
