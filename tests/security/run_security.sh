@@ -22,7 +22,7 @@ command -v openssl > /dev/null || { echo "run_security.sh: openssl missing (tool
 export ROADFLEET_DDS_PROFILE=rf_participant_udp_loopback
 unset ROADFLEET_DDS_SECURITY_ROLE
 field() { sed -n "s/.*\b$1=\([0-9]*\).*/\1/p" <<< "$2"; }  # field NAME LINE
-probe() {  # probe LOG ARGS...: the probe's result line (Fast DDS logs to stdout too: kept in LOG)
+probe() {  # probe LOG ARGS...: the probe's result line (its output and Fast DDS's log kept in LOG)
   local log=$1; shift
   "$probe" --dds "$dds" "$@" > "$log" 2>&1 || fail "probe $* failed: $(tail -n 3 "$log")"
   grep -E '^(participants_discovered|refused|written)' "$log" | tail -n 1

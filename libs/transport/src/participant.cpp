@@ -1,9 +1,13 @@
 #include "roadfleet/transport/participant.h"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/spdlog.h>
 
+#include <memory>
+#include <mutex>
 #include <set>
 
 #include "network_qos.h"
@@ -15,7 +19,24 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace roadfleet::transport {
 
+namespace {
+
+// Fast DDS's own log goes to stdout by default (StdoutConsumer), where it interleaves with
+// a program's output: a secured `fleetctl sections --json` printed a SECURITY error after
+// its JSON at shutdown and the reader failed on it (CI, security.secured_services_and_roles).
+// Its warnings and errors go to stderr instead, with the programs' own logs.
+void fast_dds_log_to_stderr() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    fdds::Log::ClearConsumers();
+    fdds::Log::RegisterConsumer(std::make_unique<fdds::StdoutErrConsumer>());
+  });
+}
+
+}  // namespace
+
 void load_profiles(const std::filesystem::path& qos_file) {
+  fast_dds_log_to_stderr();
   static std::mutex mutex;
   static std::set<std::string> loaded;
   std::lock_guard lock(mutex);
