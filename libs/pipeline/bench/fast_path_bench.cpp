@@ -13,6 +13,7 @@
 #include "roadfleet/pipeline/pipeline_config.h"
 #include "roadfleet/pipeline/section_solver.h"
 #include "roadfleet/pipeline/wheelbase.h"
+#include "roadfleet/pipeline/wheelbase_estimate.h"
 #include "roadfleet/scenario/scenario.h"
 
 namespace roadfleet {
@@ -69,6 +70,27 @@ void BM_FastPathSections(benchmark::State& state) {
   state.counters["passes_per_section"] = static_cast<double>(c.passes_solved) / static_cast<double>(c.order.size());
 }
 BENCHMARK(BM_FastPathSections)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+// The whole-pass wheelbase estimate a pass of an unknown half-car gets when it is map
+// matched (choose_pass_wheelbase): the fleet-solver's match thread, after the ack and
+// before the pass's sections are dirty (issue 10's latency).
+void BM_PassWheelbaseEstimate(benchmark::State& state) {
+  const DemoCampaign& c = demo_campaign();
+  WheelbaseEstimateOptions whole_pass = c.config.wheelbase_estimate;
+  whole_pass.window_m = 0.0;
+  std::size_t valid = 0;
+  for (auto _ : state) {
+    valid = 0;
+    for (const Pass& p : c.scenario.passes)
+      valid += estimate_pass_wheelbase(p, c.config.consensus.half_car_initial, whole_pass).valid;
+  }
+  if (valid == 0) state.SkipWithError("no pass gave a valid wheelbase estimate");
+  const auto passes = static_cast<double>(state.iterations() * c.scenario.passes.size());
+  state.counters["passes_per_s"] = benchmark::Counter(passes, benchmark::Counter::kIsRate);
+  state.counters["s_per_pass"] = benchmark::Counter(passes, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["valid"] = static_cast<double>(valid);
+}
+BENCHMARK(BM_PassWheelbaseEstimate)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace roadfleet

@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "roadfleet/signal/band_pass.h"
+#include "roadfleet/signal/cross_correlation.h"
 
 namespace roadfleet {
 
@@ -19,64 +18,6 @@ void finite_run(std::span<const double> x, std::size_t& first, std::size_t& last
   while (first < x.size() && !std::isfinite(x[first])) ++first;
   last = x.size();
   while (last > first && !std::isfinite(x[last - 1])) --last;
-}
-
-// The correlation sums of one lag, each accumulated in increasing j as a plain loop
-// would: the same values bit for bit, however many lags are computed together.
-struct LagSums {
-  double ab = 0, aa = 0, bb = 0;
-  // Over j in [j0, j1) of a[j] and b[j + lag].
-  void add(const double* a, const double* b, long lag, long j0, long j1) {
-    for (long j = j0; j < j1; ++j) {
-      const double x = a[j], y = b[j + lag];
-      ab += x * y;
-      aa += x * x;
-      bb += y * y;
-    }
-  }
-};
-
-using Pair = double __attribute__((vector_size(2 * sizeof(double))));
-
-Pair load_pair(const double* p) {
-  Pair v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-
-// Lags computed together: their sums are independent chains the processor overlaps
-// (one lag's loop waits on its own additions: ~70 % of the fast path's alignment).
-constexpr long kLagsAtOnce = 4;  // two pairs below
-
-// Sums of lags k .. k + kLagsAtOnce - 1, overlap(lag) = [j0, j1). The overlaps shrink at
-// both ends as the lag grows, so each lag's own head comes first, then the stretch all
-// share, in one loop, then each lag's own tail: every lag still sums in increasing j.
-template <class Overlap>
-void correlate_lags(const double* a, const double* b, long k, const Overlap& overlap, LagSums* sums) {
-  long lo[kLagsAtOnce], hi[kLagsAtOnce];
-  for (long l = 0; l < kLagsAtOnce; ++l) std::tie(lo[l], hi[l]) = overlap(k + l);
-  const long shared_lo = lo[0], shared_hi = std::max(shared_lo, hi[kLagsAtOnce - 1]);
-  for (long l = 0; l < kLagsAtOnce; ++l) sums[l].add(a, b, k + l, lo[l], std::min(shared_lo, hi[l]));
-  // Lags (0, 1) and (2, 3) as pairs in SSE2 registers: each lane adds as the scalar loop
-  // does (no fused multiply-add on the base x86-64 target), in registers.
-  Pair ab01 = {sums[0].ab, sums[1].ab}, ab23 = {sums[2].ab, sums[3].ab};
-  Pair aa01 = {sums[0].aa, sums[1].aa}, aa23 = {sums[2].aa, sums[3].aa};
-  Pair bb01 = {sums[0].bb, sums[1].bb}, bb23 = {sums[2].bb, sums[3].bb};
-  for (long j = shared_lo; j < shared_hi; ++j) {
-    const Pair x = {a[j], a[j]}, xx = x * x;
-    const Pair y01 = load_pair(b + j + k), y23 = load_pair(b + j + k + 2);
-    ab01 += x * y01;
-    ab23 += x * y23;
-    aa01 += xx;
-    aa23 += xx;
-    bb01 += y01 * y01;
-    bb23 += y23 * y23;
-  }
-  const Pair ab[2] = {ab01, ab23}, aa[2] = {aa01, aa23}, bb[2] = {bb01, bb23};
-  for (long l = 0; l < kLagsAtOnce; ++l) {
-    sums[l].ab = ab[l / 2][l % 2], sums[l].aa = aa[l / 2][l % 2], sums[l].bb = bb[l / 2][l % 2];
-    sums[l].add(a, b, k + l, std::max(shared_hi, lo[l]), hi[l]);
-  }
 }
 
 }  // namespace
@@ -115,30 +56,26 @@ AlignmentResult align_band_passed(const BandPassedProfile& reference, const Band
   const std::vector<double>& b = moving.values;
   const long K = static_cast<long>(std::floor(max_lag_m / spacing_m));
   const long nn = static_cast<long>(n);
-  // c(k) = sum_j a[j] b[j + k] / sqrt(sum a^2 sum b^2) over the overlap.
+  // c(k) = sum_j a[j] b[j + k] / sqrt(sum a^2 sum b^2) over the overlap: the products by
+  // FFT over the finite runs (zero outside them, so every lag sums its overlap only), the
+  // squares from running sums.
+  std::vector<double> az(n, 0.0), bz(n, 0.0);
+  std::copy(a.begin() + static_cast<std::ptrdiff_t>(a0), a.begin() + static_cast<std::ptrdiff_t>(a1),
+            az.begin() + static_cast<std::ptrdiff_t>(a0));
+  std::copy(b.begin() + static_cast<std::ptrdiff_t>(b0), b.begin() + static_cast<std::ptrdiff_t>(b1),
+            bz.begin() + static_cast<std::ptrdiff_t>(b0));
+  const std::vector<double> ab = lagged_products(az, bz, static_cast<std::size_t>(K));
+  std::vector<double> a2(n + 1, 0.0), b2(n + 1, 0.0);  // sums of squares of [0, i)
+  for (std::size_t j = 0; j < n; ++j) a2[j + 1] = a2[j] + az[j] * az[j], b2[j + 1] = b2[j] + bz[j] * bz[j];
   std::vector<double> c(2 * K + 1, NAN);
   const double min_overlap = std::max(8.0, 2.0 * max_wavelength_m / spacing_m);
-  const auto overlap = [&](long k) {
-    return std::pair{std::max<long>(static_cast<long>(a0), static_cast<long>(b0) - k),
-                     std::min<long>(static_cast<long>(a1), static_cast<long>(b1) - k)};
-  };
-  for (long k = -K; k <= K; k += kLagsAtOnce) {
-    const long lags = std::min<long>(kLagsAtOnce, K + 1 - k);
-    LagSums sums[kLagsAtOnce];
-    if (lags == kLagsAtOnce) {
-      correlate_lags(a.data(), b.data(), k, overlap, sums);
-    } else {
-      for (long l = 0; l < lags; ++l) {
-        const auto [j0, j1] = overlap(k + l);
-        sums[l].add(a.data(), b.data(), k + l, j0, j1);
-      }
-    }
-    for (long l = 0; l < lags; ++l) {
-      const auto [j0, j1] = overlap(k + l);
-      if (j1 - j0 < min_overlap || j1 > nn) continue;
-      const LagSums& s = sums[l];
-      if (s.aa > 0 && s.bb > 0) c[k + l + K] = s.ab / std::sqrt(s.aa * s.bb);
-    }
+  for (long k = -K; k <= K; ++k) {
+    const long j0 = std::max<long>(static_cast<long>(a0), static_cast<long>(b0) - k);
+    const long j1 = std::min<long>(static_cast<long>(a1), static_cast<long>(b1) - k);
+    if (j1 - j0 < min_overlap || j1 > nn) continue;
+    const double aa = a2[static_cast<std::size_t>(j1)] - a2[static_cast<std::size_t>(j0)];
+    const double bb = b2[static_cast<std::size_t>(j1 + k)] - b2[static_cast<std::size_t>(j0 + k)];
+    if (aa > 0 && bb > 0) c[static_cast<std::size_t>(k + K)] = ab[static_cast<std::size_t>(k + K)] / std::sqrt(aa * bb);
   }
   long best = -1;
   for (long i = 0; i < static_cast<long>(c.size()); ++i)

@@ -8,6 +8,7 @@
 
 #include "roadfleet/inverse/drift_removal.h"
 #include "roadfleet/pipeline/section_alignment.h"
+#include "roadfleet/pipeline/section_report.h"
 
 namespace roadfleet {
 namespace {
@@ -79,60 +80,57 @@ IriInterval iri_interval(const Section& section, const IriIntervalInput& in, con
     return iri_m_per_km(dist, elev, in.iri);
   };
 
+  // Drift removal is linear on a fixed stretch, so a replicate's drift-removed mean is the
+  // weighted mean of the passes' drift-removed profiles, each taken over the stretch where
+  // every pass has support (as the reported profile's mean is, section_report.h): the
+  // drift is removed once per pass, not once per replicate.
+  std::size_t first = 0, last = G;
+  for (Eigen::Index col = 0; col < cr.profiles.cols(); ++col)
+    for (std::size_t g = 0; g < G; ++g)
+      if (!std::isfinite(cr.profiles(static_cast<Eigen::Index>(g), col))) {
+        if (g < G / 2) first = std::max(first, g + 1);
+        else last = std::min(last, g);
+      }
+  std::vector<std::vector<double>> pass_profiles(P);
+  for (std::size_t p = 0; p < P; ++p) {
+    pass_profiles[p] = pass_profile(cr.profiles, p, hc);
+    for (std::size_t g = 0; g < G; ++g)
+      if (g < first || g >= last) pass_profiles[p][g] = NAN;
+  }
+  const std::vector<std::vector<double>> drift_removed =
+      remove_drift_each(pass_profiles, h, in.drift_cutoff_wavelength_m);
+
   // A replicate's value depends only on its pass weights, and with few vehicles most draws
-  // repeat an earlier one (3 vehicles: 10 distinct draws of 3; 5: 126): each distinct
-  // draw is computed once, by the same code, so every replicate is bit for bit as before.
-  // The draws come first, then the distinct draws' profiles, whose drift is removed
-  // several at a time (remove_drift_each: the same values, faster), then their IRI.
+  // repeat an earlier one (3 vehicles: 10 distinct draws of 3; 5: 126): each distinct draw
+  // is computed once.
   std::mt19937_64 rng(fnv1a(section.section_id) ^ (o.seed * 0x9E3779B97F4A7C15ull));
   std::uniform_int_distribution<std::size_t> pick(0, passes_of.size() - 1);
   std::vector<std::size_t> weight(P);
-  std::map<std::vector<std::size_t>, std::size_t> index_of_draw;  // into `draws`
-  std::vector<std::vector<std::size_t>> draws;
-  std::vector<std::size_t> replicate_draw;
-  replicate_draw.reserve(o.replicates);
+  std::map<std::vector<std::size_t>, double> value_of_draw;
+  std::vector<double> mean(G);
+  std::vector<double> replicates;
+  replicates.reserve(o.replicates);
   for (std::size_t b = 0; b < o.replicates; ++b) {
     std::fill(weight.begin(), weight.end(), 0);
     for (std::size_t k = 0; k < passes_of.size(); ++k)
       for (std::size_t p : passes_of[pick(rng)]) ++weight[p];
-    const auto [it, fresh] = index_of_draw.try_emplace(weight, draws.size());
-    if (fresh) draws.push_back(weight);
-    replicate_draw.push_back(it->second);
-  }
-  // The weighted mean of the drawn passes' profiles (both axles) and their mean datum.
-  const auto draw_mean = [&](const std::vector<std::size_t>& w, std::vector<double>& mean, double& datum_m) {
-    mean.assign(G, 0.0);
-    double columns = 0, datum = 0, drawn = 0;
-    for (std::size_t p = 0; p < P; ++p) {
-      if (!w[p]) continue;
-      const double wp = static_cast<double>(w[p]);
-      for (int axle = 0; axle < (hc ? 2 : 1); ++axle) {
-        const auto col = static_cast<Eigen::Index>(hc ? 2 * p + static_cast<std::size_t>(axle) : p);
-        for (std::size_t g = 0; g < G; ++g) mean[g] += wp * cr.profiles(static_cast<Eigen::Index>(g), col);
-        columns += wp;
+    const auto [it, fresh] = value_of_draw.try_emplace(weight, 0.0);
+    if (fresh) {
+      // The weighted mean of the drawn passes' profiles and their mean datum.
+      std::fill(mean.begin(), mean.end(), 0.0);
+      double datum = 0, drawn = 0;
+      for (std::size_t p = 0; p < P; ++p) {
+        if (!weight[p]) continue;
+        const double wp = static_cast<double>(weight[p]);
+        for (std::size_t g = 0; g < G; ++g) mean[g] += wp * drift_removed[p][g];
+        datum += wp * in.pass_datum_offset_m[p];
+        drawn += wp;
       }
-      datum += wp * in.pass_datum_offset_m[p];
-      drawn += wp;
+      for (double& m : mean) m /= drawn;
+      it->second = iri_of(mean, datum / drawn);
     }
-    for (double& m : mean) m /= columns;
-    datum_m = datum / drawn;
-  };
-  std::vector<double> value_of_draw(draws.size());
-  constexpr std::size_t kDrawsAtOnce = 16;  // a few MB of profiles at most
-  std::vector<std::vector<double>> means;
-  std::vector<double> datum_m;
-  for (std::size_t d0 = 0; d0 < draws.size(); d0 += kDrawsAtOnce) {
-    const std::size_t d1 = std::min(draws.size(), d0 + kDrawsAtOnce);
-    means.resize(d1 - d0);
-    datum_m.resize(d1 - d0);
-    for (std::size_t d = d0; d < d1; ++d) draw_mean(draws[d], means[d - d0], datum_m[d - d0]);
-    const auto drift_removed = remove_drift_each(means, h, in.drift_cutoff_wavelength_m);
-    for (std::size_t d = d0; d < d1; ++d) value_of_draw[d] = iri_of(drift_removed[d - d0], datum_m[d - d0]);
+    if (std::isfinite(it->second)) replicates.push_back(it->second);
   }
-  std::vector<double> replicates;
-  replicates.reserve(o.replicates);
-  for (std::size_t d : replicate_draw)
-    if (std::isfinite(value_of_draw[d])) replicates.push_back(value_of_draw[d]);
   IriInterval out;
   if (replicates.size() >= 2) {
     std::sort(replicates.begin(), replicates.end());

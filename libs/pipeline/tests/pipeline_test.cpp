@@ -124,7 +124,7 @@ TEST(Alignment, ProfileShiftedBy8mIsFound) {
   EXPECT_FALSE(none.valid);
 }
 
-// align_profiles as it was before the lags were summed several at once: one lag at a time.
+// align_profiles by the definition: each lag's sums over its overlap, one lag at a time.
 AlignmentResult align_profiles_one_lag_at_a_time(std::span<const double> ra, std::span<const double> rb, double h,
                                                  double max_lag_m, double min_wl, double max_wl) {
   const BandPassedProfile pa = band_passed_profile(ra, h, min_wl, max_wl), pb = band_passed_profile(rb, h, min_wl, max_wl);
@@ -162,7 +162,7 @@ AlignmentResult align_profiles_one_lag_at_a_time(std::span<const double> ra, std
   return r;
 }
 
-TEST(Alignment, LagsSummedTogetherGiveTheOneLagAtATimeResultBitForBit) {
+TEST(Alignment, LagSumsByFftGiveTheOneLagAtATimeResult) {
   const double h = 0.05;
   std::mt19937_64 rng(9);
   std::normal_distribution<double> noise(0, 1e-3);
@@ -177,8 +177,9 @@ TEST(Alignment, LagsSummedTogetherGiveTheOneLagAtATimeResultBitForBit) {
     for (double lag_m : {10.0, 1.5, 0.17}) {
       const AlignmentResult fast = align_profiles(a, b, h, lag_m, 1.0, 30.0);
       const AlignmentResult slow = align_profiles_one_lag_at_a_time(a, b, h, lag_m, 1.0, 30.0);
-      EXPECT_EQ(fast.offset_m, slow.offset_m) << trial << " " << lag_m;
-      EXPECT_EQ(fast.correlation, slow.correlation) << trial << " " << lag_m;
+      // Round-off only: the same peak lag, its parabola to 1e-9 of a sample.
+      EXPECT_NEAR(fast.offset_m, slow.offset_m, 1e-9 * h) << trial << " " << lag_m;
+      EXPECT_NEAR(fast.correlation, slow.correlation, 1e-12) << trial << " " << lag_m;
       EXPECT_EQ(fast.valid, slow.valid) << trial << " " << lag_m;
     }
   }

@@ -1,12 +1,13 @@
 #include "roadfleet/signal/psd.h"
 
-#include <unsupported/Eigen/FFT>
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "fftw_plan_cache.h"
 
 namespace roadfleet {
 
@@ -61,16 +62,15 @@ Psd welch_psd(std::span<const double> x, double spacing, std::size_t segment_len
   const double fs = 1.0 / spacing;
   for (std::size_t k = 0; k < nfreq; ++k) out.frequency[k] = static_cast<double>(k) * fs / static_cast<double>(nseg);
 
-  Eigen::FFT<double> fft;
+  const fftw::Plan& fft = fftw::plan_for(fftw::Transform::real_to_complex, nseg);
   std::vector<double> seg(nseg);
-  std::vector<std::complex<double>> spec;
   for (std::size_t start = 0; start + nseg <= x.size(); start += hop) {
     std::copy(x.begin() + static_cast<std::ptrdiff_t>(start),
               x.begin() + static_cast<std::ptrdiff_t>(start + nseg), seg.begin());
     detrend_segment(seg, detrend);
-    for (std::size_t i = 0; i < nseg; ++i) seg[i] *= w[i];
-    fft.fwd(spec, seg);
-    for (std::size_t k = 0; k < nfreq; ++k) out.density[k] += std::norm(spec[k]);
+    for (std::size_t i = 0; i < nseg; ++i) fft.real[i] = seg[i] * w[i];
+    fft.execute();
+    for (std::size_t k = 0; k < nfreq; ++k) out.density[k] += std::norm(fft.spectrum[k]);
     ++out.segment_count;
   }
   const double scale = 1.0 / (fs * w2 * static_cast<double>(out.segment_count));

@@ -3,11 +3,13 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <tuple>
 
 #include <unsupported/Eigen/FFT>
 
 #include "roadfleet/signal/band_pass.h"
 #include "roadfleet/signal/butterworth.h"
+#include "roadfleet/signal/cross_correlation.h"
 #include "roadfleet/signal/detrend.h"
 #include "roadfleet/signal/resample.h"
 #include "roadfleet/signal/statistics.h"
@@ -119,6 +121,30 @@ TEST(BandPass, AnyLengthMatchesTheDirectTransform) {
     }
     EXPECT_GT(max_val, 1e-4) << n;
     EXPECT_LT(max_err, 1e-10 * max_val) << n;
+  }
+}
+
+TEST(CrossCorrelation, LaggedProductsEqualTheDirectSums) {
+  // Unequal lengths, lags beyond the shorter signal's end, a prime length: every lag's sum
+  // over the overlap, terms outside either signal zero.
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0.0, 1e-3);
+  for (auto [na, nb, K] : {std::tuple{2801u, 2799u, 200u}, std::tuple{500u, 500u, 30u}, std::tuple{40u, 97u, 60u}}) {
+    std::vector<double> a(na), b(nb);
+    for (auto& v : a) v = g(rng);
+    for (auto& v : b) v = g(rng);
+    const auto c = lagged_products(a, b, K);
+    ASSERT_EQ(c.size(), 2 * K + 1);
+    double max_err = 0, max_val = 0;
+    for (long k = -static_cast<long>(K); k <= static_cast<long>(K); ++k) {
+      double want = 0;
+      for (long j = 0; j < static_cast<long>(na); ++j)
+        if (j + k >= 0 && j + k < static_cast<long>(nb)) want += a[j] * b[j + k];
+      max_err = std::max(max_err, std::abs(c[k + K] - want));
+      max_val = std::max(max_val, std::abs(want));
+    }
+    EXPECT_GT(max_val, 1e-6) << na;
+    EXPECT_LT(max_err, 1e-13 * max_val) << na;
   }
 }
 
