@@ -13,7 +13,6 @@
 #include "roadfleet/pipeline/pipeline_config.h"
 #include "roadfleet/pipeline/section_solver.h"
 #include "roadfleet/pipeline/wheelbase.h"
-#include "roadfleet/pipeline/wheelbase_estimate.h"
 #include "roadfleet/scenario/scenario.h"
 
 namespace roadfleet {
@@ -21,7 +20,8 @@ namespace {
 
 struct DemoCampaign {
   Scenario scenario;
-  PipelineConfig config;
+  PipelineConfig given;   ///< config/pipeline.yaml as the solver loads it
+  PipelineConfig config;  ///< with the vehicles' wheelbase estimates, as solve_offline has them
   CalibrationBook book;
   std::map<std::string, std::vector<PassSegment>> by_section;
   std::vector<std::string> order;
@@ -30,7 +30,7 @@ struct DemoCampaign {
   DemoCampaign() {
     const std::string root = ROADFLEET_SOURCE_DIR;
     scenario = simulate_scenario(load_scenario_config(root + "/config/scenario/demo.yaml"));
-    PipelineConfig given = load_pipeline_config(root + "/config/pipeline.yaml");
+    given = load_pipeline_config(root + "/config/pipeline.yaml");
     book = make_calibration_book(given);
     add_known_vehicles(scenario.vehicles, book, given);
     config = with_vehicle_wheelbase_estimates(given, scenario.passes, nullptr);
@@ -71,26 +71,23 @@ void BM_FastPathSections(benchmark::State& state) {
 }
 BENCHMARK(BM_FastPathSections)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
-// The whole-pass wheelbase estimate a pass of an unknown half-car gets when it is map
-// matched (choose_pass_wheelbase): the fleet-solver's match thread, after the ack and
-// before the pass's sections are dirty (issue 10's latency).
-void BM_PassWheelbaseEstimate(benchmark::State& state) {
+// A pass of an unknown half-car map matched and cut into sections as the fleet-solver's
+// match step does after the ack (segment_pass with no vehicle estimate: the whole-pass
+// wheelbase estimate included), before its sections can be solved (issue 10's latency).
+void BM_MatchPass(benchmark::State& state) {
   const DemoCampaign& c = demo_campaign();
-  WheelbaseEstimateOptions whole_pass = c.config.wheelbase_estimate;
-  whole_pass.window_m = 0.0;
-  std::size_t valid = 0;
+  const NetworkProjector projector(c.scenario.network.network);
+  std::size_t segments = 0;
   for (auto _ : state) {
-    valid = 0;
-    for (const Pass& p : c.scenario.passes)
-      valid += estimate_pass_wheelbase(p, c.config.consensus.half_car_initial, whole_pass).valid;
+    segments = 0;
+    for (const Pass& p : c.scenario.passes) segments += segment_pass(projector, p, c.given, nullptr).size();
   }
-  if (valid == 0) state.SkipWithError("no pass gave a valid wheelbase estimate");
   const auto passes = static_cast<double>(state.iterations() * c.scenario.passes.size());
   state.counters["passes_per_s"] = benchmark::Counter(passes, benchmark::Counter::kIsRate);
   state.counters["s_per_pass"] = benchmark::Counter(passes, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["valid"] = static_cast<double>(valid);
+  state.counters["segments"] = static_cast<double>(segments);
 }
-BENCHMARK(BM_PassWheelbaseEstimate)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_MatchPass)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace roadfleet

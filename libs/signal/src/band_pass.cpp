@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "fftw_plan_cache.h"
+#include "dct.h"
 
 #include "roadfleet/signal/detrend.h"
 #include "roadfleet/signal/statistics.h"
@@ -21,21 +21,18 @@ std::vector<double> band_pass_wavelength(std::span<const double> profile_m, doub
   // The ideal mask over the even extension (x, reversed x) of length 2n, periodic without
   // a jump at the seam, so leakage of the strong long wavelengths into the band falls off
   // as 1/k^2. Its DFT is X_k = e^(i pi k / 2n) Y_k with Y = DCT-II(x) (X_n = 0), and the
-  // inverse DFT of a mask symmetric in k is DCT-III(Y masked) / 2n: two real transforms of
-  // n points instead of two complex ones of 2n.
-  const fftw::Plan& dct2 = fftw::plan_for(fftw::Transform::dct2, n);
-  const fftw::Plan& dct3 = fftw::plan_for(fftw::Transform::dct3, n);
-  std::copy(d.begin(), d.end(), dct2.real);
-  dct2.execute();
+  // inverse DFT of a mask symmetric in k is DCT-III(Y masked) / 2n (dct.h).
+  std::vector<double> spec(n);
+  dct::dct2(d, spec);
   const double length_m = 2.0 * static_cast<double>(n) * spacing_m;
   for (std::size_t k = 0; k < n; ++k) {
     const double wavelength = k == 0 ? INFINITY : length_m / static_cast<double>(k);
-    dct3.real[k] = wavelength < min_wavelength_m || wavelength > max_wavelength_m ? 0.0 : dct2.real[k];
+    if (wavelength < min_wavelength_m || wavelength > max_wavelength_m) spec[k] = 0.0;
   }
-  dct3.execute();
   std::vector<double> out(n);
+  dct::dct3(spec, out);
   const double scale = 1.0 / (2.0 * static_cast<double>(n));
-  for (std::size_t i = 0; i < n; ++i) out[i] = dct3.real[i] * scale;
+  for (double& v : out) v *= scale;
   return out;
 }
 

@@ -2,27 +2,23 @@
 
 #include <algorithm>
 #include <complex>
-#include <initializer_list>
 
 #include "fftw_plan_cache.h"
 
 namespace roadfleet {
 namespace {
 
-// The smallest 2^a 3^b 5^c >= n: the transform's length is free, and these plan and run fast.
-std::size_t smooth_size_at_least(std::size_t n) {
-  for (std::size_t m = std::max<std::size_t>(n, 1);; ++m) {
-    std::size_t r = m;
-    for (std::size_t f : {2u, 3u, 5u})
-      while (r % f == 0) r /= f;
-    if (r == 1) return m;
-  }
+// The transform's length is free: a power of two plans in ~0.04 ms (fftw_plan_cache.h).
+std::size_t power_of_two_at_least(std::size_t n) {
+  std::size_t m = 1;
+  while (m < n) m <<= 1;
+  return m;
 }
 
 }  // namespace
 
 std::vector<double> lagged_products(std::span<const double> a, std::span<const double> b, std::size_t max_lag) {
-  const std::size_t L = smooth_size_at_least(std::max(a.size(), b.size()) + max_lag + 1);
+  const std::size_t L = power_of_two_at_least(std::max(a.size(), b.size()) + max_lag + 1);
   const fftw::Plan& forward = fftw::plan_for(fftw::Transform::real_to_complex, L);
   const std::size_t bins = L / 2 + 1;
   std::fill(std::copy(a.begin(), a.end(), forward.real), forward.real + L, 0.0);

@@ -17,18 +17,20 @@ struct OwnedPlan : Plan {
   OwnedPlan(Transform t, std::size_t size) : Plan{t, size} {
     const std::lock_guard lock(planner_mutex());
     const int len = static_cast<int>(n);
-    real = fftw_alloc_real(n);
     switch (transform) {
-      case Transform::dct2:
-        plan = fftw_plan_r2r_1d(len, real, real, FFTW_REDFT10, FFTW_ESTIMATE);
+      case Transform::complex_forward:
+      case Transform::complex_backward: {
+        fftw_complex* c = fftw_alloc_complex(n);
+        spectrum = reinterpret_cast<std::complex<double>*>(c);  // FFTW's documented layout
+        plan = fftw_plan_dft_1d(len, c, c, transform == Transform::complex_forward ? FFTW_FORWARD : FFTW_BACKWARD,
+                                FFTW_ESTIMATE);
         break;
-      case Transform::dct3:
-        plan = fftw_plan_r2r_1d(len, real, real, FFTW_REDFT01, FFTW_ESTIMATE);
-        break;
+      }
       case Transform::real_to_complex:
       case Transform::complex_to_real: {
+        real = fftw_alloc_real(n);
         fftw_complex* c = fftw_alloc_complex(n / 2 + 1);
-        spectrum = reinterpret_cast<std::complex<double>*>(c);  // FFTW's documented layout
+        spectrum = reinterpret_cast<std::complex<double>*>(c);
         plan = transform == Transform::real_to_complex ? fftw_plan_dft_r2c_1d(len, real, c, FFTW_ESTIMATE)
                                                        : fftw_plan_dft_c2r_1d(len, c, real, FFTW_ESTIMATE);
         break;
@@ -38,7 +40,7 @@ struct OwnedPlan : Plan {
   ~OwnedPlan() {
     const std::lock_guard lock(planner_mutex());
     fftw_destroy_plan(plan);
-    fftw_free(real);
+    if (real) fftw_free(real);
     if (spectrum) fftw_free(spectrum);
   }
   OwnedPlan(const OwnedPlan&) = delete;
@@ -48,10 +50,10 @@ struct OwnedPlan : Plan {
 }  // namespace
 
 const Plan& plan_for(Transform transform, std::size_t n) {
-  // A section's profiles share a few lengths and a pass's estimate a few more; a solve
-  // thread meets a few hundred sizes. Bounded by points held (buffers and FFTW's twiddles
-  // are a few times that many doubles: ~10 MB per thread at the bound).
-  constexpr std::size_t kMaxPlans = 256, kMaxPoints = std::size_t{1} << 19;
+  // Sizes of the signal library's choosing (powers of two, smooth lengths): a few dozen
+  // per thread. Bounded by points held (buffers and FFTW's twiddles are a few times that
+  // many values: a few MB per thread at the bound).
+  constexpr std::size_t kMaxPlans = 64, kMaxPoints = std::size_t{1} << 19;
   using Key = std::pair<Transform, std::size_t>;
   thread_local std::map<Key, std::unique_ptr<OwnedPlan>> plans;
   thread_local std::size_t points = 0;

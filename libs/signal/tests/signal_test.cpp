@@ -96,7 +96,7 @@ TEST(BandPass, AnyLengthMatchesTheDirectTransform) {
   // for these sizes) up to round-off; a power of two takes the plain path.
   std::mt19937 rng(11);
   std::normal_distribution<double> g(0.0, 1e-3);
-  for (std::size_t n : {3001u, 2999u, 1024u, 701u}) {
+  for (std::size_t n : {3001u, 2999u, 1024u, 701u, 97u, 64u}) {
     std::vector<double> x(n);
     for (auto& v : x) v = g(rng);
     const auto got = band_pass_wavelength(x, 0.05, 1.0, 30.0);
