@@ -4,11 +4,13 @@
 // In FFTW's conventions (REDFT10 and REDFT01), for n points:
 //   dct2:  Y_k = 2 sum_j x_j cos(pi k (2j + 1) / 2n)
 //   dct3:  x_j = Y_0 + 2 sum_(k>0) Y_k cos(pi k (2j + 1) / 2n)     (dct3(dct2(x)) = 2n x)
-// Each is one complex DFT of n points (Makhoul 1980: the even samples then the odd ones
-// reversed, and a quarter-sample twiddle), the DFT by Bluestein's chirp-z identity on
-// power-of-two FFTs: X_k = w*_k sum_j (x_j w*_j) w_(k-j), w_t = e^(i pi t^2 / n). FFTW
-// plans a REDFT of a length with large prime factors in ~8 ms against ~0.1 ms to run it;
-// profile lengths change with every pass, so the plans here are of powers of two only.
+// Each is the DFT of a real sequence of n points (Makhoul 1980: the even samples then the
+// odd ones reversed, and a quarter-sample twiddle), for even n as one complex DFT of n / 2
+// points (even and odd samples packed as real and imaginary parts), that DFT by
+// Bluestein's chirp-z identity on power-of-two FFTs, X_k = w*_k sum_j (x_j w*_j) w_(k-j),
+// w_t = e^(i pi t^2 / m). FFTW plans a REDFT of a length with large prime factors in ~8 ms
+// against ~0.1 ms to run it, and profile lengths change with every pass: the plans here
+// are of powers of two only.
 #include <span>
 
 namespace roadfleet::dct {
