@@ -30,8 +30,6 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(GeographicLib REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math interpolators
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)  # libfftw3-dev: the signal library's DCTs
 if(ROADFLEET_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()

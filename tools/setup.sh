@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   libfastrtps-dev fastddsgen libfastcdr-dev
-  libeigen3-dev libfftw3-dev libyaml-cpp-dev libspdlog-dev libsqlite3-dev sqlite3
+  libeigen3-dev libyaml-cpp-dev libspdlog-dev libsqlite3-dev sqlite3
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   libgeographiclib-dev libcli11-dev nlohmann-json3-dev
   cyclonedds-dev cyclonedds-tools

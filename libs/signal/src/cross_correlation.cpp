@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <complex>
 
-#include "fftw_plan_cache.h"
+#include "fft_plans.h"
 
 namespace roadfleet {
 namespace {
 
-// The transform's length is free: a power of two plans in ~0.04 ms (fftw_plan_cache.h).
+// The transform's length is free: a power of two, whose FFT is the fastest.
 std::size_t power_of_two_at_least(std::size_t n) {
   std::size_t m = 1;
   while (m < n) m <<= 1;
@@ -19,14 +19,14 @@ std::size_t power_of_two_at_least(std::size_t n) {
 
 std::vector<double> lagged_products(std::span<const double> a, std::span<const double> b, std::size_t max_lag) {
   const std::size_t L = power_of_two_at_least(std::max(a.size(), b.size()) + max_lag + 1);
-  const fftw::Plan& forward = fftw::plan_for(fftw::Transform::real_to_complex, L);
+  fft::Plan& forward = fft::plan_for(fft::Transform::real_to_complex, L);
   const std::size_t bins = L / 2 + 1;
   std::fill(std::copy(a.begin(), a.end(), forward.real), forward.real + L, 0.0);
   forward.execute();
   const std::vector<std::complex<double>> fa(forward.spectrum, forward.spectrum + bins);
   std::fill(std::copy(b.begin(), b.end(), forward.real), forward.real + L, 0.0);
   forward.execute();
-  const fftw::Plan& inverse = fftw::plan_for(fftw::Transform::complex_to_real, L);
+  fft::Plan& inverse = fft::plan_for(fft::Transform::complex_to_real, L);
   for (std::size_t k = 0; k < bins; ++k) inverse.spectrum[k] = std::conj(fa[k]) * forward.spectrum[k];
   inverse.execute();  // circular sums times L; lag k < 0 at L + k
   const long K = static_cast<long>(max_lag), LL = static_cast<long>(L);

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "fftw_plan_cache.h"
+#include "fft_plans.h"
 
 namespace roadfleet::dct {
 namespace {
@@ -51,20 +51,20 @@ const Chirp& chirp(std::size_t n, int sign) {
     c.half.resize(m);
     for (std::size_t k = 0; k < m; ++k) c.half[k] = std::polar(1.0, sign * 2.0 * M_PI * static_cast<double>(k) / nn);
   }
-  const fftw::Plan& fft = fftw::plan_for(fftw::Transform::complex_forward, c.len);
-  std::fill(fft.spectrum, fft.spectrum + c.len, cd(0.0));
-  fft.spectrum[0] = std::conj(c.w[0]);
-  for (std::size_t t = 1; t < m; ++t) fft.spectrum[t] = fft.spectrum[c.len - t] = std::conj(c.w[t]);
-  fft.execute();
-  c.conj_w_spectrum.assign(fft.spectrum, fft.spectrum + c.len);
+  fft::Plan& forward = fft::plan_for(fft::Transform::complex_forward, c.len);
+  std::fill(forward.spectrum, forward.spectrum + c.len, cd(0.0));
+  forward.spectrum[0] = std::conj(c.w[0]);
+  for (std::size_t t = 1; t < m; ++t) forward.spectrum[t] = forward.spectrum[c.len - t] = std::conj(c.w[t]);
+  forward.execute();
+  c.conj_w_spectrum.assign(forward.spectrum, forward.spectrum + c.len);
   return c;
 }
 
 // In place: the DFT of v (the chirp's sign -1) or its unnormalised inverse (sign +1).
 void dft(std::vector<cd>& v, const Chirp& c) {
   const std::size_t m = v.size();
-  const fftw::Plan& forward = fftw::plan_for(fftw::Transform::complex_forward, c.len);
-  const fftw::Plan& backward = fftw::plan_for(fftw::Transform::complex_backward, c.len);
+  fft::Plan& forward = fft::plan_for(fft::Transform::complex_forward, c.len);
+  fft::Plan& backward = fft::plan_for(fft::Transform::complex_backward, c.len);
   cd* a = forward.spectrum;
   for (std::size_t j = 0; j < m; ++j) a[j] = v[j] * c.w[j];
   std::fill(a + m, a + c.len, cd(0.0));

@@ -8,9 +8,9 @@
 // odd ones reversed, and a quarter-sample twiddle), for even n as one complex DFT of n / 2
 // points (even and odd samples packed as real and imaginary parts), that DFT by
 // Bluestein's chirp-z identity on power-of-two FFTs, X_k = w*_k sum_j (x_j w*_j) w_(k-j),
-// w_t = e^(i pi t^2 / m). FFTW plans a REDFT of a length with large prime factors in ~8 ms
-// against ~0.1 ms to run it, and profile lengths change with every pass: the plans here
-// are of powers of two only.
+// w_t = e^(i pi t^2 / m): profile lengths change with every pass, and a length with a
+// large prime factor is slow to transform directly (kissfft: O(n p); FFTW: ~8 ms to plan
+// against ~0.1 ms to run, docs/decisions.md D35).
 #include <span>
 
 namespace roadfleet::dct {

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "fftw_plan_cache.h"
+#include "fft_plans.h"
 
 namespace roadfleet {
 
@@ -62,15 +62,15 @@ Psd welch_psd(std::span<const double> x, double spacing, std::size_t segment_len
   const double fs = 1.0 / spacing;
   for (std::size_t k = 0; k < nfreq; ++k) out.frequency[k] = static_cast<double>(k) * fs / static_cast<double>(nseg);
 
-  const fftw::Plan& fft = fftw::plan_for(fftw::Transform::real_to_complex, nseg);
+  fft::Plan& transform = fft::plan_for(fft::Transform::real_to_complex, nseg);
   std::vector<double> seg(nseg);
   for (std::size_t start = 0; start + nseg <= x.size(); start += hop) {
     std::copy(x.begin() + static_cast<std::ptrdiff_t>(start),
               x.begin() + static_cast<std::ptrdiff_t>(start + nseg), seg.begin());
     detrend_segment(seg, detrend);
-    for (std::size_t i = 0; i < nseg; ++i) fft.real[i] = seg[i] * w[i];
-    fft.execute();
-    for (std::size_t k = 0; k < nfreq; ++k) out.density[k] += std::norm(fft.spectrum[k]);
+    for (std::size_t i = 0; i < nseg; ++i) transform.real[i] = seg[i] * w[i];
+    transform.execute();
+    for (std::size_t k = 0; k < nfreq; ++k) out.density[k] += std::norm(transform.spectrum[k]);
     ++out.segment_count;
   }
   const double scale = 1.0 / (fs * w2 * static_cast<double>(out.segment_count));

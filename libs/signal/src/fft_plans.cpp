@@ -1,0 +1,71 @@
+#include "fft_plans.h"
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <utility>
+
+namespace roadfleet::fft {
+namespace {
+
+bool is_complex(Transform t) { return t == Transform::complex_forward || t == Transform::complex_backward; }
+
+}  // namespace
+
+Plan::Plan(Transform t, std::size_t size)
+    : transform(t),
+      n(size),
+      real(is_complex(t) ? nullptr : (real_.resize(size), real_.data())),
+      spectrum((spectrum_.resize(is_complex(t) ? size : size / 2 + 1), spectrum_.data())) {
+  fft_.SetFlag(Eigen::FFT<double>::Unscaled);
+  fft_.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  if (is_complex(t)) out_.resize(size);  // kissfft transforms out of place
+}
+
+void Plan::execute() {
+  const auto N = static_cast<Eigen::Index>(n);
+  switch (transform) {
+    case Transform::complex_forward:
+      fft_.fwd(out_.data(), spectrum, N);
+      std::copy(out_.begin(), out_.end(), spectrum);
+      break;
+    case Transform::complex_backward:
+      fft_.inv(out_.data(), spectrum, N);
+      std::copy(out_.begin(), out_.end(), spectrum);
+      break;
+    case Transform::real_to_complex:
+      fft_.fwd(spectrum, real, N);
+      break;
+    case Transform::complex_to_real:
+      fft_.inv(real, spectrum, N);
+      break;
+  }
+}
+
+Plan& plan_for(Transform transform, std::size_t n) {
+  // A few dozen sizes per thread. Bounded by points held (buffers and twiddles are a few
+  // times that many values: a few MB per thread at the bound).
+  constexpr std::size_t kMaxPlans = 64, kMaxPoints = std::size_t{1} << 19;
+  using Key = std::pair<Transform, std::size_t>;
+  thread_local std::map<Key, std::unique_ptr<Plan>> plans;
+  thread_local std::size_t points = 0;
+  thread_local Key last{};
+  const Key key{transform, n};
+  auto it = plans.find(key);
+  if (it == plans.end()) {
+    for (auto victim = plans.begin(); victim != plans.end() && (plans.size() >= kMaxPlans || points + n > kMaxPoints);) {
+      if (victim->first == last) {
+        ++victim;
+        continue;
+      }
+      points -= victim->second->n;
+      victim = plans.erase(victim);
+    }
+    it = plans.emplace(key, std::make_unique<Plan>(transform, n)).first;
+    points += n;
+  }
+  last = key;
+  return *it->second;
+}
+
+}  // namespace roadfleet::fft
