@@ -12,14 +12,18 @@ bool is_complex(Transform t) { return t == Transform::complex_forward || t == Tr
 
 }  // namespace
 
-Plan::Plan(Transform t, std::size_t size)
-    : transform(t),
-      n(size),
-      real(is_complex(t) ? nullptr : (real_.resize(size), real_.data())),
-      spectrum((spectrum_.resize(is_complex(t) ? size : size / 2 + 1), spectrum_.data())) {
+Plan::Plan(Transform t, std::size_t size) : transform(t), n(size) {
   fft_.SetFlag(Eigen::FFT<double>::Unscaled);
   fft_.SetFlag(Eigen::FFT<double>::HalfSpectrum);
-  if (is_complex(t)) out_.resize(size);  // kissfft transforms out of place
+  if (is_complex(t)) {
+    spectrum_.resize(n);
+    out_.resize(n);  // kissfft transforms out of place
+  } else {
+    real_.resize(n);
+    real = real_.data();
+    spectrum_.resize(n / 2 + 1);
+  }
+  spectrum = spectrum_.data();
 }
 
 void Plan::execute() {

@@ -21,11 +21,6 @@ enum class Transform {
 };
 
 class Plan {
-  // Declared first: the pointers below are initialised from them.
-  Eigen::FFT<double> fft_;
-  std::vector<double> real_;
-  std::vector<std::complex<double>> spectrum_, out_;
-
  public:
   Plan(Transform transform, std::size_t n);
   Plan(const Plan&) = delete;
@@ -33,9 +28,14 @@ class Plan {
 
   const Transform transform;
   const std::size_t n;
-  double* const real;                    ///< n values; real_to_complex and complex_to_real only
-  std::complex<double>* const spectrum;  ///< n values (complex) or n / 2 + 1 (real)
+  double* real = nullptr;                    ///< n values; real_to_complex and complex_to_real only
+  std::complex<double>* spectrum = nullptr;  ///< n values (complex) or n / 2 + 1 (real)
   void execute();
+
+ private:
+  Eigen::FFT<double> fft_;
+  std::vector<double> real_;
+  std::vector<std::complex<double>> spectrum_, out_;
 };
 
 /// This thread's plan of `transform` for n points (n >= 1). The reference stays valid
