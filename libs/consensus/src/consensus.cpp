@@ -234,6 +234,7 @@ void shift_profiles(const FleetData& d, std::span<const double> shift_m, Eigen::
 // assembled in O(P G NG^2 + V^2 G NG^2) without forming the (P G) x (NG V) Jacobian.
 struct LmOutcome {
   Eigen::VectorXd x;
+  double cost = 0.0;  // the minimised cost at x (penalty included)
   int iterations = 0;
   long long evaluations = 0;
   std::string stop;
@@ -512,6 +513,7 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const FleetObjective* t
         if (rel < 1e-10 || step.norm() < 1e-10) {
           out.stop = "converged (relative decrease)";
           out.x = x;
+          out.cost = S;
           return out;
         }
       } else {
@@ -524,6 +526,7 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const FleetObjective* t
     }
   }
   out.x = x;
+  out.cost = S;
   return out;
 }
 
@@ -642,12 +645,45 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const FleetObjectiv
     lm_map.stride = o.search_vehicle_shift ? NG + 1 : NG;
     Eigen::VectorXd xl = Eigen::VectorXd::Zero(map.free * lm_map.stride);
     for (int s = 0; s < map.free; ++s) xl.segment<NG>(lm_map.stride * s) = x.segment<NG>(NG * s);
-    const auto lm = levenberg_marquardt(obj, twin, lm_map, xl, o.refine_max_iterations, o.objective.normalise,
-                                        o.max_vehicle_shift_m, {o.plausibility_weight, o.plausible_ranges});
+    auto lm = levenberg_marquardt(obj, twin, lm_map, xl, o.refine_max_iterations, o.objective.normalise,
+                                  o.max_vehicle_shift_m, {o.plausibility_weight, o.plausible_ranges});
+    // A second start (ConsensusOptions::half_car_alternative_start): the end of lower cost.
+    Eigen::VectorXd xa = xl;
+    bool alternative = false;
+    double alternative_ratio = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t v = 0; v < V; ++v)
+      if (auto a = anchor_of(o.half_car_alternative_start, v); a && map.slot[v] >= 0) {
+        xa.segment<NG>(lm_map.stride * map.slot[v]) = half_car_groups(*a);
+        alternative = true;
+      }
+    if (alternative) {
+      auto lma = levenberg_marquardt(obj, twin, lm_map, xa, o.refine_max_iterations, o.objective.normalise,
+                                     o.max_vehicle_shift_m, {o.plausibility_weight, o.plausible_ranges});
+      r.alternative_start_run = true;
+      if (std::isfinite(lma.cost) && !(lma.cost >= lm.cost)) {
+        r.alternative_start_kept = true;
+        lma.evaluations += lm.evaluations;
+        lma.iterations += lm.iterations;
+        lma.stop = "alternative start kept (" + std::to_string(lma.cost) + " < " + std::to_string(lm.cost) + "): " + lma.stop;
+        lm = std::move(lma);
+      } else {
+        lm.iterations += lma.iterations;
+        lm.evaluations += lma.evaluations;
+        lm.stop = "first start kept (" + std::to_string(lm.cost) + " <= " + std::to_string(lma.cost) + "): " + lm.stop;
+      }
+      Eigen::VectorXd at_starts = lm.x;
+      for (std::size_t v = 0; v < V; ++v)
+        if (auto a = anchor_of(o.half_car_alternative_start, v); a && map.slot[v] >= 0)
+          at_starts.segment<NG>(lm_map.stride * map.slot[v]) = half_car_groups(*a);
+      const auto there = levenberg_marquardt(obj, twin, lm_map, at_starts, 0, o.objective.normalise,
+                                             o.max_vehicle_shift_m, {o.plausibility_weight, o.plausible_ranges});
+      alternative_ratio = there.cost / lm.cost;
+    }
     for (int s = 0; s < map.free; ++s) x.segment<NG>(NG * s) = lm.x.segment<NG>(lm_map.stride * s);
     if (o.search_vehicle_shift)
       for (std::size_t v = 0; v < V; ++v)
         if (map.slot[v] >= 0) shift[v] = lm.x(lm_map.stride * map.slot[v] + NG);
+    r.alternative_start_cost_ratio = alternative_ratio;
     iterations = lm.iterations;
     evaluations += lm.evaluations;
     stop += "levenberg-marquardt: " + lm.stop;
@@ -666,7 +702,11 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const FleetObjectiv
     stop += "nelder-mead: " + std::string(to_string(res.stop_reason));
   }
   map.to_params(x.data(), best.data());
+  const bool alt_run = r.alternative_start_run, alt_kept = r.alternative_start_kept;
+  const double alt_ratio = r.alternative_start_cost_ratio;
   r = evaluate_consensus(obj, best, shift);
+  r.alternative_start_run = alt_run, r.alternative_start_kept = alt_kept;
+  r.alternative_start_cost_ratio = alt_ratio;
   r.generations = generations;
   r.evaluations = evaluations;
   r.refine_iterations = iterations;

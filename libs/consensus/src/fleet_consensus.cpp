@@ -44,6 +44,9 @@ ConsensusResult solve_consensus_two_band(const FleetData& profile_data, const Fl
   r.refine_iterations = calibrated.refine_iterations;
   r.design_rank = calibrated.design_rank;
   r.stop_reason = calibrated.stop_reason;
+  r.alternative_start_run = calibrated.alternative_start_run;
+  r.alternative_start_kept = calibrated.alternative_start_kept;
+  r.alternative_start_cost_ratio = calibrated.alternative_start_cost_ratio;
   return r;
 }
 

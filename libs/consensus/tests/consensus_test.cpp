@@ -303,5 +303,42 @@ TEST(HalfCarConsensus, PlausibilityPenaltyBringsTheSearchBackAmongRoadVehicles) 
   EXPECT_LE(consensus_band_error(f, held), 0.05);
 }
 
+// A second start (half_car_alternative_start): the LM runs from both and keeps the end of
+// lower cost. From vehicles no road vehicle looks like and without the plausibility penalty
+// (the test above) the search ends far from the consensus; given the truth as the second
+// start it keeps that one; given the bad start second, it keeps the first (the truth's).
+TEST(HalfCarConsensus, SecondStartKeepsTheEndOfLowerCost) {
+  const auto v = table4();
+  const std::vector<HalfCarParameters> truth{v[0], v[1], v[2]};
+  const Fleet f = half_car_fleet(truth);
+  std::vector<HalfCarParameters> bad = truth;
+  for (auto& p : bad) {
+    p.mu1_kg *= 0.02, p.mu2_kg *= 0.02;
+    p.Kt1_N_per_m *= 0.1, p.Kt2_N_per_m *= 0.1;
+  }
+  ConsensusOptions o;
+  o.plausibility_weight = 0.0;
+  o.half_car_start.assign(bad.begin(), bad.end());
+  const ConsensusResult alone = solve_consensus(f.data, o);
+  EXPECT_FALSE(alone.alternative_start_run);
+  o.half_car_alternative_start.assign(truth.begin(), truth.end());
+  const ConsensusResult both = solve_consensus(f.data, o);
+  o.half_car_start.assign(truth.begin(), truth.end());
+  o.half_car_alternative_start.assign(bad.begin(), bad.end());
+  const ConsensusResult swapped = solve_consensus(f.data, o);
+  std::printf("bad start alone: J %.3e, band error %.4f; truth as second start: J %.3e, band error %.4f (kept %d); "
+              "swapped: J %.3e (kept %d)\n",
+              alone.objective, consensus_band_error(f, alone), both.objective, consensus_band_error(f, both),
+              int(both.alternative_start_kept), swapped.objective, int(swapped.alternative_start_kept));
+  EXPECT_GT(consensus_band_error(f, alone), 0.2);
+  EXPECT_TRUE(both.alternative_start_run);
+  EXPECT_TRUE(both.alternative_start_kept);
+  EXPECT_LT(both.objective, 0.1 * alone.objective);
+  EXPECT_LE(consensus_band_error(f, both), 0.05);
+  EXPECT_TRUE(swapped.alternative_start_run);
+  EXPECT_FALSE(swapped.alternative_start_kept);
+  EXPECT_EQ(swapped.objective, both.objective);
+}
+
 }  // namespace
 }  // namespace roadfleet

@@ -106,6 +106,11 @@ struct ConsensusOptions {
   /// Per-vehicle start of the search (indexed like FleetData::vehicle_ids; nullopt or
   /// absent: half_car_initial and the templates). Used by the band continuation.
   std::vector<std::optional<HalfCarParameters>> half_car_start;
+  /// LM only: a second start per vehicle (indexed like FleetData::vehicle_ids; nullopt or
+  /// absent: the first start's), e.g. an earlier section's estimate of the vehicle. With
+  /// any set for a free vehicle the LM runs from both starts and keeps the lower cost
+  /// (ConsensusResult::alternative_start_kept).
+  std::vector<std::optional<HalfCarParameters>> half_car_alternative_start;
   HalfCarRefine refine = HalfCarRefine::LevenbergMarquardt;
   /// LM only: search a shift along the road per free vehicle with its parameters (see above).
   bool search_vehicle_shift = true;
@@ -157,6 +162,14 @@ struct ConsensusResult {
   int refine_iterations = 0;
   int design_rank = 0;          ///< sprung LSQ: rank of the design (= free vehicles when well posed)
   std::string stop_reason;
+  /// Half-car LM with ConsensusOptions::half_car_alternative_start: whether it was run, and
+  /// whether its end (lower cost) was kept over the first start's.
+  bool alternative_start_run = false;
+  bool alternative_start_kept = false;
+  /// ... and the search's cost with the vehicles given a second start put back at it (the
+  /// others, and every shift, as found) over the cost found: how much worse the data of this
+  /// section find those starts (NaN when no second start was run).
+  double alternative_start_cost_ratio = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// noise_twin (improved half-car LM only; noise_twin.h): the passes' noise twin prepared
