@@ -56,11 +56,12 @@ void CalibrationBook::update(const VehicleCalibration& estimate) {
   if (it != entries_.end() && it->second.calibration.known) return;
   const std::vector<double> x = merge_vector(estimate.parameters);
   if (it == entries_.end() || it->second.calibration.model != estimate.model || it->second.sum.size() != x.size() ||
-      it->second.calibration.n_sections == 0) {
+      it->second.calibration.n_sections == 0 || estimate.replaces_entry) {
     Entry e;
     e.calibration = estimate;
     e.calibration.n_sections = 0;
     e.calibration.known = false;
+    e.calibration.replaces_entry = false;
     e.sum.assign(x.size(), 0.0);
     it = entries_.insert_or_assign(estimate.vehicle_id, std::move(e)).first;
   }

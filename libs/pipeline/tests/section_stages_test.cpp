@@ -68,6 +68,23 @@ TEST(CalibrationBook, LatestReplacesValuesButCountsSections) {
   EXPECT_NEAR(ks1(book, "v") / kTable1HalfCar.Ks1_N_per_m, 4.0, 1e-9);
 }
 
+// An estimate whose section's search ended lower from its own start than from the book's
+// entry (VehicleCalibration::replaces_entry) replaces the entry: not averaged, counted anew.
+TEST(CalibrationBook, AnEstimateThatBeatTheEntryReplacesIt) {
+  CalibrationBook book(2);
+  book.update(half_car_estimate("v", 4.0));
+  VehicleCalibration better = half_car_estimate("v", 1.0);
+  better.replaces_entry = true;
+  book.update(better);
+  EXPECT_EQ(book.find("v")->n_sections, 1u);
+  EXPECT_FALSE(book.is_calibrated("v"));
+  EXPECT_FALSE(book.find("v")->replaces_entry);
+  EXPECT_NEAR(ks1(book, "v") / kTable1HalfCar.Ks1_N_per_m, 1.0, 1e-9);
+  book.update(half_car_estimate("v", 4.0));  // then merged as before
+  EXPECT_TRUE(book.is_calibrated("v"));
+  EXPECT_NEAR(ks1(book, "v") / kTable1HalfCar.Ks1_N_per_m, 2.0, 1e-9);
+}
+
 TEST(CalibrationBook, KnownVehiclesStayAndRestoreKeepsTheWeight) {
   CalibrationBook book(2);
   Vehicle known;

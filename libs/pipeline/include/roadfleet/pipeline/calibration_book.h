@@ -36,6 +36,10 @@ struct VehicleCalibration {
   std::size_t n_sections = 0;   ///< sections whose consensus contributed
   double objective = 0.0;       ///< consensus J of the latest contributing section
   bool known = false;           ///< given by the operator: fixed, never refined
+  /// An estimate only: the section's search also started from the book's entry and ended
+  /// at a higher cost there, so the entry is replaced by this estimate, not averaged with it
+  /// (update; its section count starts again at 1).
+  bool replaces_entry = false;
 };
 
 /// Calibrations carried across sections. Not thread-safe: callers that share a book
