@@ -195,6 +195,11 @@ std::size_t vehicle_index(const SectionEligibility& el, const std::string& vehic
 // docs/decisions.md D30).
 constexpr double kMaxIriAmplification = 6.0;
 
+// An earlier estimate of a section's vehicles under which the section's search cost is more
+// than this times the cost it found is replaced in the book, not averaged with the new one:
+// the two lie in different valleys of the objective, and their mean in neither.
+constexpr double kMaxEstimateCostRatio = 2.0;
+
 // IRI of a consensus result's fleet profile over its whole grid, in chainage order.
 double grid_iri_m_per_km(const ConsensusResult& c) {
   std::vector<double> d(c.grid_m.size());
@@ -348,6 +353,20 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
         if (hc) fco.consensus.anchor_half_car[v] = std::get<HalfCarParameters>(vehicles.current[v].parameters);
         else fco.consensus.anchor_m_over_k_s2[v] = m_over_k(vehicles.current[v]);
       }
+      // Vehicles with an estimate from earlier sections, not yet calibrated: the search also
+      // starts from it and keeps the lower cost (consensus.h); an estimate under which this
+      // section's cost is kMaxEstimateCostRatio x what the search found is replaced in the
+      // book, not averaged (calibration_book.h; docs/decisions.md D35).
+      std::vector<bool> offered(r.n_vehicles, false);
+      if (hc && config.search_from_estimates) {
+        fco.consensus.half_car_alternative_start.assign(r.n_vehicles, std::nullopt);
+        for (std::size_t v = 0; v < r.n_vehicles; ++v) {
+          const VehicleCalibration* c = book.find(r.vehicle_ids[v]);
+          if (el.calibrated[v] || !c || c->known || c->model != el.model || c->n_sections == 0) continue;
+          fco.consensus.half_car_alternative_start[v] = std::get<HalfCarParameters>(c->parameters.parameters);
+          offered[v] = true;
+        }
+      }
       cr = solve_fleet_consensus(inputs, fco);
       r.status = SectionStatus::solved;
       // The shift each vehicle's profiles were moved by in the search (consensus.h) is
@@ -365,6 +384,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
         else vc.parameters.parameters = SprungMassParameters{cr.m_over_k_s2[v], 1.0};
         vc.objective = cr.objective;
         vc.n_sections = 1;
+        vc.replaces_entry = offered[v] && cr.alternative_start_cost_ratio > kMaxEstimateCostRatio;
         r.calibrations.push_back(vc);
       }
     }

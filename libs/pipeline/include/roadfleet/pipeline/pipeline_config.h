@@ -143,6 +143,12 @@ struct PipelineConfig {
   CalibrationMerge calibration_merge = CalibrationMerge::running_mean;
   /// A vehicle counts as calibrated (anchor / fast path) after this many consensus sections.
   std::size_t calibrate_sections = 2;
+  /// Half-car consensus: a vehicle with an estimate from earlier sections, not yet
+  /// calibrated, is searched from that estimate as well as from the start templates; the
+  /// lower cost is kept, and an estimate under which the section's cost is more than twice
+  /// the cost found is replaced in the book instead of being averaged in (consensus.h
+  /// half_car_alternative_start, calibration_book.h; docs/decisions.md D35).
+  bool search_from_estimates = true;
   /// Threads for the consensus objective (0 = hardware concurrency).
   unsigned threads = 1;
 };
