@@ -57,7 +57,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
                {"grid_spacing_m", "section_margin_m", "min_coverage_margin_m", "road_end_allowance_m", "min_distinct_vehicles",
                 "map_matching", "shortest_wavelength_m", "profile_band_min_snr", "calibration_shortest_wavelength_m", "calibration_refine_min_band_snr", "calibration_space_band_margin", "calibration_longest_wavelength_m", "calibration_end_trim_m", "calibration_band_edges_m", "calibration_bands_min_vehicles", "vehicle_shift_min_band_snr", "settle_time_s", "drift_cutoff_wavelength_m", "consensus",
                 "alignment", "iri", "default_wheelbase_m", "wheelbase_m", "wheelbase_estimate", "fast_path", "min_fast_path_passes", "max_disagreement", "calibration_merge",
-                "calibrate_sections", "search_from_estimates", "threads", "iri_interval", "interval_min_vehicles", "max_relative_interval_width",
+                "calibrate_sections", "search_from_estimates", "reregistration_rounds", "threads", "iri_interval", "interval_min_vehicles", "max_relative_interval_width",
                 "junction_tolerance_m", "junction_continuation_m"});
   r.get(node, "", "grid_spacing_m", c.grid_spacing_m);
   r.positive("grid_spacing_m", c.grid_spacing_m);
@@ -109,6 +109,8 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   if (!(c.max_disagreement >= 0)) r.fail("max_disagreement", "must be >= 0");
   r.get(node, "", "calibrate_sections", c.calibrate_sections);
   r.get(node, "", "search_from_estimates", c.search_from_estimates);
+  r.get(node, "", "reregistration_rounds", c.reregistration_rounds);
+  if (c.reregistration_rounds < 0) r.fail("reregistration_rounds", "must be >= 0 (0: off)");
   r.get(node, "", "interval_min_vehicles", c.interval_min_vehicles);
   r.get(node, "", "max_relative_interval_width", c.max_relative_interval_width);
   if (!(c.max_relative_interval_width > 0)) r.fail("max_relative_interval_width", "must be > 0");

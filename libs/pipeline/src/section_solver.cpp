@@ -314,6 +314,10 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     r.alignments.resize(segs.size());
     double iri_before_search = std::numeric_limits<double>::quiet_NaN();
     std::optional<FleetData> fd0;  // before the alignment: its body kinematics serve after it
+    const std::vector<FleetPassInput> unaligned = inputs;  // for a registration again (reregistration_rounds)
+    std::size_t reference = 0;  // the longest segment: slowest, least noise per metre
+    for (std::size_t p = 1; p < segs.size(); ++p)
+      if (segs[p].accel_mps2.size() > segs[reference].accel_mps2.size()) reference = p;
     if (config.alignment.enabled && segs.size() > 1) {
       fd0 = prepare_fleet_data(inputs, profile_band);
       if (!hc && el.n_calibrated < r.n_vehicles && r.n_vehicles >= 2)
@@ -322,9 +326,6 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       iri_before_search = grid_iri_m_per_km(c0);
       std::vector<std::vector<double>> profiles(segs.size());
       for (std::size_t p = 0; p < segs.size(); ++p) profiles[p] = pass_profile(c0.profiles, p, hc);
-      std::size_t reference = 0;  // the longest segment: slowest, least noise per metre
-      for (std::size_t p = 1; p < segs.size(); ++p)
-        if (segs[p].accel_mps2.size() > segs[reference].accel_mps2.size()) reference = p;
       const SectionAlignment alignment = align_section(profiles, fd0->spacing_m, reference, config.alignment);
       apply_section_alignment(alignment, fd0->grid_start_m, fd0->spacing_m, inputs);
       r.alignments = alignment.passes;
@@ -368,6 +369,37 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
         }
       }
       cr = solve_fleet_consensus(inputs, fco);
+      // The passes registered again with the parameters found, and the search continued
+      // from them, while the profile band's agreement improves (reregistration_rounds, D35).
+      for (int round = 0; hc && fd0 && round < config.reregistration_rounds; ++round) {
+        std::vector<Vehicle> found = vehicles.current;
+        for (std::size_t v = 0; v < r.n_vehicles; ++v) found[v].parameters = cr.half_car[v];
+        const ConsensusResult c1 = profiles_with(*fd0, found, fco.consensus.objective);
+        std::vector<std::vector<double>> profiles(segs.size());
+        for (std::size_t p = 0; p < segs.size(); ++p) profiles[p] = pass_profile(c1.profiles, p, hc);
+        const SectionAlignment alignment = align_section(profiles, fd0->spacing_m, reference, config.alignment);
+        std::vector<FleetPassInput> again = unaligned;
+        apply_section_alignment(alignment, fd0->grid_start_m, fd0->spacing_m, again);
+        FleetConsensusOptions f1 = fco;
+        f1.consensus.half_car_start_templates.clear();
+        f1.consensus.half_car_alternative_start.clear();
+        f1.consensus.half_car_start.assign(cr.half_car.begin(), cr.half_car.end());
+        ConsensusResult cr1 = solve_fleet_consensus(again, f1);
+        const auto agreement = [](const ConsensusResult& c) {
+          return std::isfinite(c.noise_corrected_objective) ? c.noise_corrected_objective : c.objective;
+        };
+        if (!(agreement(cr1) < agreement(cr))) break;
+        cr1.alternative_start_run = cr.alternative_start_run;
+        cr1.alternative_start_kept = cr.alternative_start_kept;
+        cr1.alternative_start_cost_ratio = cr.alternative_start_cost_ratio;
+        cr = std::move(cr1);
+        inputs = std::move(again);
+        for (std::size_t p = 0; p < segs.size(); ++p) {
+          r.alignments[p] = alignment.passes[p];
+          r.alignments[p].pass_id = segs[p].pass_id;
+          r.alignments[p].vehicle_id = segs[p].vehicle_id;
+        }
+      }
       r.status = SectionStatus::solved;
       // The shift each vehicle's profiles were moved by in the search (consensus.h) is
       // part of its passes' registration.
