@@ -30,8 +30,8 @@ min_fast_path_passes: 3       # ... from at least this many passes
 max_disagreement: 0.3         # half-car consensus J above this: passes disagree, section flagged (inconsistent_passes), not published
 calibration_merge: running_mean   # running_mean | latest
 calibrate_sections: 2         # consensus sections after which a vehicle counts as calibrated
-search_from_estimates: true   # half-car search also starts from a vehicle's earlier estimate, keeps the lower cost; an estimate costing > 2 x the cost found is replaced, not averaged (D35)
-reregistration_rounds: 0      # half-car: passes registered again with the parameters found and the search continued, while J improves (D35; off: p90 and SNR 10 worse)
+search_from_estimates: true   # half-car search also starts from a vehicle's earlier estimate, keeps the lower cost; an estimate costing > 2 x the cost found is replaced, not averaged (D36)
+reregistration_rounds: 0      # half-car: passes registered again with the parameters found and the search continued, while J improves (D36; off: p90 and SNR 10 worse)
 threads: 1                    # consensus objective threads (0 = all cores)
 interval_min_vehicles: 5      # sections with a profile from fewer distinct vehicles are flagged few_vehicles
 max_relative_interval_width: 0.5  # sections whose 90 % IRI interval is wider than this x IRI are flagged wide_interval

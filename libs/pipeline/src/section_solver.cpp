@@ -357,7 +357,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       // Vehicles with an estimate from earlier sections, not yet calibrated: the search also
       // starts from it and keeps the lower cost (consensus.h); an estimate under which this
       // section's cost is kMaxEstimateCostRatio x what the search found is replaced in the
-      // book, not averaged (calibration_book.h; docs/decisions.md D35).
+      // book, not averaged (calibration_book.h; docs/decisions.md D36).
       std::vector<bool> offered(r.n_vehicles, false);
       if (hc && config.search_from_estimates) {
         fco.consensus.half_car_alternative_start.assign(r.n_vehicles, std::nullopt);
@@ -370,7 +370,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       }
       cr = solve_fleet_consensus(inputs, fco);
       // The passes registered again with the parameters found, and the search continued
-      // from them, while the profile band's agreement improves (reregistration_rounds, D35).
+      // from them, while the profile band's agreement improves (reregistration_rounds, D36).
       for (int round = 0; hc && fd0 && round < config.reregistration_rounds; ++round) {
         std::vector<Vehicle> found = vehicles.current;
         for (std::size_t v = 0; v < r.n_vehicles; ++v) found[v].parameters = cr.half_car[v];

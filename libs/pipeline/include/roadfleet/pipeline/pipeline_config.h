@@ -147,11 +147,11 @@ struct PipelineConfig {
   /// calibrated, is searched from that estimate as well as from the start templates; the
   /// lower cost is kept, and an estimate under which the section's cost is more than twice
   /// the cost found is replaced in the book instead of being averaged in (consensus.h
-  /// half_car_alternative_start, calibration_book.h; docs/decisions.md D35).
+  /// half_car_alternative_start, calibration_book.h; docs/decisions.md D36).
   bool search_from_estimates = true;
   /// Half-car consensus: the passes registered again with the parameters the search found
   /// (instead of those known before it) and the search continued from them, up to this many
-  /// times while the profile band's agreement improves. 0 (default): off (D35).
+  /// times while the profile band's agreement improves. 0 (default): off (D36).
   int reregistration_rounds = 0;
   /// Threads for the consensus objective (0 = hardware concurrency).
   unsigned threads = 1;
