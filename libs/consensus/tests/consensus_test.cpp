@@ -271,18 +271,23 @@ TEST(HalfCarConsensus, ShiftSearchUndoesAVehicleMisregistration) {
   EXPECT_LT(consensus_band_error(f, searched), consensus_band_error(f, fixed));
 }
 
-// Started from vehicles no road vehicle looks like (unsprung masses a fiftieth of the
-// truth, tyres ten times softer: static tyre deflections of 26-62 cm), the refine with the
-// plausibility penalty ends among road vehicles, where the consensus is.
+// The vehicles with unsprung masses a fiftieth and tyres ten times softer: static tyre
+// deflections of 26-62 cm, like no road vehicle.
+std::vector<HalfCarParameters> unlike_road_vehicles(std::vector<HalfCarParameters> vehicles) {
+  for (auto& p : vehicles) {
+    p.mu1_kg *= 0.02, p.mu2_kg *= 0.02;
+    p.Kt1_N_per_m *= 0.1, p.Kt2_N_per_m *= 0.1;
+  }
+  return vehicles;
+}
+
+// Started from vehicles unlike road vehicles (above), the refine with the plausibility
+// penalty ends among road vehicles, where the consensus is.
 TEST(HalfCarConsensus, PlausibilityPenaltyBringsTheSearchBackAmongRoadVehicles) {
   const auto v = table4();
   const std::vector<HalfCarParameters> truth{v[0], v[1], v[2]};
   const Fleet f = half_car_fleet(truth);
-  std::vector<HalfCarParameters> start = truth;
-  for (auto& p : start) {
-    p.mu1_kg *= 0.02, p.mu2_kg *= 0.02;
-    p.Kt1_N_per_m *= 0.1, p.Kt2_N_per_m *= 0.1;
-  }
+  const std::vector<HalfCarParameters> start = unlike_road_vehicles(truth);
   const auto worst_excess = [](const ConsensusResult& r) {
     double worst = 0.0;
     for (const auto& p : r.half_car)
@@ -311,11 +316,7 @@ TEST(HalfCarConsensus, SecondStartKeepsTheEndOfLowerCost) {
   const auto v = table4();
   const std::vector<HalfCarParameters> truth{v[0], v[1], v[2]};
   const Fleet f = half_car_fleet(truth);
-  std::vector<HalfCarParameters> bad = truth;
-  for (auto& p : bad) {
-    p.mu1_kg *= 0.02, p.mu2_kg *= 0.02;
-    p.Kt1_N_per_m *= 0.1, p.Kt2_N_per_m *= 0.1;
-  }
+  const std::vector<HalfCarParameters> bad = unlike_road_vehicles(truth);
   ConsensusOptions o;
   o.plausibility_weight = 0.0;
   o.half_car_start.assign(bad.begin(), bad.end());
