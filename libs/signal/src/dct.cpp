@@ -1,5 +1,6 @@
 #include "dct.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <map>
