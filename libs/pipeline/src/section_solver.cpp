@@ -314,7 +314,8 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     r.alignments.resize(segs.size());
     double iri_before_search = std::numeric_limits<double>::quiet_NaN();
     std::optional<FleetData> fd0;  // before the alignment: its body kinematics serve after it
-    const std::vector<FleetPassInput> unaligned = inputs;  // for a registration again (reregistration_rounds)
+    std::optional<std::vector<FleetPassInput>> unaligned;  // for a registration again (reregistration_rounds)
+    if (config.reregistration_rounds > 0) unaligned = inputs;
     std::size_t reference = 0;  // the longest segment: slowest, least noise per metre
     for (std::size_t p = 1; p < segs.size(); ++p)
       if (segs[p].accel_mps2.size() > segs[reference].accel_mps2.size()) reference = p;
@@ -378,7 +379,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
         std::vector<std::vector<double>> profiles(segs.size());
         for (std::size_t p = 0; p < segs.size(); ++p) profiles[p] = pass_profile(c1.profiles, p, hc);
         const SectionAlignment alignment = align_section(profiles, fd0->spacing_m, reference, config.alignment);
-        std::vector<FleetPassInput> again = unaligned;
+        std::vector<FleetPassInput> again = *unaligned;
         apply_section_alignment(alignment, fd0->grid_start_m, fd0->spacing_m, again);
         FleetConsensusOptions f1 = fco;
         f1.consensus.half_car_start_templates.clear();
