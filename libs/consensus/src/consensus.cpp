@@ -575,7 +575,6 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const FleetObjectiv
     else
       map.slot[v] = map.free++;
   }
-  ConsensusResult r;
   std::vector<HalfCarParameters> best(V);
   if (map.free == 0) {
     map.to_params(nullptr, best.data());
@@ -640,28 +639,36 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const FleetObjectiv
   }
   int iterations = 0;
   std::vector<double> shift(V, 0.0);
+  bool alternative_run = false, alternative_kept = false;
+  double alternative_ratio = std::numeric_limits<double>::quiet_NaN();
   if (o.refine == HalfCarRefine::LevenbergMarquardt) {
     GroupMap lm_map = map;
     lm_map.stride = o.search_vehicle_shift ? NG + 1 : NG;
     Eigen::VectorXd xl = Eigen::VectorXd::Zero(map.free * lm_map.stride);
     for (int s = 0; s < map.free; ++s) xl.segment<NG>(lm_map.stride * s) = x.segment<NG>(NG * s);
-    auto lm = levenberg_marquardt(obj, twin, lm_map, xl, o.refine_max_iterations, o.objective.normalise,
-                                  o.max_vehicle_shift_m, {o.plausibility_weight, o.plausible_ranges});
-    // A second start (ConsensusOptions::half_car_alternative_start): the end of lower cost.
+    const auto run_lm = [&](const Eigen::VectorXd& start, int max_iterations) {
+      return levenberg_marquardt(obj, twin, lm_map, start, max_iterations, o.objective.normalise,
+                                 o.max_vehicle_shift_m, {o.plausibility_weight, o.plausible_ranges});
+    };
+    // x with every free vehicle that has a second start (ConsensusOptions::
+    // half_car_alternative_start) put at it; false when none has.
+    const auto at_alternative_starts = [&](Eigen::VectorXd& xs) {
+      bool any = false;
+      for (std::size_t v = 0; v < V; ++v)
+        if (auto a = anchor_of(o.half_car_alternative_start, v); a && map.slot[v] >= 0) {
+          xs.segment<NG>(lm_map.stride * map.slot[v]) = half_car_groups(*a);
+          any = true;
+        }
+      return any;
+    };
+    auto lm = run_lm(xl, o.refine_max_iterations);
+    // A second start: the end of lower cost.
     Eigen::VectorXd xa = xl;
-    bool alternative = false;
-    double alternative_ratio = std::numeric_limits<double>::quiet_NaN();
-    for (std::size_t v = 0; v < V; ++v)
-      if (auto a = anchor_of(o.half_car_alternative_start, v); a && map.slot[v] >= 0) {
-        xa.segment<NG>(lm_map.stride * map.slot[v]) = half_car_groups(*a);
-        alternative = true;
-      }
-    if (alternative) {
-      auto lma = levenberg_marquardt(obj, twin, lm_map, xa, o.refine_max_iterations, o.objective.normalise,
-                                     o.max_vehicle_shift_m, {o.plausibility_weight, o.plausible_ranges});
-      r.alternative_start_run = true;
+    if (at_alternative_starts(xa)) {
+      auto lma = run_lm(xa, o.refine_max_iterations);
+      alternative_run = true;
       if (std::isfinite(lma.cost) && !(lma.cost >= lm.cost)) {
-        r.alternative_start_kept = true;
+        alternative_kept = true;
         lma.evaluations += lm.evaluations;
         lma.iterations += lm.iterations;
         lma.stop = "alternative start kept (" + std::to_string(lma.cost) + " < " + std::to_string(lm.cost) + "): " + lma.stop;
@@ -672,18 +679,13 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const FleetObjectiv
         lm.stop = "first start kept (" + std::to_string(lm.cost) + " <= " + std::to_string(lma.cost) + "): " + lm.stop;
       }
       Eigen::VectorXd at_starts = lm.x;
-      for (std::size_t v = 0; v < V; ++v)
-        if (auto a = anchor_of(o.half_car_alternative_start, v); a && map.slot[v] >= 0)
-          at_starts.segment<NG>(lm_map.stride * map.slot[v]) = half_car_groups(*a);
-      const auto there = levenberg_marquardt(obj, twin, lm_map, at_starts, 0, o.objective.normalise,
-                                             o.max_vehicle_shift_m, {o.plausibility_weight, o.plausible_ranges});
-      alternative_ratio = there.cost / lm.cost;
+      at_alternative_starts(at_starts);
+      alternative_ratio = run_lm(at_starts, 0).cost / lm.cost;
     }
     for (int s = 0; s < map.free; ++s) x.segment<NG>(NG * s) = lm.x.segment<NG>(lm_map.stride * s);
     if (o.search_vehicle_shift)
       for (std::size_t v = 0; v < V; ++v)
         if (map.slot[v] >= 0) shift[v] = lm.x(lm_map.stride * map.slot[v] + NG);
-    r.alternative_start_cost_ratio = alternative_ratio;
     iterations = lm.iterations;
     evaluations += lm.evaluations;
     stop += "levenberg-marquardt: " + lm.stop;
@@ -702,11 +704,10 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const FleetObjectiv
     stop += "nelder-mead: " + std::string(to_string(res.stop_reason));
   }
   map.to_params(x.data(), best.data());
-  const bool alt_run = r.alternative_start_run, alt_kept = r.alternative_start_kept;
-  const double alt_ratio = r.alternative_start_cost_ratio;
-  r = evaluate_consensus(obj, best, shift);
-  r.alternative_start_run = alt_run, r.alternative_start_kept = alt_kept;
-  r.alternative_start_cost_ratio = alt_ratio;
+  ConsensusResult r = evaluate_consensus(obj, best, shift);
+  r.alternative_start_run = alternative_run;
+  r.alternative_start_kept = alternative_kept;
+  r.alternative_start_cost_ratio = alternative_ratio;
   r.generations = generations;
   r.evaluations = evaluations;
   r.refine_iterations = iterations;

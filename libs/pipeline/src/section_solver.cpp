@@ -359,14 +359,13 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       // starts from it and keeps the lower cost (consensus.h); an estimate under which this
       // section's cost is kMaxEstimateCostRatio x what the search found is replaced in the
       // book, not averaged (calibration_book.h; docs/decisions.md D36).
-      std::vector<bool> offered(r.n_vehicles, false);
+      std::vector<std::optional<HalfCarParameters>>& second_start = fco.consensus.half_car_alternative_start;
+      second_start.assign(r.n_vehicles, std::nullopt);
       if (hc && config.search_from_estimates) {
-        fco.consensus.half_car_alternative_start.assign(r.n_vehicles, std::nullopt);
         for (std::size_t v = 0; v < r.n_vehicles; ++v) {
           const VehicleCalibration* c = book.find(r.vehicle_ids[v]);
           if (el.calibrated[v] || !c || c->known || c->model != el.model || c->n_sections == 0) continue;
-          fco.consensus.half_car_alternative_start[v] = std::get<HalfCarParameters>(c->parameters.parameters);
-          offered[v] = true;
+          second_start[v] = std::get<HalfCarParameters>(c->parameters.parameters);
         }
       }
       cr = solve_fleet_consensus(inputs, fco);
@@ -417,7 +416,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
         else vc.parameters.parameters = SprungMassParameters{cr.m_over_k_s2[v], 1.0};
         vc.objective = cr.objective;
         vc.n_sections = 1;
-        vc.replaces_entry = offered[v] && cr.alternative_start_cost_ratio > kMaxEstimateCostRatio;
+        vc.replaces_entry = second_start[v] && cr.alternative_start_cost_ratio > kMaxEstimateCostRatio;
         r.calibrations.push_back(vc);
       }
     }
