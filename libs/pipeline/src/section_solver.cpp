@@ -311,7 +311,6 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     const FleetDataOptions profile_band = fleet_data_options(inputs, fco, fco.profile_shortest_wavelength_m);
 
     // Alignment with the parameters known before the consensus (section_alignment.h).
-    r.alignments.resize(segs.size());
     double iri_before_search = std::numeric_limits<double>::quiet_NaN();
     std::optional<FleetData> fd0;  // before the alignment: its body kinematics serve after it
     std::optional<std::vector<FleetPassInput>> unaligned;  // for a registration again (reregistration_rounds)
@@ -319,21 +318,30 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     std::size_t reference = 0;  // the longest segment: slowest, least noise per metre
     for (std::size_t p = 1; p < segs.size(); ++p)
       if (segs[p].accel_mps2.size() > segs[reference].accel_mps2.size()) reference = p;
+    // The passes' registration from their profiles under `c` (section_alignment.h).
+    const auto registration = [&](const ConsensusResult& c) {
+      std::vector<std::vector<double>> profiles(segs.size());
+      for (std::size_t p = 0; p < segs.size(); ++p) profiles[p] = pass_profile(c.profiles, p, hc);
+      return align_section(profiles, fd0->spacing_m, reference, config.alignment);
+    };
+    const auto record_alignments = [&](const std::vector<PassAlignment>& passes) {
+      r.alignments = passes;
+      for (std::size_t p = 0; p < segs.size(); ++p) {
+        r.alignments[p].pass_id = segs[p].pass_id;
+        r.alignments[p].vehicle_id = segs[p].vehicle_id;
+      }
+    };
     if (config.alignment.enabled && segs.size() > 1) {
       fd0 = prepare_fleet_data(inputs, profile_band);
       if (!hc && el.n_calibrated < r.n_vehicles && r.n_vehicles >= 2)
         preliminary_sprung_mass(*fd0, el, config, vehicles.current);
       const ConsensusResult c0 = profiles_with(*fd0, vehicles.current, fco.consensus.objective);
       iri_before_search = grid_iri_m_per_km(c0);
-      std::vector<std::vector<double>> profiles(segs.size());
-      for (std::size_t p = 0; p < segs.size(); ++p) profiles[p] = pass_profile(c0.profiles, p, hc);
-      const SectionAlignment alignment = align_section(profiles, fd0->spacing_m, reference, config.alignment);
+      const SectionAlignment alignment = registration(c0);
       apply_section_alignment(alignment, fd0->grid_start_m, fd0->spacing_m, inputs);
-      r.alignments = alignment.passes;
-    }
-    for (std::size_t p = 0; p < segs.size(); ++p) {
-      r.alignments[p].pass_id = segs[p].pass_id;
-      r.alignments[p].vehicle_id = segs[p].vehicle_id;
+      record_alignments(alignment.passes);
+    } else {
+      record_alignments(std::vector<PassAlignment>(segs.size()));
     }
 
     ConsensusResult cr;
@@ -374,10 +382,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       for (int round = 0; hc && fd0 && round < config.reregistration_rounds; ++round) {
         std::vector<Vehicle> found = vehicles.current;
         for (std::size_t v = 0; v < r.n_vehicles; ++v) found[v].parameters = cr.half_car[v];
-        const ConsensusResult c1 = profiles_with(*fd0, found, fco.consensus.objective);
-        std::vector<std::vector<double>> profiles(segs.size());
-        for (std::size_t p = 0; p < segs.size(); ++p) profiles[p] = pass_profile(c1.profiles, p, hc);
-        const SectionAlignment alignment = align_section(profiles, fd0->spacing_m, reference, config.alignment);
+        const SectionAlignment alignment = registration(profiles_with(*fd0, found, fco.consensus.objective));
         std::vector<FleetPassInput> again = *unaligned;
         apply_section_alignment(alignment, fd0->grid_start_m, fd0->spacing_m, again);
         FleetConsensusOptions f1 = fco;
@@ -394,11 +399,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
         cr1.alternative_start_cost_ratio = cr.alternative_start_cost_ratio;
         cr = std::move(cr1);
         inputs = std::move(again);
-        for (std::size_t p = 0; p < segs.size(); ++p) {
-          r.alignments[p] = alignment.passes[p];
-          r.alignments[p].pass_id = segs[p].pass_id;
-          r.alignments[p].vehicle_id = segs[p].vehicle_id;
-        }
+        record_alignments(alignment.passes);
       }
       r.status = SectionStatus::solved;
       // The shift each vehicle's profiles were moved by in the search (consensus.h) is
