@@ -57,6 +57,11 @@ wheelbase_estimate:           # rear axle = front axle's road one wheelbase late
   min_correlation: 0.3        # a pass estimate below this peak correlation is not used
   min_distance_m: 60.0        # nor one from a shorter pass
   disagreement: 0.05          # warn when a given wheelbase differs from the estimate by more
+  fleet_check: true           # estimated wheelbases checked against the other vehicles' road (pipeline/fleet_wheelbase.h, D37): corrected, then confirmed at the correction or put back
+  fleet_min_correction: 0.01  # ... corrected when the fleet's correction is valid and exceeds this fraction of the wheelbase
+  fleet_confirm_tolerance: 0.05  # ... kept when measured again at the correction within this fraction, else put back
+  fleet_resolve_correction: 0.05  # fleet-solver: a change beyond this fraction also solves the vehicle's sections solved before again
+  fleet_agreement_m: 0.25     # lags agree within max(this, |correction| / 4) of their median; at least two and most must
 
 map_matching:
   max_lateral_m: 15.0

@@ -8,7 +8,9 @@
 // sections the passes should let it solve (campaign.h: expected_sections). Writes
 //   OUT/sections.csv   one row per section solved or expected
 //   OUT/summary.csv    per group: distributions of the measures
-//   OUT/summary.md     the same as a markdown table (also printed)
+//   OUT/summary.md     the same as a markdown table (also printed), with the half-cars'
+//                      wheelbase error (used vs true)
+//   OUT/wheelbases.csv one row per half-car: true and used wheelbase
 // Groups: all; SNR >= 30 with >= 6 vehicles; SNR 10 with >= 20 vehicles; per family.
 // Datum error: |offset of the IRI-filtered correlation| against the GNSS bound
 // sigma / sqrt(N), N the section's passes. Sections solved on less than --min-length (50 m,
@@ -74,9 +76,17 @@ struct Row {
   bool solved() const { return std::isfinite(iri_estimate); }
 };
 
+// One half-car's wheelbase: the truth and what the solve placed its rear axle with.
+struct WheelbaseRow {
+  std::string vehicle_id;
+  double true_m = kNaN, used_m = kNaN;
+  double error() const { return (used_m - true_m) / true_m; }
+};
+
 struct CampaignRun {
   CampaignSpec spec;
   std::vector<Row> rows;
+  std::vector<WheelbaseRow> wheelbases;
   std::size_t passes = 0, expected = 0, solved_expected = 0, solved = 0;
   double generate_s = 0, solve_s = 0, evaluate_s = 0, cpu_s = 0;  ///< wall clock; cpu: this thread's CPU time (shared machines)
   std::string error;
@@ -97,6 +107,7 @@ struct Diagnosis {
   double snr = kNaN;             ///< replaces the drawn SNR (inf: noise-free)
   double gnss_sigma_m = kNaN;    ///< replaces the drawn GNSS error
   double refine_min_band_snr = kNaN;  ///< replaces calibration_refine_min_band_snr (D22)
+  bool wheelbases_only = false;  ///< the wheelbases placed (estimate, fleet check) only, no section solved
 };
 
 CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, const PipelineConfig& given_config,
@@ -127,9 +138,15 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
     if (diagnosis.known_wheelbases)
       for (const Vehicle& v : campaign.vehicles)
         if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters)) config.wheelbase_m[v.vehicle_id] = hc->wheelbase_m();
-    const SolveReport report = solve_offline(campaign.network.network, campaign.passes, config, book);
+    SolveReport report;
+    if (diagnosis.wheelbases_only) segment_passes(campaign.network.network, campaign.passes, config, report);
+    else report = solve_offline(campaign.network.network, campaign.passes, config, book);
     const auto t2 = std::chrono::steady_clock::now();
     run.solve_s = std::chrono::duration<double>(t2 - t1).count();
+    for (const Vehicle& v : campaign.vehicles)
+      if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters))
+        if (const auto used = report.wheelbase_m.find(v.vehicle_id); used != report.wheelbase_m.end())
+          run.wheelbases.push_back({v.vehicle_id, hc->wheelbase_m(), used->second});
 
     Row base;
     base.campaign_id = s.campaign_id;
@@ -338,6 +355,34 @@ void write_sections_csv(const fs::path& path, const std::vector<CampaignRun>& ru
   for (const auto& r : runs) write_rows(o, r);
 }
 
+// OUT/wheelbases.csv: every half-car's true and used wheelbase.
+void write_wheelbases_csv(const fs::path& path, const std::vector<CampaignRun>& runs) {
+  std::ofstream o(path);
+  if (!o) throw std::runtime_error(path.string() + ": cannot write");
+  o << "campaign_id,seed,family,snr,vehicle_id,true_wheelbase_m,used_wheelbase_m,relative_error\n";
+  for (const auto& r : runs)
+    for (const WheelbaseRow& w : r.wheelbases)
+      o << r.spec.campaign_id << ',' << r.spec.seed << ',' << to_string(r.spec.family) << ','
+        << fmt(r.spec.snr_power_ratio, "%g") << ',' << w.vehicle_id << ',' << fmt(w.true_m, "%.4f") << ','
+        << fmt(w.used_m, "%.4f") << ',' << fmt(w.error(), "%.5f") << '\n';
+}
+
+// "wheelbase error over N half-cars: median |e| .., p90 .., worst .., mean signed .."
+std::string wheelbase_summary(const std::vector<CampaignRun>& runs) {
+  std::vector<double> abs_error;
+  double sum = 0;
+  for (const auto& r : runs)
+    for (const WheelbaseRow& w : r.wheelbases) {
+      abs_error.push_back(std::abs(w.error()));
+      sum += w.error();
+    }
+  if (abs_error.empty()) return "no half-car wheelbases";
+  return "wheelbase used vs true over " + std::to_string(abs_error.size()) + " half-cars: |error| median " +
+         fmt(100 * quantile(abs_error, 0.5), "%.1f") + " %, p90 " + fmt(100 * quantile(abs_error, 0.9), "%.1f") +
+         " %, worst " + fmt(100 * quantile(abs_error, 1.0), "%.1f") + " %, mean signed " +
+         fmt(100 * sum / static_cast<double>(abs_error.size()), "%+.1f") + " %";
+}
+
 std::string summary_markdown(const std::vector<GroupSummary>& groups) {
   std::ostringstream o;
   o << "| group | campaigns (failed) | solved / expected | solved total (short) | IRI err median | p90 | worst | IRI bias "
@@ -454,7 +499,8 @@ int run(const Args& a) {
 
   write_sections_csv(out / "sections.csv", runs);
   write_summary_csv(out / "summary.csv", groups);
-  const std::string md = summary_markdown(groups);
+  write_wheelbases_csv(out / "wheelbases.csv", runs);
+  const std::string md = summary_markdown(groups) + "\n" + wheelbase_summary(runs) + " (OUT/wheelbases.csv)\n";
   {
     std::ofstream o(out / "summary.md");
     o << "# Campaign matrix, " << a.set << " set (" << runs.size() << " campaigns)\n\n" << md;
@@ -516,6 +562,8 @@ int main(int argc, char** argv) {
                "diagnosis: give the solver the true vehicles (parameters and wheelbases)");
   app.add_flag("--known-wheelbases", a.diagnosis.known_wheelbases,
                "diagnosis: give the solver the true half-car wheelbases only");
+  app.add_flag("--wheelbases-only", a.diagnosis.wheelbases_only,
+               "diagnosis: place the wheelbases (estimate, fleet check) and report their errors; no section solved");
   app.add_flag("--truth-templates", a.diagnosis.truth_templates,
                "diagnosis: the true half-cars replace the search's start templates");
   app.add_option("--snr", a.diagnosis.snr, "diagnosis: replace every campaign's SNR (inf: noise-free)");

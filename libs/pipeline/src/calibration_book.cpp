@@ -51,6 +51,11 @@ void CalibrationBook::add_known(const Vehicle& vehicle) {
   entries_[vehicle.vehicle_id] = std::move(e);
 }
 
+void CalibrationBook::forget(std::string_view vehicle_id) {
+  const auto it = entries_.find(vehicle_id);
+  if (it != entries_.end() && !it->second.calibration.known) entries_.erase(it);
+}
+
 void CalibrationBook::update(const VehicleCalibration& estimate) {
   auto it = entries_.find(estimate.vehicle_id);
   if (it != entries_.end() && it->second.calibration.known) return;

@@ -158,7 +158,8 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
     r.check_keys(w, "wheelbase_estimate",
                  {"enabled", "min_wheelbase_m", "max_wheelbase_m", "min_wavelength_m", "max_wavelength_m",
                   "grid_spacing_m", "shortest_wavelength_m", "iterations", "window_m", "min_correlation",
-                  "min_distance_m", "disagreement"});
+                  "min_distance_m", "disagreement", "fleet_check", "fleet_min_correction", "fleet_confirm_tolerance", "fleet_resolve_correction",
+                  "fleet_agreement_m"});
     auto& o = c.wheelbase_estimate;
     const std::string p = "wheelbase_estimate";
     r.get(w, p, "enabled", o.enabled);
@@ -173,6 +174,11 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
     r.get(w, p, "min_correlation", o.min_correlation);
     r.get(w, p, "min_distance_m", o.min_distance_m);
     r.get(w, p, "disagreement", o.disagreement);
+    r.get(w, p, "fleet_check", o.fleet_check);
+    r.get(w, p, "fleet_confirm_tolerance", o.fleet_confirm_tolerance);
+    r.get(w, p, "fleet_min_correction", o.fleet_min_correction);
+    r.get(w, p, "fleet_resolve_correction", o.fleet_resolve_correction);
+    r.get(w, p, "fleet_agreement_m", o.fleet_agreement_m);
     r.positive(p + ".min_wheelbase_m", o.min_wheelbase_m);
     if (!(o.max_wheelbase_m > o.min_wheelbase_m)) r.fail(p + ".max_wheelbase_m", "must be > min_wheelbase_m");
     if (!(o.min_wavelength_m > 0) || !(o.max_wavelength_m > o.min_wavelength_m))
@@ -182,6 +188,10 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
     if (o.iterations < 1) r.fail(p + ".iterations", "must be >= 1");
     r.positive(p + ".window_m", o.window_m);
     r.positive(p + ".disagreement", o.disagreement);
+    r.positive(p + ".fleet_confirm_tolerance", o.fleet_confirm_tolerance);
+    if (!(o.fleet_min_correction >= 0)) r.fail(p + ".fleet_min_correction", "must be >= 0");
+    if (!(o.fleet_resolve_correction >= 0)) r.fail(p + ".fleet_resolve_correction", "must be >= 0");
+    r.positive(p + ".fleet_agreement_m", o.fleet_agreement_m);
   }
   if (const auto m = node["map_matching"]) {
     r.check_keys(m, "map_matching",

@@ -16,6 +16,7 @@
 #include "roadfleet/consensus/fleet_objective.h"
 #include "roadfleet/inverse/chainage_mapping.h"
 #include "roadfleet/passfile/pass_kinematics.h"
+#include "roadfleet/pipeline/fleet_wheelbase.h"
 #include "roadfleet/pipeline/iri_interval.h"
 #include "roadfleet/pipeline/section_alignment.h"
 #include "roadfleet/pipeline/section_eligibility.h"
@@ -106,6 +107,7 @@ std::vector<PassSegment> segment_pass(const NetworkProjector& projector, const P
       s.front_chainage_m.assign(ch.begin() + i0, ch.begin() + i1 + 1);
       s.forward = span.forward;
       s.wheelbase_m = wb;
+      s.wheelbase_given = hc && is_given(wheelbase.source);
       s.max_speed_mps = *std::max_element(speed.begin() + a, speed.begin() + a + m);
       s.match_residual_rms_m = span.residual_rms_m;
       out.push_back(std::move(s));
@@ -502,12 +504,10 @@ std::vector<std::string> calibration_order(const RoadNetwork& net,
   return out;
 }
 
-SolveReport solve_offline(const RoadNetwork& net, const std::vector<Pass>& passes, const PipelineConfig& given_config,
-                          CalibrationBook& book, const SolveProgress& progress) {
-  const auto t0 = std::chrono::steady_clock::now();
-  SolveReport rep;
+std::map<std::string, std::vector<PassSegment>> segment_passes(const RoadNetwork& net, const std::vector<Pass>& passes,
+                                                                PipelineConfig& config, SolveReport& rep) {
   // Half-car wheelbases estimated per vehicle from all its passes (wheelbase.h).
-  const PipelineConfig config = with_vehicle_wheelbase_estimates(given_config, passes, &rep.warnings);
+  config = with_vehicle_wheelbase_estimates(config, passes, &rep.warnings);
   rep.passes = passes.size();
   const NetworkProjector projector(net);
   std::vector<PassSegment> all;
@@ -520,8 +520,35 @@ SolveReport solve_offline(const RoadNetwork& net, const std::vector<Pass>& passe
       rep.warnings.push_back(p.pass_id() + ": " + e.what());
     }
   }
+  // Estimated wheelbases corrected against the fleet's road, then confirmed at the
+  // corrections (fleet_wheelbase.h); the changed vehicles' passes cut again each time.
+  PendingWheelbaseCorrections pending;
+  for (int step = 0; config.wheelbase_estimate.fleet_check && step < 2; ++step) {
+    const std::set<std::string> changed =
+        correct_wheelbases_by_fleet(net, group_by_section(all), config, pending, &rep.warnings);
+    if (changed.empty()) break;
+    std::erase_if(all, [&](const PassSegment& s) { return changed.count(s.vehicle_id) > 0; });
+    for (const Pass& p : passes) {
+      if (!changed.count(p.vehicle_id)) continue;
+      try {
+        for (auto& s : segment_pass(projector, p, config, nullptr)) all.push_back(std::move(s));
+      } catch (const std::exception&) {
+        // reported by the first segmenting
+      }
+    }
+  }
   rep.segments = all.size();
-  const auto by_section = group_by_section(std::move(all));
+  for (const PassSegment& s : all)
+    if (s.model == VehicleModel::half_car) rep.wheelbase_m.emplace(s.vehicle_id, s.wheelbase_m);
+  return group_by_section(std::move(all));
+}
+
+SolveReport solve_offline(const RoadNetwork& net, const std::vector<Pass>& passes, const PipelineConfig& given_config,
+                          CalibrationBook& book, const SolveProgress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SolveReport rep;
+  PipelineConfig config = given_config;
+  const auto by_section = segment_passes(net, passes, config, rep);
   const auto order = calibration_order(net, by_section);
   std::map<std::string, SectionResult> results;
   std::size_t done = 0;

@@ -57,6 +57,15 @@ double robust_spread(std::vector<double> x) {
 
 }  // namespace
 
+HalfCarParameters nominal_half_car_at(const HalfCarParameters& nominal, double wheelbase_m) {
+  const double L0 = nominal.wheelbase_m(), f = nominal.D1_m / L0;
+  HalfCarParameters p = nominal;
+  p.D1_m = f * wheelbase_m;
+  p.D2_m = (1 - f) * wheelbase_m;
+  p.Is_kgm2 *= (wheelbase_m / L0) * (wheelbase_m / L0);
+  return p;
+}
+
 WheelbaseEstimate estimate_wheelbase(std::span<const double> accel, std::span<const double> pitch_rate, double dt,
                                      std::span<const double> distance, const HalfCarParameters& nominal,
                                      const WheelbaseEstimateOptions& o) {
@@ -101,17 +110,12 @@ WheelbaseEstimate estimate_wheelbase(std::span<const double> accel, std::span<co
   InverseOptions inv;
   inv.band_limit_cutoff_hz = band_limit_cutoff_hz(1.05 * vmax, o.shortest_wavelength_m);
 
-  const double lever_fraction = nominal.D1_m / nominal.wheelbase_m();
   double L = nominal.wheelbase_m();
   std::vector<double> front_slope, rear_slope;
   AlignmentResult peak;
   std::vector<double> r1(keep.size()), r2(keep.size());
   for (int it = 0; it < std::max(1, o.iterations); ++it) {
-    HalfCarParameters p = nominal;
-    p.D1_m = lever_fraction * L;
-    p.D2_m = (1 - lever_fraction) * L;
-    p.Is_kgm2 *= (L / nominal.wheelbase_m()) * (L / nominal.wheelbase_m());  // dynamic index kept
-    const AxleProfiles ap = invert_half_car(p, accel, pitch_rate, dt, inv);
+    const AxleProfiles ap = invert_half_car(nominal_half_car_at(nominal, L), accel, pitch_rate, dt, inv);
     for (std::size_t k = 0; k < keep.size(); ++k) {
       r1[k] = ap.axle1_m[keep[k]];
       r2[k] = ap.axle2_m[keep[k]];

@@ -124,6 +124,16 @@ TEST(PipelineConfig, WheelbaseEstimateKeys) {
   EXPECT_EQ(file.wheelbase_estimate.iterations, d.iterations);
   EXPECT_EQ(file.wheelbase_estimate.min_correlation, d.min_correlation);
   EXPECT_EQ(file.wheelbase_estimate.disagreement, d.disagreement);
+  EXPECT_EQ(file.wheelbase_estimate.fleet_check, d.fleet_check);
+  EXPECT_EQ(file.wheelbase_estimate.fleet_confirm_tolerance, d.fleet_confirm_tolerance);
+  EXPECT_EQ(file.wheelbase_estimate.fleet_resolve_correction, d.fleet_resolve_correction);
+  EXPECT_EQ(file.wheelbase_estimate.fleet_min_correction, d.fleet_min_correction);
+  EXPECT_EQ(file.wheelbase_estimate.fleet_agreement_m, d.fleet_agreement_m);
+  const auto f = parse_pipeline_config(YAML::Load("wheelbase_estimate: {fleet_check: false, fleet_min_correction: 0.02}"),
+                                       "cfg.yaml");
+  EXPECT_FALSE(f.wheelbase_estimate.fleet_check);
+  EXPECT_EQ(f.wheelbase_estimate.fleet_min_correction, 0.02);
+  EXPECT_THROW(parse_pipeline_config(YAML::Load("wheelbase_estimate: {fleet_confirm_tolerance: -1}"), "cfg.yaml"), std::runtime_error);
 }
 
 // A half-car campaign of 6 m wheelbases, none given: 400 m road, three vehicles, one pass each.

@@ -13,6 +13,7 @@
 #include "roadfleet/pipeline/section_eligibility.h"
 #include "roadfleet/pipeline/known_vehicles.h"
 #include "roadfleet/pipeline/wheelbase.h"
+#include "roadfleet/signal/statistics.h"
 #include "roadfleet/services/section_result_convert.h"
 #include "roadfleet/services/service_main.h"
 #include "roadfleet/sqlite/database.h"
@@ -121,6 +122,7 @@ void SolverCore::restore() {
       spdlog::error("state: stored pass {} cannot be restored: {}", id, e.what());
     }
   }
+  for (const auto& w : state_.vehicle_wheelbases()) corrected_wheelbases_[w.vehicle_id] = w;
   for (const auto& [vehicle, model] : state_.vehicle_models())
     if (const auto m = parse_vehicle_model(model)) models_[vehicle] = *m;
   std::vector<PassSegment> headers;
@@ -455,22 +457,145 @@ std::optional<VehicleModel> SolverCore::find_model_locked(const std::string& veh
   return it == models_.end() ? std::nullopt : std::optional<VehicleModel>(it->second);
 }
 
-std::optional<PipelineConfig> SolverCore::config_without_wheelbase_check(const Pass& pass) {
+std::optional<PipelineConfig> SolverCore::config_for_pass(const Pass& pass) {
   // segment_pass estimates the wheelbase of a pass whose wheelbase is given (vehicles.yaml,
   // pipeline config, pass header: wheelbase.h 1-3) only to warn when they disagree; the
   // estimate costs most of the matching and is never used. Once per vehicle and given
   // value is enough: later passes get it as the vehicle's estimate too, which stops the
-  // estimate and changes nothing else (a given wheelbase comes first).
+  // estimate and changes nothing else (a given wheelbase comes first). A vehicle whose
+  // wheelbase the fleet's check corrected (D37) is placed with that, not estimated again.
   if (pass.model != VehicleModel::half_car || !config_.wheelbase_estimate.enabled) return std::nullopt;
   const WheelbaseChoice given = resolve_wheelbase(config_, pass);
-  if (!is_given(given.source)) return std::nullopt;
+  double wheelbase_m = given.wheelbase_m;
   {
     std::lock_guard lk(mu_);
-    if (wheelbases_checked_.emplace(pass.vehicle_id, given.wheelbase_m).second) return std::nullopt;  // this pass checks it
+    if (is_given(given.source)) {
+      if (wheelbases_checked_.emplace(pass.vehicle_id, given.wheelbase_m).second) return std::nullopt;  // this pass checks it
+    } else {
+      const auto it = corrected_wheelbases_.find(pass.vehicle_id);
+      if (it == corrected_wheelbases_.end()) return std::nullopt;
+      wheelbase_m = it->second.wheelbase_m;
+    }
   }
-  PipelineConfig checked = config_;
-  checked.estimated_wheelbase_m[pass.vehicle_id] = given.wheelbase_m;
-  return checked;
+  PipelineConfig c = config_;
+  c.estimated_wheelbase_m[pass.vehicle_id] = wheelbase_m;
+  return c;
+}
+
+void SolverCore::check_wheelbases(const Section& section, CalibrationBook& book, std::vector<PassSegment>& segs) {
+  // The fleet's wheelbase check (pipeline/fleet_wheelbase.h, D37) as `fleetctl solve` runs
+  // it before its solves, here one section at a time: each solve measures the section's
+  // uncalibrated half-cars against the others and adds that to what earlier solves
+  // measured; a vehicle whose measurements agree on a correction that applies is placed
+  // with it from then on, until measurements at it confirm it or put it back. A change beyond
+  // fleet_resolve_correction also has the vehicle's other sections solved again and its
+  // estimates so far (made with the old wheelbase) dropped from the book; a smaller one is
+  // not worth solving them again for, and they take it at their next solve.
+  const WheelbaseEstimateOptions& o = config_.wheelbase_estimate;
+  std::map<std::string, std::vector<double>> placed;  // vehicles to measure: their segments' wheelbases
+  {
+    std::lock_guard lk(mu_);
+    for (PassSegment& s : segs) {
+      if (s.model != VehicleModel::half_car || s.wheelbase_given) continue;
+      const auto it = corrected_wheelbases_.find(s.vehicle_id);
+      if (it != corrected_wheelbases_.end()) s.wheelbase_m = it->second.wheelbase_m;
+      // Uncalibrated vehicles not checked yet, and every vehicle awaiting confirmation
+      // (calibrated since its correction, perhaps: a put-back drops that calibration).
+      const int state = it == corrected_wheelbases_.end() ? 0 : it->second.state;
+      if ((state == 0 && !book.is_calibrated(s.vehicle_id)) || state == 1) placed[s.vehicle_id].push_back(s.wheelbase_m);
+    }
+  }
+  if (!o.enabled || !o.fleet_check || placed.empty()) return;
+  std::map<std::string, double> placement;
+  for (const auto& [v, w] : placed) placement[v] = median(w);
+  const double nominal = config_.consensus.half_car_initial.wheelbase_m();
+  // Records this section's measurements of the vehicles in `at` and combines each vehicle's
+  // over the sections measured at the same wheelbase.
+  const auto record = [&](const std::map<std::string, double>& at, bool at_nominal_wheelbase) {
+    const std::vector<MeasuredWheelbase> here = measure_wheelbases_in_section(section, segs, at, config_);
+    std::map<std::string, FleetWheelbaseCorrection> out;
+    std::lock_guard lk(mu_);
+    for (const auto& [v, L] : at) {
+      auto& entries = at_nominal_wheelbase ? wheelbase_ledger_[v].at_nominal : wheelbase_ledger_[v].at_placement;
+      auto& entry = entries[section.section_id];
+      entry.first = L;
+      entry.second.clear();
+      for (const MeasuredWheelbase& m : here)
+        if (m.vehicle_id == v) entry.second.push_back(m);
+      std::vector<MeasuredWheelbase> same;
+      for (const auto& [sid, e] : entries)
+        if (std::abs(e.first - L) < 1e-9) same.insert(same.end(), e.second.begin(), e.second.end());
+      out[v] = combine_wheelbase_measurements(v, placement.at(v), L, same, o);
+    }
+    return out;
+  };
+  std::map<std::string, FleetWheelbaseCorrection> found = record(placement, false);
+  std::map<std::string, double> again;
+  for (const auto& [v, c] : found)
+    if (!c.valid() && std::abs(placement.at(v) - nominal) > o.fleet_agreement_m) again[v] = nominal;
+  if (!again.empty())
+    for (auto& [v, c] : record(again, true)) found[v] = c;
+
+  for (const auto& [v, c] : found) {
+    // A first correction is pending until measurements at it (two lags or more) confirm
+    // it or put the wheelbase back (confirm_correction); then the vehicle is done.
+    SolverStateDb::StoredWheelbase w;
+    {
+      std::lock_guard lk(mu_);
+      const auto it = corrected_wheelbases_.find(v);
+      w = it == corrected_wheelbases_.end() ? SolverStateDb::StoredWheelbase{v, c.wheelbase_m, c.wheelbase_m, 0}
+                                            : it->second;
+    }
+    const double from = w.wheelbase_m;
+    if (w.state == 0) {
+      if (!applies(c, o)) continue;
+      w.previous_m = from;
+      w.wheelbase_m = c.wheelbase_m + c.correction_m;
+      w.state = 1;
+    } else {
+      if (c.lags_used < 2) continue;
+      const ConfirmedWheelbase k = confirm_correction(c, w.previous_m, o);
+      w.wheelbase_m = k.wheelbase_m;
+      w.state = 2;
+      if (!k.confirmed)
+        spdlog::info("vehicle {}: the fleet's correction to {:.2f} m not confirmed at it; back to {:.2f} m", v, from,
+                     k.wheelbase_m);
+    }
+    const bool resolve = std::abs(w.wheelbase_m - from) > o.fleet_resolve_correction * from;
+    std::vector<std::string> others;
+    {
+      std::lock_guard lk(mu_);
+      corrected_wheelbases_[v] = w;
+      wheelbase_ledger_.erase(v);  // measured at the old placement
+      if (w.wheelbase_m != from) ++stats_.wheelbase_corrections;
+      for (const auto& [sid, headers] : segments_)
+        if (resolve && sid != section.section_id &&
+            std::any_of(headers.begin(), headers.end(), [&](const PassSegment& h) { return h.vehicle_id == v; })) {
+          others.push_back(sid);
+          dirty_[sid] = Clock::now();
+          dirty_since_.try_emplace(sid, Clock::now());
+        }
+    }
+    cv_.notify_all();
+    if (w.wheelbase_m != from)
+      spdlog::info("vehicle {}: wheelbase {:.2f} -> {:.2f} m by the fleet's check ({}, {} of {} lags agree, section {}); "
+                   "{} other section(s) to solve again",
+                   v, from, w.wheelbase_m, w.state == 1 ? "corrected" : "confirmed or put back", c.lags_agreeing,
+                   c.lags_used, section.section_id, others.size());
+    for (PassSegment& s : segs)
+      if (s.vehicle_id == v && !s.wheelbase_given) s.wheelbase_m = w.wheelbase_m;
+    if (resolve) {
+      book.forget(v);
+      std::lock_guard bl(book_mu_);
+      book_.forget(v);
+    }
+    try {
+      std::lock_guard dl(db_mu_);
+      state_.record_wheelbase_correction(w, resolve, others, unix_now_ns());
+    } catch (const sqlite::Error& e) {
+      spdlog::error("vehicle {}: checked wheelbase not stored (used until a restart): {}", v, e.what());
+    }
+  }
 }
 
 void SolverCore::prepare(Incoming& in) {
@@ -478,8 +603,8 @@ void SolverCore::prepare(Incoming& in) {
   const auto t0 = Clock::now();
   try {
     std::vector<std::string> warnings;
-    const std::optional<PipelineConfig> checked = config_without_wheelbase_check(in.pass);
-    in.segs = segment_pass(projector_, in.pass, checked ? *checked : config_, &warnings);
+    const std::optional<PipelineConfig> for_pass = config_for_pass(in.pass);
+    in.segs = segment_pass(projector_, in.pass, for_pass ? *for_pass : config_, &warnings);
     for (const auto& w : warnings) spdlog::debug("{}", w);
     if (in.segs.empty()) in.reason = "map matching: the pass covers no section of the road network";
   } catch (const std::exception& e) {
@@ -841,6 +966,7 @@ void SolverCore::solve_one(const Request& req) {
       std::lock_guard bl(book_mu_);
       book = book_;
     }
+    check_wheelbases(*section, book, segs);
     result = solve_section(*section, segs, book, config_);
     std::lock_guard bl(book_mu_);
     updated = merge_calibrations(book_, result.calibrations);
@@ -1081,7 +1207,8 @@ std::vector<std::pair<std::string, double>> SolverStats::health_counters() const
           {"convert_seconds_total", convert_seconds_total}, {"match_seconds_total", match_seconds_total},
           {"encode_seconds_total", encode_seconds_total},   {"commit_seconds_total", commit_seconds_total},
           {"commits", d(commits)},                          {"load_seconds_total", load_seconds_total},
-          {"fast_path_solves", d(fast_path_solves)},        {"fast_path_seconds_total", fast_path_seconds_total}};
+          {"fast_path_solves", d(fast_path_solves)},        {"fast_path_seconds_total", fast_path_seconds_total},
+          {"wheelbase_corrections", d(wheelbase_corrections)}};
 }
 
 }  // namespace roadfleet::services

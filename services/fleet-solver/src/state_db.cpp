@@ -44,9 +44,9 @@ std::vector<double> blob_doubles(std::string_view b, std::size_t n, const std::s
 
 constexpr const char* kSegmentColumns =
     "section_id, pass_id, vehicle_id, model, dt_s, first_sample, forward, wheelbase_m, max_speed_mps, "
-    "match_residual_rms_m, n_samples";
+    "match_residual_rms_m, n_samples, wheelbase_given";
 
-/// The header columns (kSegmentColumns, 0..10) of the current row.
+/// The header columns (kSegmentColumns, 0..11) of the current row.
 PassSegment segment_header(const sqlite::Statement& st) {
   PassSegment s;
   s.section_id = st.text(0);
@@ -61,12 +61,13 @@ PassSegment segment_header(const sqlite::Statement& st) {
   s.wheelbase_m = st.real(7);
   s.max_speed_mps = st.real(8);
   s.match_residual_rms_m = st.real(9);
+  s.wheelbase_given = st.int64(11) != 0;
   return s;
 }
 
 void insert_segments(sqlite::Database& db, const std::vector<PassSegment>& segments) {
   sqlite::Statement ins(db, std::string("INSERT OR REPLACE INTO pass_segments(") + kSegmentColumns +
-                                ", accel_mps2, pitch_rate_radps, front_chainage_m) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+                                ", accel_mps2, pitch_rate_radps, front_chainage_m) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   for (const auto& s : segments) {
     if (s.front_chainage_m.size() != s.accel_mps2.size() ||
         (!s.pitch_rate_radps.empty() && s.pitch_rate_radps.size() != s.accel_mps2.size()))
@@ -75,9 +76,9 @@ void insert_segments(sqlite::Database& db, const std::vector<PassSegment>& segme
     ins.bind(1, s.section_id).bind(2, s.pass_id).bind(3, s.vehicle_id).bind(4, std::string(to_string(s.model)));
     ins.bind(5, s.dt_s).bind(6, static_cast<std::int64_t>(s.first_sample)).bind(7, s.forward ? 1 : 0);
     ins.bind(8, s.wheelbase_m).bind(9, s.max_speed_mps).bind(10, s.match_residual_rms_m);
-    ins.bind(11, static_cast<std::int64_t>(s.accel_mps2.size()));
-    ins.bind_blob(12, doubles_blob(s.accel_mps2)).bind_blob(13, doubles_blob(s.pitch_rate_radps));
-    ins.bind_blob(14, doubles_blob(s.front_chainage_m)).run();
+    ins.bind(11, static_cast<std::int64_t>(s.accel_mps2.size())).bind(12, s.wheelbase_given ? 1 : 0);
+    ins.bind_blob(13, doubles_blob(s.accel_mps2)).bind_blob(14, doubles_blob(s.pitch_rate_radps));
+    ins.bind_blob(15, doubles_blob(s.front_chainage_m)).run();
   }
 }
 
@@ -173,10 +174,10 @@ std::vector<PassSegment> SolverStateDb::load_segments(const std::string& section
     if (!st.step()) continue;
     PassSegment s = segment_header(st);
     const auto n = static_cast<std::size_t>(st.int64(10));
-    s.accel_mps2 = blob_doubles(st.blob_view(11), n, "accel_mps2");
-    const std::string_view pitch = st.blob_view(12);
+    s.accel_mps2 = blob_doubles(st.blob_view(12), n, "accel_mps2");
+    const std::string_view pitch = st.blob_view(13);
     s.pitch_rate_radps = blob_doubles(pitch, pitch.empty() ? 0 : n, "pitch_rate_radps");
-    s.front_chainage_m = blob_doubles(st.blob_view(13), n, "front_chainage_m");
+    s.front_chainage_m = blob_doubles(st.blob_view(14), n, "front_chainage_m");
     out.push_back(std::move(s));
   }
   return out;
@@ -202,6 +203,33 @@ std::vector<SolverStateDb::StoredCalibration> SolverStateDb::calibrations() {
     out.push_back({st.text(0), st.text(1), split_doubles(st.text(2)), static_cast<std::uint32_t>(st.int64(3)),
                    st.real(4), static_cast<std::uint32_t>(st.int64(5))});
   return out;
+}
+
+std::vector<SolverStateDb::StoredWheelbase> SolverStateDb::vehicle_wheelbases() {
+  sqlite::Statement st(db_, "SELECT vehicle_id, wheelbase_m, previous_wheelbase_m, state FROM vehicle_wheelbases");
+  std::vector<StoredWheelbase> out;
+  while (st.step()) out.push_back({st.text(0), st.real(1), st.real(2), static_cast<int>(st.int64(3))});
+  return out;
+}
+
+void SolverStateDb::record_wheelbase_correction(const StoredWheelbase& w, bool forget_calibration,
+                                                const std::vector<std::string>& sections, std::int64_t updated_unix_ns) {
+  sqlite::Transaction tx(db_);
+  sqlite::Statement st(db_,
+                       "INSERT OR REPLACE INTO vehicle_wheelbases(vehicle_id, wheelbase_m, previous_wheelbase_m, state, "
+                       "updated_unix_ns) VALUES(?,?,?,?,?)");
+  st.bind(1, w.vehicle_id).bind(2, w.wheelbase_m).bind(3, w.previous_m).bind(4, static_cast<std::int64_t>(w.state));
+  st.bind(5, updated_unix_ns).run();
+  if (forget_calibration) {
+    sqlite::Statement forget(db_, "DELETE FROM calibrations WHERE vehicle_id=?");
+    forget.bind(1, w.vehicle_id).run();
+  }
+  sqlite::Statement dirty(db_, "UPDATE sections SET dirty=1 WHERE section_id=?");
+  for (const auto& id : sections) {
+    dirty.reset();
+    dirty.bind(1, id).run();
+  }
+  tx.commit();
 }
 
 void SolverStateDb::record_pass(const StoredPass& pass, std::int64_t received_unix_ns,

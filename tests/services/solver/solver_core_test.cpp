@@ -15,6 +15,7 @@
 #include "roadfleet/scenario/scenario.h"
 #include "roadfleet/services/pass_convert.h"
 #include "roadfleet/sqlite/database.h"
+#include "roadfleet/vehicle/reference_vehicles.h"
 
 using namespace roadfleet;
 using namespace roadfleet::services;
@@ -397,6 +398,51 @@ TEST_F(SolverCoreTest, SectionsSolvedConcurrentlyGiveTheOneThreadResult) {
   }
 }
 
+// The fleet's wheelbase check (pipeline/fleet_wheelbase.h, D37) in the service: no pass
+// estimate counts (min_distance_m beyond every pass), so every half-car is placed with a
+// 6 m default against its true 4.75 m; the solves measure each against the others, correct
+// it once two sections' lags agree, solve its other sections again (a correction beyond
+// fleet_resolve_correction), confirm it from the measurements at it, and keep the
+// corrections across a restart. fleetctl solve (solve_offline) corrects them before solving.
+TEST_F(SolverCoreTest, WheelbasesTheFleetCorrectsArePlacedWithAndKeptAcrossARestart) {
+  PipelineConfig cfg = load_pipeline_config(fs::path(ROADFLEET_SOURCE_DIR) / "config/pipeline.yaml");
+  cfg.wheelbase_estimate.min_distance_m = 1e4;
+  cfg.default_wheelbase_m = 6.0;
+  const double truth = kTable1HalfCar.wheelbase_m();
+  SolverSettings s;
+  s.state_db = dir_ / "state.sqlite";
+  s.debounce_s = s.debounce_idle_s = 3.0;
+  {
+    Recorder rec;
+    SolverCore core(scenario().network.network, cfg, {}, s, rec.outputs());
+    for (const Pass& p : scenario().passes) core.on_chunk(to_dds_chunks(p, "t", 100000)[0]);
+    ASSERT_TRUE(core.wait_idle(180s));
+    EXPECT_GE(core.stats().wheelbase_corrections, scenario().vehicles.size());
+    std::lock_guard lk(rec.mu);
+    EXPECT_FALSE(rec.profiles.empty());
+  }
+  {
+    SolverStateDb db(s.state_db);
+    const auto stored = db.vehicle_wheelbases();
+    ASSERT_EQ(stored.size(), scenario().vehicles.size());
+    for (const auto& w : stored) {
+      EXPECT_LE(std::abs(w.wheelbase_m - truth), 0.05 * truth) << w.vehicle_id << " " << w.wheelbase_m;
+      EXPECT_EQ(w.state, 2) << w.vehicle_id << ": confirmed (or put back) once measured at the correction";
+      EXPECT_EQ(w.previous_m, 6.0) << w.vehicle_id;
+    }
+  }
+  {
+    Recorder rec;
+    SolverCore again(scenario().network.network, cfg, {}, s, rec.outputs());
+    ASSERT_TRUE(again.wait_idle(180s));
+    EXPECT_EQ(again.stats().wheelbase_corrections, 0u) << "restored, not measured again from the default";
+  }
+  CalibrationBook book = make_calibration_book(cfg);
+  const SolveReport offline = solve_offline(scenario().network.network, scenario().passes, cfg, book);
+  ASSERT_EQ(offline.wheelbase_m.size(), scenario().vehicles.size());
+  for (const auto& [v, w] : offline.wheelbase_m) EXPECT_LE(std::abs(w - truth), 0.05 * truth) << v << " " << w;
+}
+
 // The solver checks a given wheelbase against a pass's estimate (wheelbase.h) once per
 // vehicle; later passes get the given value as the vehicle's estimate as well, which stops
 // the estimate and leaves their segments bit for bit as they were.
@@ -442,9 +488,9 @@ TEST(SolverStats, HealthCountersNameEveryStatistic) {
   s.queue_length = 2;
   s.heap_between_solves_bytes = 3 << 20;
   const auto h = s.health_counters();
-  ASSERT_EQ(h.size(), 30u);
+  ASSERT_EQ(h.size(), 31u);
   const std::map<std::string, double> m(h.begin(), h.end());
-  EXPECT_EQ(m.size(), 30u);  // distinct names
+  EXPECT_EQ(m.size(), 31u);  // distinct names
   EXPECT_EQ(m.at("heap_between_solves_mib"), 3.0);
   for (const char* hostile : {"chunks_oversized", "chunks_refused", "partial_passes_expired", "passes_conflicting",
                               "resolves_refused", "partial_bytes", "queued_bytes"})

@@ -56,6 +56,9 @@ class CalibrationBook {
   void update(const VehicleCalibration& estimate);
   /// Replaces an entry as is (restoring a saved book, e.g. from the profile store).
   void set(const VehicleCalibration& calibration);
+  /// Drops an estimated (not known) entry: its estimates were made with a wheelbase since
+  /// corrected (fleet_wheelbase.h), so they are not merged with later ones.
+  void forget(std::string_view vehicle_id);
 
   const VehicleCalibration* find(std::string_view vehicle_id) const;
   /// Known, or calibrate_sections() estimates merged.

@@ -21,6 +21,9 @@ struct PassSegment {
   std::vector<double> front_chainage_m;  ///< road chainage of the front axle per sample, monotonic
   bool forward = true;                   ///< chainage grows with time
   double wheelbase_m = 0.0;              ///< half-car: rear axle placement (resolve_wheelbase, wheelbase.h)
+  /// The wheelbase came from outside the data (vehicles.yaml, pipeline config, pass
+  /// header: wheelbase.h is_given): the fleet's check reports it but never moves it.
+  bool wheelbase_given = false;
   double max_speed_mps = 0.0;            ///< highest speed over the segment: band-limit cut-off
   double match_residual_rms_m = 0.0;     ///< map matching's along-road residual
 };

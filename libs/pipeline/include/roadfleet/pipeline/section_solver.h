@@ -79,6 +79,9 @@ struct SolveReport {
   std::size_t passes = 0;             ///< passes given
   std::size_t passes_matched = 0;     ///< passes that produced at least one segment
   std::size_t segments = 0;
+  /// Per half-car vehicle with segments: the wheelbase its rear axle was placed with
+  /// (after the fleet's check, fleet_wheelbase.h).
+  std::map<std::string, double> wheelbase_m;
   double seconds = 0.0;
 };
 
@@ -91,8 +94,17 @@ std::map<std::string, std::vector<PassSegment>> group_by_section(std::vector<Pas
 std::vector<std::string> calibration_order(const RoadNetwork& net,
                                            const std::map<std::string, std::vector<PassSegment>>& by_section);
 
-/// Half-car wheelbases are first estimated per vehicle over all its passes
-/// (with_vehicle_wheelbase_estimates, wheelbase.h; disagreements go to the warnings).
+/// solve_offline's segments of every pass, by section, and the wheelbases they are placed
+/// with: half-car wheelbases estimated per vehicle over all its passes
+/// (with_vehicle_wheelbase_estimates, wheelbase.h), then checked against the fleet's road
+/// (correct_wheelbases_by_fleet, fleet_wheelbase.h: corrected, cut again, confirmed or put
+/// back). `config` gets the estimates and corrections;
+/// rep gets the warnings, passes, passes_matched, segments and wheelbase_m.
+std::map<std::string, std::vector<PassSegment>> segment_passes(const RoadNetwork& net, const std::vector<Pass>& passes,
+                                                                PipelineConfig& config, SolveReport& rep);
+
+/// segment_passes (wheelbase disagreements go to the warnings), then every section solved
+/// in calibration_order.
 SolveReport solve_offline(const RoadNetwork& net, const std::vector<Pass>& passes, const PipelineConfig& config,
                           CalibrationBook& book, const SolveProgress& progress = {});
 

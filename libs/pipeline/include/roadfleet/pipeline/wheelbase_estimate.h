@@ -70,6 +70,19 @@ struct WheelbaseEstimateOptions {
   /// A given wheelbase differing from the estimate by more than this (relative) is
   /// reported (segment_pass / solve_offline warnings).
   double disagreement = 0.05;
+  /// Estimated wheelbases checked against the fleet (fleet_wheelbase.h): a correction
+  /// that is valid and exceeds fleet_min_correction of the wheelbase is applied, then
+  /// measured again at the corrected placement and kept only when that second measurement
+  /// agrees to within fleet_confirm_tolerance (else the wheelbase goes back).
+  bool fleet_check = true;
+  double fleet_min_correction = 0.01;
+  double fleet_confirm_tolerance = 0.05;
+  /// The fleet-solver (which checks a vehicle as its sections are solved, not before)
+  /// solves the sections it solved with the old wheelbase again only for a correction
+  /// larger than this fraction; a smaller one places later solves and passes.
+  double fleet_resolve_correction = 0.05;
+  /// Lags within this of their median agree (FleetWheelbaseCorrection::valid).
+  double fleet_agreement_m = 0.25;
 };
 
 struct WheelbaseEstimate {
@@ -81,6 +94,10 @@ struct WheelbaseEstimate {
   bool valid = false;        ///< interior peak, correlation >= min_correlation, long enough
   std::string reason;        ///< why not valid
 };
+
+/// The nominal vehicle at wheelbase L: D1 = f L, D2 = (1 - f) L with the nominal's lever
+/// fraction f, Is scaled by (L / L0)^2 (its dynamic index Is / (ms D1 D2) kept).
+HalfCarParameters nominal_half_car_at(const HalfCarParameters& nominal, double wheelbase_m);
 
 /// From the measured signals: accel and pitch rate at interval dt_s, and the front axle's
 /// travelled distance per sample (non-decreasing; repeated values, a stop, are skipped).

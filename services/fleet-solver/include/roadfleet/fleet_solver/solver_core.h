@@ -81,6 +81,7 @@
 #include "roadfleet/fleet_solver/worker_pool.h"
 #include "roadfleet/geo/map_matching.h"
 #include "roadfleet/geo/road_network.h"
+#include "roadfleet/pipeline/fleet_wheelbase.h"
 #include "roadfleet/pipeline/section_solver.h"
 #include "roadfleet/services/pass_convert.h"
 #include "roadfleet/services/query_protocol.h"
@@ -166,6 +167,7 @@ struct SolverStats {
   double commit_seconds_total = 0.0;   ///< state DB transactions of accepted/rejected passes and of their segments
   std::uint64_t commits = 0;           ///< those transactions (two per batch: its passes, then their segments)
   double load_seconds_total = 0.0;     ///< reading a solve's segment samples from the state DB
+  std::uint64_t wheelbase_corrections = 0;  ///< vehicles' wheelbases corrected by the fleet's check (D37)
   std::uint64_t fast_path_solves = 0;  ///< solves on the calibrated fast path (also in solves)
   double fast_path_seconds_total = 0.0;
   std::size_t peak_solves_in_flight = 0;  ///< most sections solved at the same time (not a health counter)
@@ -180,7 +182,7 @@ struct SolverStats {
   /// revisions_learned, revision_conflicts, storage_errors, segments_in_window,
   /// heap_between_solves_mib; the timings
   /// convert_seconds_total, match_seconds_total, encode_seconds_total, commit_seconds_total,
-  /// commits, load_seconds_total, fast_path_solves, fast_path_seconds_total.
+  /// commits, load_seconds_total, fast_path_solves, fast_path_seconds_total, wheelbase_corrections.
   std::vector<std::pair<std::string, double>> health_counters() const;
 };
 
@@ -229,7 +231,8 @@ class SolverCore {
   bool ingest_quiet_locked() const;
   bool near_network(const Pass& pass) const;
   bool match(std::vector<Incoming>& batch);  // false: its segments not stored (kept for a retry)
-  std::optional<PipelineConfig> config_without_wheelbase_check(const Pass& pass);
+  std::optional<PipelineConfig> config_for_pass(const Pass& pass);
+  void check_wheelbases(const Section& section, CalibrationBook& book, std::vector<PassSegment>& segs);
   void note_ingest_idle_locked();
   void handle_chunks(std::vector<fleet::Pass>& chunks);
   std::optional<Incoming> take_chunk(const fleet::Pass& chunk);
@@ -276,6 +279,14 @@ class SolverCore {
   std::deque<Request> requests_;    // resolve queries
   std::map<std::string, VehicleModel, std::less<>> models_;
   std::set<std::pair<std::string, double>> wheelbases_checked_;  // (vehicle, given wheelbase) checked by an estimate once
+  std::map<std::string, SolverStateDb::StoredWheelbase> corrected_wheelbases_;  // by vehicle: the fleet check's (D37)
+  // The fleet check's measurements by vehicle, section: at the placement the vehicle had
+  // then, and (when those did not agree) at the nominal vehicle's wheelbase. Solve threads
+  // change a vehicle's entry only in a solve that estimates it (D25 keeps those apart).
+  struct WheelbaseLedger {
+    std::map<std::string, std::pair<double, std::vector<MeasuredWheelbase>>> at_placement, at_nominal;
+  };
+  std::map<std::string, WheelbaseLedger> wheelbase_ledger_;  // under mu_
   std::map<std::string, std::uint32_t> revisions_;
   std::map<std::string, std::uint32_t> calibration_revisions_;
   using Stamp = std::pair<std::uint32_t, std::int64_t>;  // (revision, updated_unix_ns)

@@ -46,6 +46,13 @@ class SolverStateDb {
     double objective = 0.0;
     std::uint32_t revision = 0;
   };
+  /// A wheelbase the fleet's check corrected (pipeline/fleet_wheelbase.h).
+  struct StoredWheelbase {
+    std::string vehicle_id;
+    double wheelbase_m = 0.0;  ///< placed with
+    double previous_m = 0.0;   ///< before the correction
+    int state = 0;             ///< 1: corrected, to be confirmed; 2: confirmed or put back (done)
+  };
   /// The outcome of one section solve.
   struct SectionSolve {
     std::string section_id;
@@ -86,6 +93,13 @@ class SolverStateDb {
   void add_segments(const std::vector<PassSegment>& segments);
   std::vector<StoredSection> sections();
   std::vector<StoredCalibration> calibrations();
+  std::vector<StoredWheelbase> vehicle_wheelbases();
+  /// One transaction: the vehicle's corrected wheelbase (replacing its row), with
+  /// forget_calibration its stored calibration deleted (estimated with the old wheelbase),
+  /// and `sections` (solved with the old one) marked dirty: a restart solves them again.
+  void record_wheelbase_correction(const StoredWheelbase& wheelbase, bool forget_calibration,
+                                   const std::vector<std::string>& sections,
+                                   std::int64_t updated_unix_ns);
 
   /// One transaction: the pass (replacing a row of the same id) and, for each segment
   /// (section it covers), the segment with its samples, the pass-section link and the
