@@ -157,12 +157,7 @@ void solve(const std::vector<double>& s, const std::vector<double>& c, double si
 }
 
 /// Robust sigma 1.4826·MAD, floored.
-double robust_sigma(const std::vector<double>& r, double floor) {
-  const double med = median(r);
-  std::vector<double> dev(r.size());
-  for (std::size_t j = 0; j < r.size(); ++j) dev[j] = std::abs(r[j] - med);
-  return std::max(1.4826 * median(dev), floor);
-}
+double robust_sigma(const std::vector<double>& r, double floor) { return std::max(roadfleet::robust_sigma(r), floor); }
 
 /// Along-road fit with outlier rejection; fixes whose lateral distance is an outlier
 /// (vehicle leaving the road, multipath across the road) are excluded throughout.

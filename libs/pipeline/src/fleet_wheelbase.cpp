@@ -45,13 +45,6 @@ std::vector<double> slope(const std::vector<double>& y, double h) {
   return s;
 }
 
-double robust_spread(std::vector<double> x) {
-  if (x.size() < 2) return x.empty() ? NAN : 0.0;
-  const double m = median(x);
-  for (double& v : x) v = std::abs(v - m);
-  return 1.4826 * median(x);
-}
-
 // A wheelbase off by c moves the nominal lever arms by about c / 2, so the inverse mixes
 // the axles more and the lags scatter more: the agreement asked for loosens with |c|
 // (a first round corrects roughly, the next at the tight tolerance).
@@ -161,7 +154,7 @@ FleetWheelbaseCorrection combine_wheelbase_measurements(const std::string& vehic
   const double fleet = median(wheelbases);
   const double tolerance = std::max(o.fleet_agreement_m, kAgreementPerMetreOfCorrection * std::abs(fleet - measured_at_m));
   c.correction_m = fleet - wheelbase_m;
-  c.spread_m = robust_spread(wheelbases);
+  c.spread_m = robust_sigma(wheelbases);
   c.median_correlation = median(correlations);
   c.lags_agreeing = static_cast<std::size_t>(
       std::count_if(wheelbases.begin(), wheelbases.end(), [&](double w) { return std::abs(w - fleet) <= tolerance; }));

@@ -82,9 +82,7 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
     if (ar[p].valid) valid_offsets.push_back(offsets[p]), correlations.push_back(ar[p].correlation);
   if (valid_offsets.size() >= 3) {
     const double median_offset = median(valid_offsets), median_correlation = median(correlations);
-    std::vector<double> deviation;
-    for (double v : valid_offsets) deviation.push_back(std::abs(v - median_offset));
-    const double limit = std::max(kOutlierOffset_m, 4.0 * 1.4826 * median(deviation));
+    const double limit = std::max(kOutlierOffset_m, 4.0 * robust_sigma(valid_offsets));
     for (std::size_t p = 0; p < P; ++p) {
       if (!ar[p].valid || std::abs(offsets[p] - median_offset) <= limit || ar[p].correlation >= median_correlation)
         continue;

@@ -48,12 +48,6 @@ std::vector<double> remove_lag0_projection(const std::vector<double>& front, con
   return out;
 }
 
-double robust_spread(std::vector<double> x) {
-  if (x.empty()) return NAN;
-  const double m = median(x);
-  for (double& v : x) v = std::abs(v - m);
-  return 1.4826 * median(x);
-}
 
 }  // namespace
 
@@ -156,7 +150,7 @@ WheelbaseEstimate estimate_wheelbase(std::span<const double> accel, std::span<co
       if (w.valid) per_window.push_back(centre + w.offset_m);
     }
   e.windows = per_window.size();
-  if (per_window.size() >= 3) e.window_spread_m = robust_spread(per_window);
+  if (per_window.size() >= 3) e.window_spread_m = robust_sigma(per_window);
   if (e.correlation < o.min_correlation) {
     e.reason = "peak correlation " + std::to_string(e.correlation) + " below " + std::to_string(o.min_correlation);
     return e;
@@ -208,7 +202,7 @@ std::vector<VehicleWheelbaseEstimate> estimate_vehicle_wheelbases(std::span<cons
     out[v].passes_used = values[v].size();
     if (values[v].empty()) continue;
     out[v].wheelbase_m = median(values[v]);
-    out[v].pass_spread_m = values[v].size() == 1 ? 0.0 : robust_spread(values[v]);
+    out[v].pass_spread_m = values[v].size() == 1 ? 0.0 : robust_sigma(values[v]);
     out[v].median_correlation = median(correlations[v]);
   }
   return out;

@@ -37,6 +37,14 @@ double median(std::span<const double> x) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
+double robust_sigma(std::span<const double> x) {
+  if (x.empty()) return NAN;
+  const double m = median(x);
+  std::vector<double> deviation(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) deviation[i] = std::abs(x[i] - m);
+  return 1.4826 * median(deviation);
+}
+
 double correlation(std::span<const double> a, std::span<const double> b) {
   if (a.size() != b.size()) throw std::invalid_argument("correlation: signals differ in length");
   const double ma = mean(a), mb = mean(b);

@@ -148,6 +148,13 @@ TEST(CrossCorrelation, LaggedProductsEqualTheDirectSums) {
   }
 }
 
+TEST(Statistics, RobustSigmaIsTheScaledMedianDeviation) {
+  EXPECT_TRUE(std::isnan(robust_sigma(std::vector<double>{})));
+  EXPECT_EQ(robust_sigma(std::vector<double>{3.0}), 0.0);
+  // median 2.5, deviations {1.5, 0.5, 0.5, 97.5}: median 1; the outlier does not move it.
+  EXPECT_DOUBLE_EQ(robust_sigma(std::vector<double>{1.0, 2.0, 3.0, 100.0}), 1.4826);
+}
+
 TEST(Resample, LinearAndNanOutside) {
   const std::vector<double> x{0, 1, 2}, y{0, 10, 40};
   const std::vector<double> q{-1, 0.5, 1.5, 2, 3};
