@@ -408,7 +408,7 @@ void write_summary_csv(const fs::path& path, const std::vector<GroupSummary>& gr
        "datum_ratio_median,datum_ratio_p90,interval_coverage,interval_width_median,junction_solved,junction_expected,undriven_solved\n";
   o.precision(6);
   for (const auto& g : groups)
-    o << g.group << ',' << g.campaigns << ',' << g.failed << ',' << g.expected << ',' << g.solved_expected << ','
+    o << '"' << g.group << '"' << ',' << g.campaigns << ',' << g.failed << ',' << g.expected << ',' << g.solved_expected << ','
       << g.solved << ',' << g.short_solved << ',' << g.iri_err_median << ',' << g.iri_err_p90 << ',' << g.iri_err_worst << ',' << g.iri_bias
       << ',' << g.rho_median << ',' << g.rho_p10 << ',' << g.rho_worst << ',' << g.rho_accurate_fraction << ','
       << g.datum_ratio_median << ',' << g.datum_ratio_p90 << ',' << g.interval_coverage << ','
