@@ -47,8 +47,8 @@ std::vector<double> slope(const std::vector<double>& y, double h) {
 
 // A wheelbase off by c moves the nominal lever arms by about c / 2, so the inverse mixes
 // the axles more and the lags scatter more: the agreement asked for loosens with |c|
-// (a first round corrects roughly, the next at the tight tolerance).
-constexpr double kAgreementPerMetreOfCorrection = 0.25;
+// (the measurement at the correction, which confirms it, is held to the tight one).
+constexpr double kAgreementFractionOfCorrection = 0.25;
 
 }  // namespace
 
@@ -152,7 +152,7 @@ FleetWheelbaseCorrection combine_wheelbase_measurements(const std::string& vehic
   c.lags_used = wheelbases.size();
   if (wheelbases.empty()) return c;
   const double fleet = median(wheelbases);
-  const double tolerance = std::max(o.fleet_agreement_m, kAgreementPerMetreOfCorrection * std::abs(fleet - measured_at_m));
+  const double tolerance = std::max(o.fleet_agreement_m, kAgreementFractionOfCorrection * std::abs(fleet - measured_at_m));
   c.correction_m = fleet - wheelbase_m;
   c.spread_m = robust_sigma(wheelbases);
   c.median_correlation = median(correlations);

@@ -490,7 +490,8 @@ void SolverCore::check_wheelbases(const Section& section, CalibrationBook& book,
   // with it from then on, until measurements at it confirm it or put it back. A change beyond
   // fleet_resolve_correction also has the vehicle's other sections solved again and its
   // estimates so far (made with the old wheelbase) dropped from the book; a smaller one is
-  // not worth solving them again for, and they take it at their next solve.
+  // not worth solving them again for, and they take it at their next solve. A vehicle the
+  // fleet confirms as placed keeps that wheelbase too (its later passes skip the estimate).
   const WheelbaseEstimateOptions& o = config_.wheelbase_estimate;
   std::map<std::string, std::vector<double>> placed;  // vehicles to measure: their segments' wheelbases
   {
@@ -548,10 +549,14 @@ void SolverCore::check_wheelbases(const Section& section, CalibrationBook& book,
     }
     const double from = w.wheelbase_m;
     if (w.state == 0) {
-      if (!applies(c, o)) continue;
+      if (!c.valid()) continue;
       w.previous_m = from;
-      w.wheelbase_m = c.wheelbase_m + c.correction_m;
-      w.state = 1;
+      if (applies(c, o)) {
+        w.wheelbase_m = c.wheelbase_m + c.correction_m;
+        w.state = 1;
+      } else {
+        w.state = 2;  // confirmed as placed: later passes take it instead of their own estimate
+      }
     } else {
       if (c.lags_used < 2) continue;
       const ConfirmedWheelbase k = confirm_correction(c, w.previous_m, o);
