@@ -48,7 +48,6 @@ std::vector<double> remove_lag0_projection(const std::vector<double>& front, con
   return out;
 }
 
-
 }  // namespace
 
 HalfCarParameters nominal_half_car_at(const HalfCarParameters& nominal, double wheelbase_m) {

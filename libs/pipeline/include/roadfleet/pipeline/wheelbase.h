@@ -11,7 +11,9 @@
 //                        what the vehicle's own agent was configured with;
 //   4. vehicle_estimate  config.estimated_wheelbase_m[vehicle_id]: median of the estimates
 //                        over all the vehicle's passes (solve_offline fills it,
-//                        with_vehicle_wheelbase_estimates);
+//                        with_vehicle_wheelbase_estimates), or what the fleet's check
+//                        (fleet_wheelbase.h) set: solve_offline's correction, the
+//                        fleet-solver's corrected or confirmed wheelbase;
 //   5. pass_estimate     estimated from this pass alone (wheelbase_estimate.h), when valid;
 //   6. default_value     config.default_wheelbase_m.
 // 4 and 5 only with config.wheelbase_estimate.enabled. A given wheelbase (1-3) that

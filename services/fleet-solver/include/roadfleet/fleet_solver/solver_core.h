@@ -35,6 +35,11 @@
 //    CalibrationBook fills on the best covered sections; two solves run at the same time
 //    only when neither reads a vehicle whose calibration the other estimates, and no
 //    section passed over ahead of them does (D25): the results are those of one thread.
+//    Before a solve, the section's estimated half-car wheelbases are measured against the
+//    fleet's road (check_wheelbases; pipeline/fleet_wheelbase.h, D37): a vehicle's
+//    correction, once its measurements over the sections agree, places its later solves
+//    and passes, is confirmed or put back by the measurements at it, and when it moves the
+//    wheelbase by more than fleet_resolve_correction its other sections are solved again.
 //    A solved section gets revision+1
 //    and is published with the calibrations it produced. Query "resolve" {section_id}
 //    re-solves now and replies (query_protocol.h: bad request without section_id, not
