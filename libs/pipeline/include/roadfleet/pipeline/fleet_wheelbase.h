@@ -22,6 +22,13 @@
 // their median, trusted when most of them agree. Where they do not (the vehicle's inverse
 // at L' far from its road: lever arms off by metres, S358's 112 %), its passes are
 // inverted and placed again at the nominal vehicle's wheelbase and measured from there.
+// A correction is measured once more at the corrected placement and put back unless that
+// confirms it (confirm_correction): a road feature can repeat at another lag.
+//
+// Measured (campaign matrix, used vs true wheelbase; docs/decisions.md D37): 598 half-cars
+// of seeds 311-370, |error| worst 111.6 -> 14.4 %, beyond 10 %: 14 -> 5; untouched 401-430
+// (304) worst 14.4 -> 10.0 %, p90 5.0 -> 4.8 %. The measurement's own bias on a vehicle far
+// from the nominal is a few per cent (the nominal inverse's phase differs between the axles).
 #include <cstddef>
 #include <limits>
 #include <map>
