@@ -104,8 +104,14 @@ wait_until 90 "a first profile in the stores" bash -c "'$fleetctl' sections --js
 for _ in $(seq 1 8); do "$fleetctl" sections --json --timeout 5 > /dev/null || fail "fleetctl sections"; done
 if [[ $single == 0 ]]; then
   # A status snapshot can miss a store whose health sample is late: read it again a few times.
+  # Each query goes to one store by its hash, so 8 of them all land on one store about once
+  # in 128 runs (seen in CI, 2026-12-21): each retry asks once more as well.
   shared() { health_is "all((c(f'profile-store-{i}', 'queries_left_to_others') or 0) > 0 for i in (1, 2))"; }
-  for _ in $(seq 1 10); do shared && break; sleep 1; done
+  for _ in $(seq 1 10); do
+    shared && break
+    "$fleetctl" sections --json --timeout 5 > /dev/null || fail "fleetctl sections"
+    sleep 1
+  done
   shared || fail "the two stores did not share the queries: $(cat "$work/status.json")"
 fi
 log "queries shared: $(python3 -c "import json; s={x['service_id']: x['counters'] for x in json.load(open('$work/status.json'))}; print(', '.join(f'{k} left {int(v[\"queries_left_to_others\"])}' for k, v in sorted(s.items()) if k.startswith('profile-store')))")"
