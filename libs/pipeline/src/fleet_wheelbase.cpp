@@ -65,7 +65,9 @@ std::vector<MeasuredWheelbase> measure_wheelbases_in_section(const Section& sect
       segs.push_back(&s);
       vehicles.insert(s.vehicle_id);
     }
-  if (vehicles.size() < 2) return {};
+  if (vehicles.size() < 2 ||
+      std::none_of(vehicles.begin(), vehicles.end(), [&](const std::string& v) { return placement.count(v) > 0; }))
+    return {};
   const double g0 = section.start_m - config.section_margin_m;
   const auto G = static_cast<std::size_t>(std::floor((section.end_m + config.section_margin_m - g0) / h)) + 1;
   std::vector<double> grid(G);
@@ -167,13 +169,14 @@ bool applies(const FleetWheelbaseCorrection& c, const WheelbaseEstimateOptions& 
 
 std::vector<FleetWheelbaseCorrection> fleet_wheelbase_corrections(
     const RoadNetwork& net, const std::map<std::string, std::vector<PassSegment>>& by_section,
-    const PipelineConfig& config) {
+    const PipelineConfig& config, const std::set<std::string>* only) {
   // Each vehicle at the wheelbase its segments carry, in order of first appearance.
   std::vector<std::pair<std::string, double>> vehicles;
   std::map<std::string, double> placed;
   for (const auto& [id, segs] : by_section)
     for (const PassSegment& s : segs)
-      if (s.model == VehicleModel::half_car && s.wheelbase_m > 0 && placed.emplace(s.vehicle_id, s.wheelbase_m).second)
+      if (s.model == VehicleModel::half_car && s.wheelbase_m > 0 && (!only || only->count(s.vehicle_id)) &&
+          placed.emplace(s.vehicle_id, s.wheelbase_m).second)
         vehicles.emplace_back(s.vehicle_id, s.wheelbase_m);
   const auto measure = [&](const std::map<std::string, double>& placement) {
     std::vector<MeasuredWheelbase> all;
@@ -225,7 +228,12 @@ std::set<std::string> correct_wheelbases_by_fleet(const RoadNetwork& net,
     std::snprintf(line, sizeof line, format, args...);
     warnings->push_back(line);
   };
-  for (const FleetWheelbaseCorrection& c : fleet_wheelbase_corrections(net, by_section, config)) {
+  // Confirming, only the pending vehicles are measured (the others' passes still give the
+  // reference, at their segments' wheelbases).
+  std::set<std::string> measured;
+  for (const auto& [v, before] : pending) measured.insert(v);
+  for (const FleetWheelbaseCorrection& c :
+       fleet_wheelbase_corrections(net, by_section, config, confirming ? &measured : nullptr)) {
     const char* id = c.vehicle_id.c_str();
     if (confirming) {
       const auto before = pending.find(c.vehicle_id);

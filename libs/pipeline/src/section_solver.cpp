@@ -511,15 +511,19 @@ std::map<std::string, std::vector<PassSegment>> segment_passes(const RoadNetwork
   rep.passes = passes.size();
   const NetworkProjector projector(net);
   std::vector<PassSegment> all;
-  for (const Pass& p : passes) {
+  // Appends the pass's segments; true when it has any. Problems go to `warnings` (if set).
+  const auto cut = [&](const Pass& p, std::vector<std::string>* warnings) {
     try {
-      auto segs = segment_pass(projector, p, config, &rep.warnings);
-      if (!segs.empty()) ++rep.passes_matched;
+      auto segs = segment_pass(projector, p, config, warnings);
       for (auto& s : segs) all.push_back(std::move(s));
+      return !segs.empty();
     } catch (const std::exception& e) {
-      rep.warnings.push_back(p.pass_id() + ": " + e.what());
+      if (warnings) warnings->push_back(p.pass_id() + ": " + e.what());
+      return false;
     }
-  }
+  };
+  for (const Pass& p : passes)
+    if (cut(p, &rep.warnings)) ++rep.passes_matched;
   // Estimated wheelbases corrected against the fleet's road, then confirmed at the
   // corrections (fleet_wheelbase.h); the changed vehicles' passes cut again each time.
   PendingWheelbaseCorrections pending;
@@ -528,14 +532,8 @@ std::map<std::string, std::vector<PassSegment>> segment_passes(const RoadNetwork
         correct_wheelbases_by_fleet(net, group_by_section(all), config, pending, &rep.warnings);
     if (changed.empty()) break;
     std::erase_if(all, [&](const PassSegment& s) { return changed.count(s.vehicle_id) > 0; });
-    for (const Pass& p : passes) {
-      if (!changed.count(p.vehicle_id)) continue;
-      try {
-        for (auto& s : segment_pass(projector, p, config, nullptr)) all.push_back(std::move(s));
-      } catch (const std::exception&) {
-        // reported by the first segmenting
-      }
-    }
+    for (const Pass& p : passes)
+      if (changed.count(p.vehicle_id)) cut(p, nullptr);  // problems were reported by the first cut
   }
   rep.segments = all.size();
   for (const PassSegment& s : all)

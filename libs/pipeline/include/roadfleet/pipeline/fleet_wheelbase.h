@@ -71,7 +71,8 @@ struct MeasuredWheelbase {
 /// In one section: every half-car pass of the vehicles in `placement` (vehicle -> the
 /// wheelbase its passes are inverted and placed with for this) measured against the
 /// section's other vehicles' passes (at their segments' wheelbases). Empty unless at least
-/// two vehicles' half-car passes are there.
+/// two vehicles' half-car passes are there and one of them is in `placement` (else nothing
+/// is inverted).
 std::vector<MeasuredWheelbase> measure_wheelbases_in_section(const Section& section,
                                                              std::span<const PassSegment> segments,
                                                              const std::map<std::string, double>& placement,
@@ -93,9 +94,10 @@ bool applies(const FleetWheelbaseCorrection& correction, const WheelbaseEstimate
 /// wheelbase, again at the nominal one where those lags disagree). Each segment is
 /// inverted with config.consensus.half_car_initial at the wheelbase measured at (lever
 /// fraction and dynamic index kept: nominal_half_car_at, wheelbase_estimate.h).
+/// With `only`, just those vehicles are measured (the others still give the reference).
 std::vector<FleetWheelbaseCorrection> fleet_wheelbase_corrections(
     const RoadNetwork& net, const std::map<std::string, std::vector<PassSegment>>& by_section,
-    const PipelineConfig& config);
+    const PipelineConfig& config, const std::set<std::string>* only = nullptr);
 
 /// After a correction from before_m to the placement `next` was measured at, the next
 /// measurement confirms it when valid and within options.fleet_confirm_tolerance of the
