@@ -85,6 +85,7 @@ alignment:                    # cross-correlation registration of the passes (pi
   window_step_m: 8.0
   window_max_lag_m: 1.5
   window_min_correlation: 0.6
+  reference_candidates: 4     # round 1's reference: of the longest segments of this many vehicles, the one the others agree with best (D38; 1: the longest)
 
 consensus:
   # The fleet's nominal vehicle, where the search starts (vehicle YAML names). Default:

@@ -83,10 +83,19 @@ struct WheelbaseRow {
   double error() const { return (used_m - true_m) / true_m; }
 };
 
+// One pass of a solved section: its map-matched chainage error (against the truth) and
+// the registration offset the solve took off it; with the registration right, error -
+// offset is the same for every pass of the section (its datum).
+struct RegistrationRow {
+  std::string section_id, pass_id, vehicle_id;
+  double chainage_error_m = kNaN, offset_m = kNaN;
+};
+
 struct CampaignRun {
   CampaignSpec spec;
   std::vector<Row> rows;
   std::vector<WheelbaseRow> wheelbases;
+  std::vector<RegistrationRow> registrations;
   std::size_t passes = 0, expected = 0, solved_expected = 0, solved = 0;
   double generate_s = 0, solve_s = 0, evaluate_s = 0, cpu_s = 0;  ///< wall clock; cpu: this thread's CPU time (shared machines)
   std::string error;
@@ -104,10 +113,12 @@ struct Diagnosis {
   bool known_vehicles = false;   ///< the true vehicles (parameters, wheelbases) given
   bool known_wheelbases = false; ///< only the true half-car wheelbases given
   bool truth_templates = false;  ///< the true half-cars are the search's start templates
+  bool truth_registration = false;  ///< the passes registered with the true half-cars; the search not told them
   double snr = kNaN;             ///< replaces the drawn SNR (inf: noise-free)
   double gnss_sigma_m = kNaN;    ///< replaces the drawn GNSS error
   double refine_min_band_snr = kNaN;  ///< replaces calibration_refine_min_band_snr (D22)
   bool wheelbases_only = false;  ///< the wheelbases placed (estimate, fleet check) only, no section solved
+  bool registration_errors = false;  ///< OUT/registration.csv: each pass's chainage error and registration offset
 };
 
 CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, const PipelineConfig& given_config,
@@ -135,6 +146,9 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
         if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters))
           config.consensus.half_car_start_templates.push_back(*hc);
     }
+    if (diagnosis.truth_registration)
+      for (const Vehicle& v : campaign.vehicles)
+        if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters)) config.registration_half_car[v.vehicle_id] = *hc;
     if (diagnosis.known_wheelbases)
       for (const Vehicle& v : campaign.vehicles)
         if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters)) config.wheelbase_m[v.vehicle_id] = hc->wheelbase_m();
@@ -143,6 +157,27 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
     else report = solve_offline(campaign.network.network, campaign.passes, config, book);
     const auto t2 = std::chrono::steady_clock::now();
     run.solve_s = std::chrono::duration<double>(t2 - t1).count();
+    if (diagnosis.registration_errors) {
+      // The segments the solve cut (the same segmentation, run again), against the truth.
+      PipelineConfig c2 = config;
+      SolveReport r2;
+      const auto by_section = segment_passes(campaign.network.network, campaign.passes, c2, r2);
+      std::map<std::string, const PassTruth*> truth_of;
+      for (const PassTruth& t : campaign.pass_truths) truth_of[t.pass_id] = &t;
+      for (const SectionResult& sr : report.sections) {
+        const auto segs = by_section.find(sr.section.section_id);
+        if (segs == by_section.end() || !sr.has_profile()) continue;
+        for (const PassAlignment& a : sr.alignments) {
+          const auto seg = std::find_if(segs->second.begin(), segs->second.end(),
+                                        [&](const PassSegment& x) { return x.pass_id == a.pass_id; });
+          const auto t = truth_of.find(a.pass_id);
+          if (seg == segs->second.end() || t == truth_of.end()) continue;
+          run.registrations.push_back(
+              {sr.section.section_id, a.pass_id, a.vehicle_id,
+               chainage_error_m(seg->front_chainage_m, t->second->route_chainage_m, seg->first_sample), a.offset_m});
+        }
+      }
+    }
     for (const Vehicle& v : campaign.vehicles)
       if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters))
         if (const auto used = report.wheelbase_m.find(v.vehicle_id); used != report.wheelbase_m.end())
@@ -367,6 +402,18 @@ void write_wheelbases_csv(const fs::path& path, const std::vector<CampaignRun>& 
         << fmt(w.used_m, "%.4f") << ',' << fmt(w.error(), "%.5f") << '\n';
 }
 
+// OUT/registration.csv (--registration-errors).
+void write_registration_csv(const fs::path& path, const std::vector<CampaignRun>& runs) {
+  std::ofstream o(path);
+  if (!o) throw std::runtime_error(path.string() + ": cannot write");
+  o << "campaign_id,family,snr,section_id,pass_id,vehicle_id,chainage_error_m,offset_m\n";
+  for (const auto& r : runs)
+    for (const RegistrationRow& g : r.registrations)
+      o << r.spec.campaign_id << ',' << to_string(r.spec.family) << ',' << fmt(r.spec.snr_power_ratio, "%g") << ','
+        << g.section_id << ',' << g.pass_id << ',' << g.vehicle_id << ',' << fmt(g.chainage_error_m, "%.4f") << ','
+        << fmt(g.offset_m, "%.4f") << '\n';
+}
+
 // "wheelbase error over N half-cars: median |e| .., p90 .., worst .., mean signed .."
 std::string wheelbase_summary(const std::vector<CampaignRun>& runs) {
   std::vector<double> abs_error;
@@ -500,6 +547,7 @@ int run(const Args& a) {
   write_sections_csv(out / "sections.csv", runs);
   write_summary_csv(out / "summary.csv", groups);
   write_wheelbases_csv(out / "wheelbases.csv", runs);
+  if (a.diagnosis.registration_errors) write_registration_csv(out / "registration.csv", runs);
   const std::string md = summary_markdown(groups) + "\n" + wheelbase_summary(runs) + " (OUT/wheelbases.csv)\n";
   {
     std::ofstream o(out / "summary.md");
@@ -562,10 +610,14 @@ int main(int argc, char** argv) {
                "diagnosis: give the solver the true vehicles (parameters and wheelbases)");
   app.add_flag("--known-wheelbases", a.diagnosis.known_wheelbases,
                "diagnosis: give the solver the true half-car wheelbases only");
+  app.add_flag("--registration-errors", a.diagnosis.registration_errors,
+               "diagnosis: OUT/registration.csv, each solved pass's map-matched chainage error and registration offset");
   app.add_flag("--wheelbases-only", a.diagnosis.wheelbases_only,
                "diagnosis: place the wheelbases (estimate, fleet check) and report their errors; no section solved");
   app.add_flag("--truth-templates", a.diagnosis.truth_templates,
                "diagnosis: the true half-cars replace the search's start templates");
+  app.add_flag("--truth-registration", a.diagnosis.truth_registration,
+               "diagnosis: the passes are registered with the true half-cars before the search, which is not told them");
   app.add_option("--snr", a.diagnosis.snr, "diagnosis: replace every campaign's SNR (inf: noise-free)");
   app.add_option("--refine-min-band-snr", a.diagnosis.refine_min_band_snr,
                  "replaces the pipeline's calibration_refine_min_band_snr (D22; 50 switches the continuation on)");

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -50,6 +51,16 @@ double iri_in_direction(std::span<const double> chainage_m, std::span<const doub
     e[j] = elevation_m[k];
   }
   return iri_m_per_km(d, e);
+}
+
+double chainage_error_m(std::span<const double> front_chainage_m, std::span<const double> true_chainage_m,
+                        std::size_t first_sample) {
+  std::vector<double> e;
+  for (std::size_t i = 0; i < front_chainage_m.size() && first_sample + i < true_chainage_m.size(); ++i)
+    e.push_back(front_chainage_m[i] - true_chainage_m[first_sample + i]);
+  if (e.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2), e.end());
+  return e[e.size() / 2];
 }
 
 SectionEvaluation evaluate_profile(const std::string& section_id, std::span<const double> chainage_m,

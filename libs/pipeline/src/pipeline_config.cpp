@@ -212,7 +212,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   if (const auto a = node["alignment"]) {
     r.check_keys(a, "alignment",
                  {"enabled", "max_lag_m", "min_wavelength_m", "max_wavelength_m", "iterations", "window_m",
-                  "window_step_m", "window_max_lag_m", "window_min_correlation"});
+                  "window_step_m", "window_max_lag_m", "window_min_correlation", "reference_candidates"});
     r.get(a, "alignment", "window_m", c.alignment.windowed.window_m);
     r.get(a, "alignment", "window_step_m", c.alignment.windowed.step_m);
     r.get(a, "alignment", "window_max_lag_m", c.alignment.windowed.max_lag_m);
@@ -224,6 +224,8 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
     r.get(a, "alignment", "min_wavelength_m", o.min_wavelength_m);
     r.get(a, "alignment", "max_wavelength_m", o.max_wavelength_m);
     r.get(a, "alignment", "iterations", o.iterations);
+    r.get(a, "alignment", "reference_candidates", o.reference_candidates);
+    if (o.reference_candidates < 1) r.fail("alignment.reference_candidates", "must be >= 1");
     r.positive("alignment.max_lag_m", o.max_lag_m);
     if (!(o.max_wavelength_m > o.min_wavelength_m) || !(o.min_wavelength_m > 0))
       r.fail("alignment.min_wavelength_m", "need 0 < min_wavelength_m < max_wavelength_m");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "roadfleet/pipeline/alignment.h"
 #include "roadfleet/signal/statistics.h"
@@ -49,6 +50,7 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
                                const AlignmentOptions& o) {
   const std::size_t P = profiles.size();
   SectionAlignment out;
+  out.reference_pass = reference_index;
   out.passes.resize(P);
   out.residual_m.resize(P);
   if (P == 0) return out;
@@ -117,6 +119,36 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
     out.passes[p].valid = ar[p].valid;
   }
   return out;
+}
+
+std::vector<std::size_t> reference_candidates(std::span<const std::size_t> samples,
+                                              std::span<const std::size_t> vehicle, std::size_t count) {
+  std::vector<std::size_t> order(samples.size());
+  for (std::size_t p = 0; p < order.size(); ++p) order[p] = p;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return samples[a] > samples[b]; });
+  std::vector<std::size_t> out;
+  std::set<std::size_t> vehicles;
+  for (std::size_t p : order)
+    if (out.size() < count && vehicles.insert(vehicle[p]).second) out.push_back(p);
+  return out;
+}
+
+SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double h,
+                               std::span<const std::size_t> candidates, const AlignmentOptions& o) {
+  if (candidates.empty()) return align_section(profiles, h, std::size_t{0}, o);
+  std::size_t best = candidates.front();
+  double best_correlation = -1.0;
+  for (std::size_t c : candidates.size() > 1 ? candidates : std::span<const std::size_t>{}) {
+    std::vector<double> correlations;
+    for (std::size_t p = 0; p < profiles.size(); ++p) {
+      if (p == c) continue;
+      const AlignmentResult a = align_profiles(profiles[c], profiles[p], h, o.max_lag_m, o.min_wavelength_m, o.max_wavelength_m);
+      correlations.push_back(a.valid ? a.correlation : 0.0);
+    }
+    const double m = correlations.empty() ? 0.0 : median(correlations);
+    if (m > best_correlation) best_correlation = m, best = c;
+  }
+  return align_section(profiles, h, best, o);
 }
 
 void apply_section_alignment(const SectionAlignment& a, double grid_start_m, double h,

@@ -317,9 +317,10 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     std::optional<FleetData> fd0;  // before the alignment: its body kinematics serve after it
     std::optional<std::vector<FleetPassInput>> unaligned;  // for a registration again (reregistration_rounds)
     if (config.reregistration_rounds > 0) unaligned = inputs;
-    std::size_t reference = 0;  // the longest segment: slowest, least noise per metre
-    for (std::size_t p = 1; p < segs.size(); ++p)
-      if (segs[p].accel_mps2.size() > segs[reference].accel_mps2.size()) reference = p;
+    // Round-1 reference candidates: the longest segments of a few vehicles (section_alignment.h).
+    std::vector<std::size_t> samples, vehicle;
+    for (const PassSegment& s : segs) samples.push_back(s.accel_mps2.size()), vehicle.push_back(vehicle_index(el, s.vehicle_id));
+    const std::vector<std::size_t> reference = reference_candidates(samples, vehicle, config.alignment.reference_candidates);
     // The passes' registration from their profiles under `c` (section_alignment.h).
     const auto registration = [&](const ConsensusResult& c) {
       std::vector<std::vector<double>> profiles(segs.size());
@@ -339,7 +340,15 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
         preliminary_sprung_mass(*fd0, el, config, vehicles.current);
       const ConsensusResult c0 = profiles_with(*fd0, vehicles.current, fco.consensus.objective);
       iri_before_search = grid_iri_m_per_km(c0);
-      const SectionAlignment alignment = registration(c0);
+      // A diagnosis may register the passes with other parameters than the search starts
+      // from (PipelineConfig::registration_half_car).
+      std::vector<Vehicle> registered_with = vehicles.current;
+      for (std::size_t v = 0; hc && v < r.n_vehicles; ++v)
+        if (const auto it = config.registration_half_car.find(r.vehicle_ids[v]); it != config.registration_half_car.end())
+          registered_with[v].parameters = it->second;
+      const SectionAlignment alignment =
+          config.registration_half_car.empty() ? registration(c0)
+                                               : registration(profiles_with(*fd0, registered_with, fco.consensus.objective));
       apply_section_alignment(alignment, fd0->grid_start_m, fd0->spacing_m, inputs);
       record_alignments(alignment.passes);
     } else {

@@ -200,6 +200,35 @@ TEST(SectionAlignment, RecoversOffsetsAndTakesTheFleetMeanAsDatum) {
   for (std::size_t p = 0; p < d.size(); ++p) EXPECT_NEAR(inputs[p].front_chainage_m[0], 10.0 - a.passes[p].offset_m, 1e-9);
 }
 
+TEST(SectionAlignment, RoundOnesReferenceIsThePassTheOthersAgreeWith) {
+  // Three passes of two vehicles whose profiles are not the road's shape (the road plus a
+  // stronger copy 6.5 m on), the longest of them first; five passes of the road itself.
+  // (The registration this choice mends: section_registration_test.cpp.)
+  const double h = 0.05;
+  const std::size_t n = 3000;
+  const std::vector<double> road = random_profile(n + 800, 11);
+  const std::vector<double> d{0.4, -0.3, 0.8, 0.1, -0.6, 0.5, -0.2, 0.3};
+  const std::vector<std::size_t> vehicle{0, 1, 1, 2, 3, 4, 5, 6};
+  const std::vector<std::size_t> samples{900, 800, 800, 700, 700, 600, 600, 500};
+  std::vector<std::vector<double>> profiles;
+  for (std::size_t p = 0; p < d.size(); ++p) {
+    std::vector<double> x(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      const double at = static_cast<double>(j) * h + d[p];
+      x[j] = interpolate_on_grid(road, -20.0, h, at) + (p < 3 ? 1.5 * interpolate_on_grid(road, -20.0, h, at + 6.5) : 0.0);
+    }
+    profiles.push_back(x);
+  }
+  AlignmentOptions o;
+  o.windowed.window_m = 0;
+  const std::vector<std::size_t> candidates = reference_candidates(samples, vehicle, 4);
+  EXPECT_EQ(candidates, (std::vector<std::size_t>{0, 1, 3, 4}));  // one pass per vehicle, longest first
+  // The longest pass correlates with the road's passes less than they do with each other.
+  const SectionAlignment chosen = align_section(profiles, h, candidates, o);
+  EXPECT_GE(chosen.reference_pass, 3u);
+  EXPECT_EQ(align_section(profiles, h, std::size_t{0}, o).reference_pass, 0u);
+}
+
 TEST(SectionReport, ProfileIriAndRoadEnd) {
   // A consensus of two identical sprung-mass passes carrying a 5 m sine on 0..140 m.
   const double h = 0.05;

@@ -60,6 +60,12 @@ SectionEvaluation evaluate_profile(const std::string& section_id, std::span<cons
                                    std::span<const double> elevation_m, const RoadProfile& truth,
                                    bool reverse = false);
 
+/// A pass segment's chainage error (m): the median over its samples of its map-matched
+/// front chainage minus the true one (truth indexed by the pass's samples, the segment's
+/// first at first_sample); NaN without a common sample.
+double chainage_error_m(std::span<const double> front_chainage_m, std::span<const double> true_chainage_m,
+                        std::size_t first_sample);
+
 /// Medians and worst values over `sections`.
 EvaluationSummary summarise(std::vector<SectionEvaluation> sections);
 

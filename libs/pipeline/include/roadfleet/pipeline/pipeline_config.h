@@ -34,6 +34,9 @@ struct AlignmentOptions {
   /// Refinement rounds: round 1 aligns to the reference pass, later rounds to the mean of
   /// the aligned passes.
   int iterations = 2;
+  /// Round 1's reference pass is chosen among the longest segments of this many vehicles
+  /// (section_alignment.h; 1: the longest segment).
+  std::size_t reference_candidates = 4;
   /// Then a chainage-varying residual offset per pass (alignment.h).
   WindowedAlignmentOptions windowed{};
 };
@@ -116,6 +119,10 @@ struct PipelineConfig {
   /// Per-vehicle estimates from all of a vehicle's passes, filled by solve_offline
   /// (with_vehicle_wheelbase_estimates, wheelbase.h), not read from the YAML.
   std::map<std::string, double> estimated_wheelbase_m;
+  /// Diagnosis only (campaign_matrix --truth-registration), not read from the YAML: the
+  /// half-cars the passes are registered with before the search, by vehicle_id, in place of
+  /// the book's or nominal parameters; the search itself is not told them.
+  std::map<std::string, HalfCarParameters> registration_half_car;
   /// Wheelbase from the data (wheelbase_estimate.h): YAML `wheelbase_estimate:`.
   WheelbaseEstimateOptions wheelbase_estimate{};
   /// A section whose vehicles are all calibrated is inverted directly with the known

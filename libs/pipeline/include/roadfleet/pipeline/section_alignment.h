@@ -3,9 +3,9 @@
 //
 // Input: every pass's profile on the section's common grid (inverted with the best
 // parameters known before the consensus; the road dominates it, not the parameters).
-//  1. Each pass is aligned (alignment.h align_profiles) to a reference: round 1 the
-//     reference pass (the longest segment: slowest, least noise per metre), later rounds
-//     the mean of the aligned profiles.
+//  1. Each pass is aligned (alignment.h align_profiles) to a reference: round 1 a
+//     reference pass (of a few vehicles' longest segments, the one the others agree with
+//     best), later rounds the mean of the aligned profiles.
 //  2. False peaks: map matching leaves passes within about a metre of each other, so an
 //     offset farther than max(kOutlierOffset_m, 4 MAD) from the fleet's median found with
 //     a weaker correlation than the fleet's median is searched again in a narrow window
@@ -20,6 +20,7 @@
 //     (align_profiles_windowed).
 // A pass whose peak is invalid keeps offset 0 and no datum correction.
 #include <cstddef>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -46,12 +47,28 @@ struct SectionAlignment {
   std::vector<std::vector<double>> residual_m;
   /// Fleet mean of the valid raw offsets: the datum shift applied to valid passes.
   double datum_offset_m = 0.0;
+  std::size_t reference_pass = 0;  ///< round 1's reference (index into the profiles)
 };
 
 /// Aligns `profiles` (one per pass, same grid of spacing_m, NaN where not covered);
 /// `reference` is the index of the round-1 reference pass.
 SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double spacing_m,
                                std::size_t reference, const AlignmentOptions& options);
+
+/// The same, the round-1 reference chosen among `reference_candidates` (indices into
+/// profiles): the one the other passes correlate best with (median peak correlation). Why:
+/// a pass inverted with parameters far from its vehicle's is not the road's shape, and
+/// every pass aligned to it in round 1 may take a false peak the later rounds keep
+/// (held-out S407's reverse lane: the slowest pass was a bus inverted with the nominal
+/// truck; the cars settled 6.5 m from the buses and trucks, registration error 3.5 m rms).
+SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double spacing_m,
+                               std::span<const std::size_t> reference_candidates, const AlignmentOptions& options);
+
+/// Round-1 reference candidates: each vehicle's longest segment (most samples: the
+/// slowest, least noise per metre), longest first, at most `count`. `samples[p]` and
+/// `vehicle[p]` per pass.
+std::vector<std::size_t> reference_candidates(std::span<const std::size_t> samples,
+                                              std::span<const std::size_t> vehicle, std::size_t count);
 
 /// Moves every pass's front chainage into the aligned frame: c -> c - offset - residual(c)
 /// (offset relative to the datum for valid passes; the raw frame otherwise).
