@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <cstdio>
 #include <set>
 
@@ -79,17 +78,14 @@ std::vector<MeasuredWheelbase> measure_wheelbases_in_section(const Section& sect
   const std::size_t P = segs.size();
   std::vector<AxleProfilesOnGrid> axles(P);
   std::vector<std::vector<double>> fronts(P);
-  std::vector<std::size_t> samples(P), vehicle(P);
-  std::map<std::string, std::size_t> vehicle_number;
+  std::size_t reference = 0;
   for (std::size_t p = 0; p < P; ++p) {
     const auto at = placement.find(segs[p]->vehicle_id);
     axles[p] = profiles_on_grid(*segs[p], at == placement.end() ? segs[p]->wheelbase_m : at->second, grid, config);
     fronts[p] = axles[p].front_m;
-    samples[p] = segs[p]->accel_mps2.size();
-    vehicle[p] = vehicle_number.try_emplace(segs[p]->vehicle_id, vehicle_number.size()).first->second;
+    if (segs[p]->accel_mps2.size() > segs[reference]->accel_mps2.size()) reference = p;
   }
-  const SectionAlignment al =
-      align_section(fronts, h, reference_candidates(samples, vehicle, config.alignment.reference_candidates), config.alignment);
+  const SectionAlignment al = align_section(fronts, h, reference, config.alignment);
   std::vector<std::vector<double>> registered(P);
   for (std::size_t p = 0; p < P; ++p)
     if (al.passes[p].valid) registered[p] = slope(shifted_profile(fronts[p], h, al.passes[p].offset_m), h);
