@@ -69,6 +69,14 @@ TEST(PipelineConfig, ErrorsNameFileAndKey) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("cfg.yaml: grid_spacing_m"), std::string::npos) << e.what();
   }
+  try {
+    parse_pipeline_config(YAML::Load("alignment: {reference_candidates: 0}"), "cfg.yaml");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cfg.yaml: alignment.reference_candidates: must be >= 1"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(parse_pipeline_config(YAML::Load("alignment: {reference_candidates: 1}"), "x").alignment.reference_candidates, 1u);
   for (const char* bad : {"consensus: {plausible_ranges: {damping_ratio: [0.5, 0.1]}}",
                           "consensus: {plausible_ranges: {damping_ratio: 0.1}}",
                           "consensus: {plausible_ranges: {damping: [0.1, 0.5]}}"}) {
