@@ -135,10 +135,10 @@ std::vector<std::size_t> reference_candidates(std::span<const std::size_t> sampl
 
 SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double h,
                                std::span<const std::size_t> candidates, const AlignmentOptions& o) {
-  if (candidates.empty()) return align_section(profiles, h, std::size_t{0}, o);
+  if (candidates.size() < 2) return align_section(profiles, h, candidates.empty() ? 0 : candidates.front(), o);
   std::size_t best = candidates.front();
   double best_correlation = -1.0;
-  for (std::size_t c : candidates.size() > 1 ? candidates : std::span<const std::size_t>{}) {
+  for (std::size_t c : candidates) {
     std::vector<double> correlations;
     for (std::size_t p = 0; p < profiles.size(); ++p) {
       if (p == c) continue;
