@@ -4,6 +4,8 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <string>
+#include <utility>
 
 #include "roadfleet/pipeline/alignment.h"
 #include "roadfleet/signal/statistics.h"
@@ -122,10 +124,13 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
 }
 
 std::vector<std::size_t> reference_candidates(std::span<const std::size_t> samples,
-                                              std::span<const std::size_t> vehicle, std::size_t count) {
+                                              std::span<const std::size_t> vehicle,
+                                              std::span<const std::string> pass_id, std::size_t count) {
   std::vector<std::size_t> order(samples.size());
   for (std::size_t p = 0; p < order.size(); ++p) order[p] = p;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return samples[a] > samples[b]; });
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return samples[a] != samples[b] ? samples[a] > samples[b] : pass_id[a] < pass_id[b];
+  });
   std::vector<std::size_t> out;
   std::set<std::size_t> vehicles;
   for (std::size_t p : order)
@@ -137,7 +142,7 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
                                std::span<const std::size_t> candidates, const AlignmentOptions& o) {
   if (candidates.size() < 2) return align_section(profiles, h, candidates.empty() ? 0 : candidates.front(), o);
   std::size_t best = candidates.front();
-  double best_correlation = -1.0;
+  std::pair<double, double> best_score{-1.0, -1.0};  // median, mean
   for (std::size_t c : candidates) {
     std::vector<double> correlations;
     for (std::size_t p = 0; p < profiles.size(); ++p) {
@@ -145,8 +150,9 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
       const AlignmentResult a = align_profiles(profiles[c], profiles[p], h, o.max_lag_m, o.min_wavelength_m, o.max_wavelength_m);
       correlations.push_back(a.valid ? a.correlation : 0.0);
     }
-    const double m = correlations.empty() ? 0.0 : median(correlations);
-    if (m > best_correlation) best_correlation = m, best = c;
+    if (correlations.empty()) continue;
+    const std::pair<double, double> score{median(correlations), mean(correlations)};
+    if (score > best_score) best_score = score, best = c;
   }
   return align_section(profiles, h, best, o);
 }

@@ -319,8 +319,14 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     if (config.reregistration_rounds > 0) unaligned = inputs;
     // Round-1 reference candidates: the longest segments of a few vehicles (section_alignment.h).
     std::vector<std::size_t> samples, vehicle;
-    for (const PassSegment& s : segs) samples.push_back(s.accel_mps2.size()), vehicle.push_back(vehicle_index(el, s.vehicle_id));
-    const std::vector<std::size_t> reference = reference_candidates(samples, vehicle, config.alignment.reference_candidates);
+    std::vector<std::string> pass_id;
+    for (const PassSegment& s : segs) {
+      samples.push_back(s.accel_mps2.size());
+      vehicle.push_back(vehicle_index(el, s.vehicle_id));
+      pass_id.push_back(s.pass_id);
+    }
+    const std::vector<std::size_t> reference =
+        reference_candidates(samples, vehicle, pass_id, config.alignment.reference_candidates);
     // The passes' registration from their profiles under `c` (section_alignment.h).
     const auto registration = [&](const ConsensusResult& c) {
       std::vector<std::vector<double>> profiles(segs.size());

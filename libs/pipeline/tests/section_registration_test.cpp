@@ -71,10 +71,12 @@ TEST(SectionRegistration, RoundOnesReferenceAmongSeveralVehiclesKeepsTheFleetTog
   const ConsensusResult profiles = evaluate_consensus(FleetObjective(data, config.consensus.objective), nominal);
   std::vector<std::vector<double>> each(segs.size());
   std::vector<std::size_t> samples, vehicle;
+  std::vector<std::string> pass_id;
   for (std::size_t p = 0; p < segs.size(); ++p) {
     each[p] = pass_profile(profiles.profiles, p, true);
     samples.push_back(segs[p].accel_mps2.size());
     vehicle.push_back(data.passes[p].vehicle);
+    pass_id.push_back(segs[p].pass_id);
   }
   std::map<std::string, const PassTruth*> truth_of;
   for (const PassTruth& t : c.pass_truths) truth_of[t.pass_id] = &t;
@@ -92,8 +94,8 @@ TEST(SectionRegistration, RoundOnesReferenceAmongSeveralVehiclesKeepsTheFleetTog
     for (double e : left) sum2 += std::pow(e - sorted[sorted.size() / 2], 2);
     return std::sqrt(sum2 / static_cast<double>(left.size()));
   };
-  const double longest = left_rms(align_section(each, data.spacing_m, reference_candidates(samples, vehicle, 1), config.alignment));
-  const double chosen = left_rms(align_section(each, data.spacing_m, reference_candidates(samples, vehicle, 4), config.alignment));
+  const double longest = left_rms(align_section(each, data.spacing_m, reference_candidates(samples, vehicle, pass_id, 1), config.alignment));
+  const double chosen = left_rms(align_section(each, data.spacing_m, reference_candidates(samples, vehicle, pass_id, 4), config.alignment));
   std::printf("%zu passes: registration error rms %.3f m with the longest segment as round 1's reference, %.3f m chosen of 4\n",
               segs.size(), longest, chosen);
   // Measured: 2.80 m (the cars 6-7 m from the heavy vehicles) and 0.09 m.

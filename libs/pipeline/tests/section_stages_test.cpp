@@ -221,8 +221,10 @@ TEST(SectionAlignment, RoundOnesReferenceIsThePassTheOthersAgreeWith) {
   }
   AlignmentOptions o;
   o.windowed.window_m = 0;
-  const std::vector<std::size_t> candidates = reference_candidates(samples, vehicle, 4);
-  EXPECT_EQ(candidates, (std::vector<std::size_t>{0, 1, 3, 4}));  // one pass per vehicle, longest first
+  const std::vector<std::string> pass_id{"a", "c", "b", "e", "d", "f", "g", "h"};
+  const std::vector<std::size_t> candidates = reference_candidates(samples, vehicle, pass_id, 4);
+  // One pass per vehicle, longest first, equal lengths in pass_id order.
+  EXPECT_EQ(candidates, (std::vector<std::size_t>{0, 2, 4, 3}));
   // The longest pass correlates with the road's passes less than they do with each other.
   const SectionAlignment chosen = align_section(profiles, h, candidates, o);
   EXPECT_GE(chosen.reference_pass, 3u);

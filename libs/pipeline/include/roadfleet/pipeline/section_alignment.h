@@ -56,7 +56,9 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
                                std::size_t reference, const AlignmentOptions& options);
 
 /// The same, the round-1 reference chosen among `reference_candidates` (indices into
-/// profiles): the one the other passes correlate best with (median peak correlation). Why:
+/// profiles): the one the other passes correlate best with (median peak correlation; equal
+/// medians, which few passes make common since a pair's correlation counts for both: the
+/// higher mean, then the earlier candidate). Why:
 /// a pass inverted with parameters far from its vehicle's is not the road's shape, and
 /// every pass aligned to it in round 1 may take a false peak the later rounds keep
 /// (held-out S407's reverse lane: the slowest pass was a bus inverted with the nominal
@@ -65,10 +67,13 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
                                std::span<const std::size_t> reference_candidates, const AlignmentOptions& options);
 
 /// Round-1 reference candidates: each vehicle's longest segment (most samples: the
-/// slowest, least noise per metre), longest first, at most `count`. `samples[p]` and
-/// `vehicle[p]` per pass.
+/// slowest, least noise per metre), longest first, at most `count`; equal lengths in
+/// pass_id order, so that the choice does not depend on the order the passes came in (the
+/// fleet-solver's and fleetctl solve's differ). `samples[p]`, `vehicle[p]`, `pass_id[p]`
+/// per pass.
 std::vector<std::size_t> reference_candidates(std::span<const std::size_t> samples,
-                                              std::span<const std::size_t> vehicle, std::size_t count);
+                                              std::span<const std::size_t> vehicle,
+                                              std::span<const std::string> pass_id, std::size_t count);
 
 /// Moves every pass's front chainage into the aligned frame: c -> c - offset - residual(c)
 /// (offset relative to the datum for valid passes; the raw frame otherwise).
