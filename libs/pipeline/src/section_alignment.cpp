@@ -141,13 +141,22 @@ std::vector<std::size_t> reference_candidates(std::span<const std::size_t> sampl
 SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double h,
                                std::span<const std::size_t> candidates, const AlignmentOptions& o) {
   if (candidates.size() < 2) return align_section(profiles, h, candidates.empty() ? 0 : candidates.front(), o);
+  // Each profile band-passed once: align_profiles of two profiles of one size (a section's
+  // grid) is align_band_passed of their band-passed runs.
+  const bool one_size = std::all_of(profiles.begin(), profiles.end(),
+                                    [&](const std::vector<double>& x) { return x.size() == profiles.front().size(); });
+  std::vector<BandPassedProfile> band_passed(one_size ? profiles.size() : 0);
+  for (std::size_t p = 0; p < band_passed.size(); ++p)
+    band_passed[p] = band_passed_profile(profiles[p], h, o.min_wavelength_m, o.max_wavelength_m);
   std::size_t best = candidates.front();
   std::pair<double, double> best_score{-1.0, -1.0};  // median, mean
   for (std::size_t c : candidates) {
     std::vector<double> correlations;
     for (std::size_t p = 0; p < profiles.size(); ++p) {
       if (p == c) continue;
-      const AlignmentResult a = align_profiles(profiles[c], profiles[p], h, o.max_lag_m, o.min_wavelength_m, o.max_wavelength_m);
+      const AlignmentResult a =
+          one_size ? align_band_passed(band_passed[c], band_passed[p], h, o.max_lag_m, o.max_wavelength_m)
+                   : align_profiles(profiles[c], profiles[p], h, o.max_lag_m, o.min_wavelength_m, o.max_wavelength_m);
       correlations.push_back(a.valid ? a.correlation : 0.0);
     }
     if (correlations.empty()) continue;
