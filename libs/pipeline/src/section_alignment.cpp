@@ -46,10 +46,17 @@ std::vector<double> mean_aligned(const std::vector<std::vector<double>>& profile
   return sum;
 }
 
-}  // namespace
+// Pass p's profile band-passed, cut to the length it is correlated at with the reference.
+BandPassedProfile band_passed_for_pair(const std::vector<double>& profile, std::size_t n, double h,
+                                       const AlignmentOptions& o) {
+  return band_passed_profile(std::span(profile).first(n), h, o.min_wavelength_m, o.max_wavelength_m);
+}
 
-SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double h, std::size_t reference_index,
-                               const AlignmentOptions& o) {
+// align_section with each pass's band-passed run at its pair length (moving[p], as
+// band_passed_for_pair) given.
+SectionAlignment align_section_band_passed(const std::vector<std::vector<double>>& profiles, double h,
+                                           std::size_t reference_index, const AlignmentOptions& o,
+                                           std::vector<BandPassedProfile> moving) {
   const std::size_t P = profiles.size();
   SectionAlignment out;
   out.reference_pass = reference_index;
@@ -63,11 +70,9 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
   // length, when passes differ in length): the correlations are those of align_profiles
   // on the raw profiles, which band-passes both of each pair, cut to the shorter.
   const auto band_passed = [&](const std::vector<double>& profile, std::size_t n) {
-    return band_passed_profile(std::span(profile).first(n), h, o.min_wavelength_m, o.max_wavelength_m);
+    return band_passed_for_pair(profile, n, h, o);
   };
   const auto pair_size = [&](std::size_t p) { return std::min(profiles[p].size(), reference.size()); };
-  std::vector<BandPassedProfile> moving(P);
-  for (std::size_t p = 0; p < P; ++p) moving[p] = band_passed(profiles[p], pair_size(p));
   for (int round = 0; round < std::max(1, o.iterations); ++round) {
     std::map<std::size_t, BandPassedProfile> fixed;  // by pair size
     if (round == 0) fixed.emplace(pair_size(reference_index), moving[reference_index]);  // the reference pass itself
@@ -123,6 +128,17 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
   return out;
 }
 
+}  // namespace
+
+SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double h, std::size_t reference_index,
+                               const AlignmentOptions& o) {
+  std::vector<BandPassedProfile> moving(profiles.size());
+  if (reference_index < profiles.size())
+    for (std::size_t p = 0; p < profiles.size(); ++p)
+      moving[p] = band_passed_for_pair(profiles[p], std::min(profiles[p].size(), profiles[reference_index].size()), h, o);
+  return align_section_band_passed(profiles, h, reference_index, o, std::move(moving));
+}
+
 std::vector<std::size_t> reference_candidates(std::span<const std::size_t> samples,
                                               std::span<const std::size_t> vehicle,
                                               std::span<const std::string> pass_id, std::size_t count) {
@@ -141,13 +157,14 @@ std::vector<std::size_t> reference_candidates(std::span<const std::size_t> sampl
 SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double h,
                                std::span<const std::size_t> candidates, const AlignmentOptions& o) {
   if (candidates.size() < 2) return align_section(profiles, h, candidates.empty() ? 0 : candidates.front(), o);
-  // Each profile band-passed once: align_profiles of two profiles of one size (a section's
-  // grid) is align_band_passed of their band-passed runs.
+  // Each profile band-passed once, for the choice and the alignment after it: with one
+  // size (a section's grid) align_profiles of two profiles is align_band_passed of their
+  // band-passed runs, and every pair length is that size.
   const bool one_size = std::all_of(profiles.begin(), profiles.end(),
                                     [&](const std::vector<double>& x) { return x.size() == profiles.front().size(); });
   std::vector<BandPassedProfile> band_passed(one_size ? profiles.size() : 0);
   for (std::size_t p = 0; p < band_passed.size(); ++p)
-    band_passed[p] = band_passed_profile(profiles[p], h, o.min_wavelength_m, o.max_wavelength_m);
+    band_passed[p] = band_passed_for_pair(profiles[p], profiles[p].size(), h, o);
   std::size_t best = candidates.front();
   std::pair<double, double> best_score{-1.0, -1.0};  // median, mean
   for (std::size_t c : candidates) {
@@ -163,7 +180,8 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
     const std::pair<double, double> score{median(correlations), mean(correlations)};
     if (score > best_score) best_score = score, best = c;
   }
-  return align_section(profiles, h, best, o);
+  return one_size ? align_section_band_passed(profiles, h, best, o, std::move(band_passed))
+                  : align_section(profiles, h, best, o);
 }
 
 void apply_section_alignment(const SectionAlignment& a, double grid_start_m, double h,
