@@ -12,7 +12,7 @@ shortest_wavelength_m: 1.0    # band limit of the measured signals: cut-off = ma
 profile_band_min_snr: 3.0     # ... sections of known half-cars: lengthened (1.5, 2 m) until the passes' median band SNR reaches this (D28; 0: off)
 calibration_shortest_wavelength_m: 1.5  # vehicle parameters searched on >= 1.5 m only: no noise bias (consensus/fleet_consensus.h)
 vehicle_shift_min_band_snr: 50   # half-car search also shifts each vehicle's profiles along the road where the passes are this clean (D27)
-calibration_space_band_margin: 0   # 1.5: half-car search cuts the calibration band in space on the grid, the time band limit this much wider (D32; off: on seeds 251-280 it let mixed fleets amplify)
+calibration_space_band_margin: 1.5  # half-car search cuts the calibration band in space on the grid, the time band limit this much wider: every pass compares the same band whatever its speed (D32, default since D39; 0: off)
 calibration_longest_wavelength_m: 50  # ... and high-passed at this wavelength: integration drift is not disagreement (D32; 0: off)
 calibration_end_trim_m: 10            # ... and not compared this close to the grid's ends (D32)
 calibration_band_edges_m: []          # ... and J averaged over the bands between these wavelengths, each normalised by its own power (D34) ...

@@ -67,6 +67,7 @@ struct Row {
   /// Mean over the section's passes of each pass profile's IRI (diagnosis: the gap to
   /// iri_estimate is what averaging the passes removes, noise and misalignment).
   double iri_pass_mean = kNaN;
+  double start_cost_ratio = kNaN;  ///< SectionResult::alternative_start_cost_ratio
   // IRI interval (pipeline/iri_interval.h): the reported one and the bootstrap part alone.
   double iri_low = kNaN, iri_high = kNaN, iri_bootstrap_low = kNaN, iri_bootstrap_high = kNaN;
   std::string flags;          ///< ';'-separated
@@ -114,6 +115,7 @@ struct Diagnosis {
   bool known_wheelbases = false; ///< only the true half-car wheelbases given
   bool truth_templates = false;  ///< the true half-cars are the search's start templates
   bool truth_registration = false;  ///< the passes registered with the true half-cars; the search not told them
+  bool truth_start = false;      ///< the search also starts from the true half-cars (lower cost kept)
   double snr = kNaN;             ///< replaces the drawn SNR (inf: noise-free)
   double gnss_sigma_m = kNaN;    ///< replaces the drawn GNSS error
   double refine_min_band_snr = kNaN;  ///< replaces calibration_refine_min_band_snr (D22)
@@ -149,6 +151,9 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
     if (diagnosis.truth_registration)
       for (const Vehicle& v : campaign.vehicles)
         if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters)) config.registration_half_car[v.vehicle_id] = *hc;
+    if (diagnosis.truth_start)
+      for (const Vehicle& v : campaign.vehicles)
+        if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters)) config.alternative_start_half_car[v.vehicle_id] = *hc;
     if (diagnosis.known_wheelbases)
       for (const Vehicle& v : campaign.vehicles)
         if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters)) config.wheelbase_m[v.vehicle_id] = hc->wheelbase_m();
@@ -247,6 +252,7 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
         double sum = 0;
         for (const auto& p : r.pass_profiles_m)
           sum += iri_in_direction(r.chainage_m, p, r.section.direction == TravelDirection::reverse);
+        row.start_cost_ratio = r.alternative_start_cost_ratio;
         if (!r.pass_profiles_m.empty()) row.iri_pass_mean = sum / static_cast<double>(r.pass_profiles_m.size());
         ++run.solved;
         run.solved_expected += is_expected;
@@ -368,7 +374,7 @@ constexpr const char* kSectionsCsvHeader =
     "n_vehicles,n_passes,section_id,direction,reported_length_m,status,expected,section_passes,section_vehicles,iri_estimate_m_per_km,"
     "iri_true_m_per_km,iri_signed_error,band_correlation,iri_filtered_correlation,iri_filtered_offset_m,"
     "datum_bound_m,datum_error_over_bound,objective,iri_low_m_per_km,iri_high_m_per_km,iri_bootstrap_low_m_per_km,"
-    "iri_bootstrap_high_m_per_km,iri_in_interval,flags,at_junction,iri_pass_mean_m_per_km\n";
+    "iri_bootstrap_high_m_per_km,iri_in_interval,flags,at_junction,iri_pass_mean_m_per_km,start_cost_ratio\n";
 
 void write_rows(std::ostream& o, const CampaignRun& r) {
   o.precision(6);
@@ -380,7 +386,7 @@ void write_rows(std::ostream& o, const CampaignRun& r) {
       << x.iri_true << ',' << x.iri_signed_error << ',' << x.band_correlation << ',' << x.rho << ',' << x.offset_m
       << ',' << x.datum_bound_m << ',' << x.datum_ratio << ',' << x.objective << ',' << x.iri_low << ','
       << x.iri_high << ',' << x.iri_bootstrap_low << ',' << x.iri_bootstrap_high << ','
-      << (x.solved() ? (x.covered() ? "1" : "0") : "") << ',' << x.flags << ',' << (x.at_junction ? 1 : 0) << ',' << x.iri_pass_mean << '\n';
+      << (x.solved() ? (x.covered() ? "1" : "0") : "") << ',' << x.flags << ',' << (x.at_junction ? 1 : 0) << ',' << x.iri_pass_mean << ',' << x.start_cost_ratio << '\n';
 }
 
 void write_sections_csv(const fs::path& path, const std::vector<CampaignRun>& runs) {
@@ -618,6 +624,8 @@ int main(int argc, char** argv) {
                "diagnosis: the true half-cars replace the search's start templates");
   app.add_flag("--truth-registration", a.diagnosis.truth_registration,
                "diagnosis: the passes are registered with the true half-cars before the search, which is not told them");
+  app.add_flag("--truth-start", a.diagnosis.truth_start,
+               "diagnosis: the half-car search also starts from the true half-cars and keeps the lower cost");
   app.add_option("--snr", a.diagnosis.snr, "diagnosis: replace every campaign's SNR (inf: noise-free)");
   app.add_option("--refine-min-band-snr", a.diagnosis.refine_min_band_snr,
                  "replaces the pipeline's calibration_refine_min_band_snr (D22; 50 switches the continuation on)");

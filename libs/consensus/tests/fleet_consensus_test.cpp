@@ -13,6 +13,7 @@
 #include "roadfleet/roughness/iri.h"
 #include "roadfleet/signal/band_pass.h"
 #include "roadfleet/signal/statistics.h"
+#include "roadfleet/vehicle/reference_vehicles.h"
 
 namespace roadfleet {
 namespace {
@@ -99,6 +100,56 @@ TEST(FleetObjective, ComparedBandMakesTheFleetAgreeAtTheTruth) {
   // The options reach every path: the batched kernel and the profiles' own statistics.
   const FleetObjective compared(wide, ends);
   EXPECT_NEAR(compared.cost_of_profiles(compared.profiles(fleet)), j_ends, 1e-9 * j_time);
+}
+
+// Why the calibration band is cut in space (calibration_space_band_margin, D39). A mixed
+// fleet (the nominal car, van, bus and Table 1 truck, twice), passes at 10 and 25 m/s,
+// noise-free, exact chainage, true parameters and wheelbases. With the band set by the time
+// band limit alone (at the fastest pass's speed) a slow pass keeps wavelengths below 1.5 m
+// that a fast one lost: the fleet disagrees there at the truth, and damping every profile's
+// short band alike (what the search's valley on mixed fleets does: tyres stiffer and unsprung
+// masses heavier in every vehicle, the tyre-deflection term of Eq. 31 smaller) lowers J.
+// Cut in space, every pass brings the same band, the truth agrees almost exactly and that
+// reward is gone.
+TEST(FleetObjective, BandCutInSpaceDoesNotRewardDampingEveryVehicle) {
+  const std::vector<HalfCarParameters> fleet = {kNominalCar, kNominalVan, kNominalBus, kTable1HalfCar,
+                                                kNominalCar, kNominalVan, kNominalBus, kTable1HalfCar};
+  const RoadProfile road = testing::paper_road(11, 260, 0.01, Iso8608Class::B);
+  std::vector<FleetPassInput> passes;
+  for (std::size_t v = 0; v < fleet.size(); ++v) {
+    testing::PassSimulation s;
+    s.speed_mps = v < 4 ? 10.0 : 25.0;
+    s.recorded_m = 200;
+    passes.push_back(testing::simulate_pass(road, "veh-" + std::to_string(v), &fleet[v], nullptr, s));
+  }
+  FleetConsensusOptions o;
+  EXPECT_EQ(o.calibration_space_band_margin, 1.5) << "the default cuts in space";
+  FleetObjectiveOptions time_band, space_band;
+  time_band.profile_highpass_wavelength_m = space_band.profile_highpass_wavelength_m = o.calibration_longest_wavelength_m;
+  time_band.compared_end_trim_m = space_band.compared_end_trim_m = o.calibration_end_trim_m;
+  space_band.profile_lowpass_wavelength_m = o.calibration_shortest_wavelength_m;
+  const double shortest = o.calibration_shortest_wavelength_m;
+  const FleetData time_data = prepare_fleet_data(passes, fleet_data_options(passes, o, shortest));
+  const FleetData wide = prepare_fleet_data(passes, fleet_data_options(passes, o, shortest / o.calibration_space_band_margin));
+  const FleetObjective time_cut(time_data, time_band), space_cut(wide, space_band);
+  // J at the truth and with every profile's content shorter than 3 m damped by 30 % alike.
+  const auto truth_and_damped = [&](const FleetObjective& j) {
+    const Eigen::MatrixXd truth = j.profiles(fleet);
+    Eigen::MatrixXd damped = truth;
+    const auto short_band = butterworth_highpass(2, 1.0 / 3.0, 1.0 / j.data().spacing_m);
+    for (Eigen::Index p = 0; p < damped.cols(); ++p) {
+      const std::vector<double> s = filtfilt(short_band, std::span<const double>(truth.col(p).data(), truth.rows()));
+      damped.col(p) -= 0.3 * Eigen::Map<const Eigen::VectorXd>(s.data(), truth.rows());
+    }
+    return std::pair{j.cost_of_profiles(truth), j.cost_of_profiles(damped)};
+  };
+  const auto [t_truth, t_damped] = truth_and_damped(time_cut);
+  const auto [s_truth, s_damped] = truth_and_damped(space_cut);
+  std::printf("J at the truth -> < 3 m damped 30 %% in every profile: time band %.3e -> %.3e, band cut in "
+              "space %.3e -> %.3e\n", t_truth, t_damped, s_truth, s_damped);
+  EXPECT_LT(t_damped, 0.8 * t_truth) << "the time band alone rewards the damping";
+  EXPECT_LT(s_truth, 0.05 * t_truth);
+  EXPECT_LT(s_truth - s_damped, 0.05 * (t_truth - t_damped)) << "cut in space, next to nothing to gain";
 }
 
 // Per-band normalisation (FleetObjectiveOptions::band_edges_m, D34). The Table 4 fleet at

@@ -393,6 +393,10 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
           second_start[v] = std::get<HalfCarParameters>(c->parameters.parameters);
         }
       }
+      for (std::size_t v = 0; hc && v < r.n_vehicles; ++v)
+        if (const auto it = config.alternative_start_half_car.find(r.vehicle_ids[v]);
+            !el.calibrated[v] && it != config.alternative_start_half_car.end())
+          second_start[v] = it->second;
       cr = solve_fleet_consensus(inputs, fco);
       // The passes registered again with the parameters found, and the search continued
       // from them, while the profile band's agreement improves (reregistration_rounds, D36).
@@ -439,6 +443,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       }
     }
     r.objective = cr.objective;
+    r.alternative_start_cost_ratio = cr.alternative_start_cost_ratio;
     // The passes' disagreement without what their sensor noise alone makes, where the search
     // took it out (D32): noise is not inconsistency.
     const double disagreement =

@@ -70,8 +70,11 @@ struct FleetConsensusOptions {
   /// > 0 (improved half-car): the calibration band is cut on the grid, in space, at
   /// calibration_shortest_wavelength_m (FleetObjectiveOptions::profile_lowpass_wavelength_m),
   /// and the measured signals' time band limit for it sits this factor higher, so that it
-  /// does not cut into that band at any pass's speed. 0: the time band limit alone.
-  double calibration_space_band_margin = 0.0;
+  /// does not cut into that band at any pass's speed. 0: the time band limit alone, which
+  /// leaves a slow pass wavelengths a fast one has lost; the search then damps the short
+  /// band of every vehicle alike to make them agree (a mixed fleet, noise-free, exact
+  /// chainage and wheelbases: IRI -3.6 % with the time band alone, -0.6 % cut in space; D39).
+  double calibration_space_band_margin = 1.5;
   /// Improved half-car: the search compares the profiles above this wavelength only and
   /// not within calibration_end_trim_m of the ends (FleetObjectiveOptions; 0: all of it).
   double calibration_longest_wavelength_m = 50.0;

@@ -123,6 +123,10 @@ struct PipelineConfig {
   /// half-cars the passes are registered with before the search, by vehicle_id, in place of
   /// the book's or nominal parameters; the search itself is not told them.
   std::map<std::string, HalfCarParameters> registration_half_car;
+  /// Diagnosis only (campaign_matrix --truth-start), not read from the YAML: a second start
+  /// of the half-car search by vehicle_id (ConsensusOptions::half_car_alternative_start, in
+  /// place of the book's estimate); the lower cost is kept.
+  std::map<std::string, HalfCarParameters> alternative_start_half_car;
   /// Wheelbase from the data (wheelbase_estimate.h): YAML `wheelbase_estimate:`.
   WheelbaseEstimateOptions wheelbase_estimate{};
   /// A section whose vehicles are all calibrated is inverted directly with the known

@@ -77,6 +77,9 @@ struct SectionResult {
   /// yet merged: the caller merges them into its book (merge_calibrations).
   std::vector<VehicleCalibration> calibrations;
   double objective = std::numeric_limits<double>::quiet_NaN();  ///< consensus J (fast path: J of the profiles)
+  /// Half-car search with second starts (an earlier estimate, a diagnosis's): its cost with
+  /// those vehicles put back at them over the cost found (ConsensusResult); NaN without.
+  double alternative_start_cost_ratio = std::numeric_limits<double>::quiet_NaN();
   double solve_seconds = 0.0;
 
   bool has_profile() const { return status == SectionStatus::solved || status == SectionStatus::fast_path; }
