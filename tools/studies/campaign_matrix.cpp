@@ -142,21 +142,19 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
     if (!std::isnan(diagnosis.refine_min_band_snr)) config.calibration_refine_min_band_snr = diagnosis.refine_min_band_snr;
     CalibrationBook book = make_calibration_book(config);
     if (diagnosis.known_vehicles) add_known_vehicles(campaign.vehicles, book, config);
+    // The campaign's true half-cars, for the diagnoses that give them to one step.
+    std::map<std::string, HalfCarParameters> truth;
+    for (const Vehicle& v : campaign.vehicles)
+      if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters)) truth[v.vehicle_id] = *hc;
     if (diagnosis.truth_templates) {
       config.consensus.half_car_start_templates.clear();
       for (const Vehicle& v : campaign.vehicles)
-        if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters))
-          config.consensus.half_car_start_templates.push_back(*hc);
+        if (truth.count(v.vehicle_id)) config.consensus.half_car_start_templates.push_back(truth.at(v.vehicle_id));
     }
-    if (diagnosis.truth_registration)
-      for (const Vehicle& v : campaign.vehicles)
-        if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters)) config.registration_half_car[v.vehicle_id] = *hc;
-    if (diagnosis.truth_start)
-      for (const Vehicle& v : campaign.vehicles)
-        if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters)) config.alternative_start_half_car[v.vehicle_id] = *hc;
+    if (diagnosis.truth_registration) config.registration_half_car = truth;
+    if (diagnosis.truth_start) config.alternative_start_half_car = truth;
     if (diagnosis.known_wheelbases)
-      for (const Vehicle& v : campaign.vehicles)
-        if (const auto* hc = std::get_if<HalfCarParameters>(&v.parameters)) config.wheelbase_m[v.vehicle_id] = hc->wheelbase_m();
+      for (const auto& [id, hc] : truth) config.wheelbase_m[id] = hc.wheelbase_m();
     SolveReport report;
     if (diagnosis.wheelbases_only) segment_passes(campaign.network.network, campaign.passes, config, report);
     else report = solve_offline(campaign.network.network, campaign.passes, config, book);
