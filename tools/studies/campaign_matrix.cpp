@@ -33,6 +33,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -387,18 +388,23 @@ void write_rows(std::ostream& o, const CampaignRun& r) {
       << (x.solved() ? (x.covered() ? "1" : "0") : "") << ',' << x.flags << ',' << (x.at_junction ? 1 : 0) << ',' << x.iri_pass_mean << ',' << x.start_cost_ratio << '\n';
 }
 
-void write_sections_csv(const fs::path& path, const std::vector<CampaignRun>& runs) {
+// A CSV file of the outputs, its header written; throws naming the file if it cannot be.
+std::ofstream open_csv(const fs::path& path, std::string_view header) {
   std::ofstream o(path);
   if (!o) throw std::runtime_error(path.string() + ": cannot write");
-  o << kSectionsCsvHeader;
+  o << header;
+  return o;
+}
+
+void write_sections_csv(const fs::path& path, const std::vector<CampaignRun>& runs) {
+  std::ofstream o = open_csv(path, kSectionsCsvHeader);
   for (const auto& r : runs) write_rows(o, r);
 }
 
 // OUT/wheelbases.csv: every half-car's true and used wheelbase.
 void write_wheelbases_csv(const fs::path& path, const std::vector<CampaignRun>& runs) {
-  std::ofstream o(path);
-  if (!o) throw std::runtime_error(path.string() + ": cannot write");
-  o << "campaign_id,seed,family,snr,vehicle_id,true_wheelbase_m,used_wheelbase_m,relative_error\n";
+  std::ofstream o =
+      open_csv(path, "campaign_id,seed,family,snr,vehicle_id,true_wheelbase_m,used_wheelbase_m,relative_error\n");
   for (const auto& r : runs)
     for (const WheelbaseRow& w : r.wheelbases)
       o << r.spec.campaign_id << ',' << r.spec.seed << ',' << to_string(r.spec.family) << ','
@@ -408,9 +414,7 @@ void write_wheelbases_csv(const fs::path& path, const std::vector<CampaignRun>& 
 
 // OUT/registration.csv (--registration-errors).
 void write_registration_csv(const fs::path& path, const std::vector<CampaignRun>& runs) {
-  std::ofstream o(path);
-  if (!o) throw std::runtime_error(path.string() + ": cannot write");
-  o << "campaign_id,family,snr,section_id,pass_id,vehicle_id,chainage_error_m,offset_m\n";
+  std::ofstream o = open_csv(path, "campaign_id,family,snr,section_id,pass_id,vehicle_id,chainage_error_m,offset_m\n");
   for (const auto& r : runs)
     for (const RegistrationRow& g : r.registrations)
       o << r.spec.campaign_id << ',' << to_string(r.spec.family) << ',' << fmt(r.spec.snr_power_ratio, "%g") << ','
@@ -452,11 +456,10 @@ std::string summary_markdown(const std::vector<GroupSummary>& groups) {
 }
 
 void write_summary_csv(const fs::path& path, const std::vector<GroupSummary>& groups) {
-  std::ofstream o(path);
-  if (!o) throw std::runtime_error(path.string() + ": cannot write");
-  o << "group,campaigns,failed,expected_sections,solved_expected,solved_sections,short_solved_sections,iri_abs_error_median,"
-       "iri_abs_error_p90,iri_abs_error_worst,iri_signed_error_mean,rho_median,rho_p10,rho_worst,rho_accurate_fraction,"
-       "datum_ratio_median,datum_ratio_p90,interval_coverage,interval_width_median,junction_solved,junction_expected,undriven_solved\n";
+  std::ofstream o = open_csv(path,
+      "group,campaigns,failed,expected_sections,solved_expected,solved_sections,short_solved_sections,iri_abs_error_median,"
+      "iri_abs_error_p90,iri_abs_error_worst,iri_signed_error_mean,rho_median,rho_p10,rho_worst,rho_accurate_fraction,"
+      "datum_ratio_median,datum_ratio_p90,interval_coverage,interval_width_median,junction_solved,junction_expected,undriven_solved\n");
   o.precision(6);
   for (const auto& g : groups)
     o << '"' << g.group << '"' << ',' << g.campaigns << ',' << g.failed << ',' << g.expected << ',' << g.solved_expected << ','
