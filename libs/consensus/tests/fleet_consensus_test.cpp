@@ -67,6 +67,18 @@ TEST(NoiseTwin, CarriesEachSignalsOwnSensorNoise) {
   }
 }
 
+// Every profile (column) with its content shorter than 3 m damped by 30 %, alike: what
+// parameters that damp that band in every vehicle would do.
+Eigen::MatrixXd short_band_damped(const Eigen::MatrixXd& profiles, double spacing_m) {
+  Eigen::MatrixXd damped = profiles;
+  const auto short_band = butterworth_highpass(2, 1.0 / 3.0, 1.0 / spacing_m);
+  for (Eigen::Index p = 0; p < damped.cols(); ++p) {
+    const std::vector<double> s = filtfilt(short_band, std::span<const double>(profiles.col(p).data(), profiles.rows()));
+    damped.col(p) -= 0.3 * Eigen::Map<const Eigen::VectorXd>(s.data(), profiles.rows());
+  }
+  return damped;
+}
+
 // Passes at 10 and 25 m/s with the true parameters, noise-free, over 188 m: what the fleet
 // still disagrees on at the truth, and how much of it each part of the compared band
 // (fleet_objective.h) takes away: the band cut in space (the time band 1.5 x wider), the
@@ -135,13 +147,7 @@ TEST(FleetObjective, BandCutInSpaceDoesNotRewardDampingEveryVehicle) {
   // J at the truth and with every profile's content shorter than 3 m damped by 30 % alike.
   const auto truth_and_damped = [&](const FleetObjective& j) {
     const Eigen::MatrixXd truth = j.profiles(fleet);
-    Eigen::MatrixXd damped = truth;
-    const auto short_band = butterworth_highpass(2, 1.0 / 3.0, 1.0 / j.data().spacing_m);
-    for (Eigen::Index p = 0; p < damped.cols(); ++p) {
-      const std::vector<double> s = filtfilt(short_band, std::span<const double>(truth.col(p).data(), truth.rows()));
-      damped.col(p) -= 0.3 * Eigen::Map<const Eigen::VectorXd>(s.data(), truth.rows());
-    }
-    return std::pair{j.cost_of_profiles(truth), j.cost_of_profiles(damped)};
+    return std::pair{j.cost_of_profiles(truth), j.cost_of_profiles(short_band_damped(truth, j.data().spacing_m))};
   };
   const auto [t_truth, t_damped] = truth_and_damped(time_cut);
   const auto [s_truth, s_damped] = truth_and_damped(space_cut);
@@ -170,12 +176,7 @@ TEST(FleetObjective, PerBandRatiosDoNotRewardDampingABandInEveryProfile) {
   const FleetObjective j_one(data, one), j_bands(data, bands);
   EXPECT_EQ(j_bands.band_count(), 5u);
   const Eigen::MatrixXd truth = j_one.profiles(fleet);
-  Eigen::MatrixXd damped = truth;
-  const auto short_band = butterworth_highpass(2, 1.0 / 3.0, 1.0 / data.spacing_m);
-  for (Eigen::Index p = 0; p < damped.cols(); ++p) {
-    const std::vector<double> s = filtfilt(short_band, std::span<const double>(truth.col(p).data(), truth.rows()));
-    damped.col(p) -= 0.3 * Eigen::Map<const Eigen::VectorXd>(s.data(), truth.rows());
-  }
+  const Eigen::MatrixXd damped = short_band_damped(truth, data.spacing_m);
   const double one_truth = j_one.cost_of_profiles(truth), one_damped = j_one.cost_of_profiles(damped);
   const double bands_truth = j_bands.cost_of_profiles(truth), bands_damped = j_bands.cost_of_profiles(damped);
   std::printf("J at the truth -> with < 3 m damped 30 %% in every profile: one ratio %.4f -> %.4f (%+.1f %%), "
