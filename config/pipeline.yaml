@@ -103,6 +103,10 @@ consensus:
        Cs1_Ns_per_m: 7670, Cs2_Ns_per_m: 6900, Kt1_N_per_m: 5.0e5, Kt2_N_per_m: 5.0e5, D1_m: 1.6, D2_m: 1.9}
     - {ms_kg: 12000, Is_kgm2: 103680, mu1_kg: 600, mu2_kg: 1000, Ks1_N_per_m: 2.729e5, Ks2_N_per_m: 4.804e5,
        Cs1_Ns_per_m: 18100, Cs2_Ns_per_m: 29400, Kt1_N_per_m: 1.6e6, Kt2_N_per_m: 3.2e6, D1_m: 3.6, D2_m: 2.4}
+  # After the search, every searched half-car's wheels (unsprung masses, tyres) go back to
+  # their start with the body as found, and the search runs again; the lower cost is kept
+  # (consensus.h, D40; false: one search).
+  half_car_wheel_restart: true
   mode: improved              # improved | paper
   refine: levenberg_marquardt # levenberg_marquardt | nelder_mead | none
   refine_max_iterations: 100

@@ -639,7 +639,7 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const FleetObjectiv
   }
   int iterations = 0;
   std::vector<double> shift(V, 0.0);
-  bool alternative_run = false, alternative_kept = false;
+  bool alternative_run = false, alternative_kept = false, wheel_restart_kept = false;
   double alternative_ratio = std::numeric_limits<double>::quiet_NaN();
   if (o.refine == HalfCarRefine::LevenbergMarquardt) {
     GroupMap lm_map = map;
@@ -678,6 +678,25 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const FleetObjectiv
         lm.evaluations += lma.evaluations;
         lm.stop = "first start kept (" + std::to_string(lm.cost) + " <= " + std::to_string(lma.cost) + "): " + lm.stop;
       }
+    }
+    if (o.half_car_wheel_restart) {
+      // The wheel groups (ln(mu1/ms), ln(mu2/ms), ln(Kt1/ms), ln(Kt2/ms)) back at the
+      // start, the body as found: the LM can trade a wheel error for a body error on the
+      // way, and end where both are wrong (D40).
+      Eigen::VectorXd xr = lm.x;
+      for (int s = 0; s < map.free; ++s)
+        for (const int i : {1, 2, 7, 8}) xr(lm_map.stride * s + i) = xl(lm_map.stride * s + i);
+      auto lmr = run_lm(xr, o.refine_max_iterations);
+      lm.iterations += lmr.iterations;
+      lm.evaluations += lmr.evaluations;
+      if (std::isfinite(lmr.cost) && lmr.cost < lm.cost) {
+        wheel_restart_kept = true;
+        lm.stop = "wheel restart kept (" + std::to_string(lmr.cost) + " < " + std::to_string(lm.cost) + "): " + lmr.stop;
+        lm.x = std::move(lmr.x);
+        lm.cost = lmr.cost;
+      }
+    }
+    if (alternative_run) {
       Eigen::VectorXd at_starts = lm.x;
       at_alternative_starts(at_starts);
       alternative_ratio = run_lm(at_starts, 0).cost / lm.cost;
@@ -708,6 +727,7 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const FleetObjectiv
   r.alternative_start_run = alternative_run;
   r.alternative_start_kept = alternative_kept;
   r.alternative_start_cost_ratio = alternative_ratio;
+  r.wheel_restart_kept = wheel_restart_kept;
   r.generations = generations;
   r.evaluations = evaluations;
   r.refine_iterations = iterations;

@@ -47,6 +47,7 @@ ConsensusResult solve_consensus_two_band(const FleetData& profile_data, const Fl
   r.alternative_start_run = calibrated.alternative_start_run;
   r.alternative_start_kept = calibrated.alternative_start_kept;
   r.alternative_start_cost_ratio = calibrated.alternative_start_cost_ratio;
+  r.wheel_restart_kept = calibrated.wheel_restart_kept;
   return r;
 }
 
@@ -151,6 +152,7 @@ ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, co
   r.generations += calibrated.generations;
   r.evaluations += calibrated.evaluations;
   r.refine_iterations += calibrated.refine_iterations;
+  r.wheel_restart_kept = r.wheel_restart_kept || calibrated.wheel_restart_kept;
   r.stop_reason = calibrated.stop_reason + "; band SNR " + std::to_string(static_cast<long>(snr)) +
                   ", continued on the profile band: " + r.stop_reason;
   return r;

@@ -341,5 +341,36 @@ TEST(HalfCarConsensus, SecondStartKeepsTheEndOfLowerCost) {
   EXPECT_EQ(swapped.objective, both.objective);
 }
 
+// The wheel restart (half_car_wheel_restart): after the LM, every vehicle's wheel groups
+// go back to the start with its body groups as found, and the LM runs again. Started from
+// soft, over-damped suspensions and heavy bodies in pitch with the true wheels, and
+// without the plausibility penalty, the LM moves the wheels to make up for the body and
+// ends far from the consensus; the restart from the body it found ends there.
+TEST(HalfCarConsensus, WheelRestartFromTheBodyFoundEndsAtTheConsensus) {
+  const auto v = table4();
+  const std::vector<HalfCarParameters> truth{v[0], v[1], v[2], v[3]};
+  const Fleet f = half_car_fleet(truth);
+  std::vector<HalfCarParameters> start = truth;
+  for (auto& p : start) {
+    p.Ks1_N_per_m *= 0.7, p.Ks2_N_per_m *= 0.7;
+    p.Cs1_Ns_per_m *= 2.0, p.Cs2_Ns_per_m *= 2.0;
+    p.Is_kgm2 *= 1.3;
+  }
+  ConsensusOptions o;
+  o.plausibility_weight = 0.0;
+  o.half_car_start.assign(start.begin(), start.end());
+  const ConsensusResult once = solve_consensus(f.data, o);
+  o.half_car_wheel_restart = true;
+  const ConsensusResult restarted = solve_consensus(f.data, o);
+  std::printf("without the restart J %.3e, band error %.4f; with it J %.3e, band error %.4f (kept %d)\n",
+              once.objective, consensus_band_error(f, once), restarted.objective, consensus_band_error(f, restarted),
+              int(restarted.wheel_restart_kept));
+  EXPECT_FALSE(once.wheel_restart_kept);
+  EXPECT_GT(consensus_band_error(f, once), 0.2);
+  EXPECT_TRUE(restarted.wheel_restart_kept);
+  EXPECT_LT(restarted.objective, 0.2 * once.objective);
+  EXPECT_LE(consensus_band_error(f, restarted), 0.02);
+}
+
 }  // namespace
 }  // namespace roadfleet

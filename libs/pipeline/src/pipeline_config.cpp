@@ -247,7 +247,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
     r.check_keys(k, "consensus",
                  {"mode", "refine", "refine_max_iterations", "improved_ce_generations", "improved_ce_population",
                   "detrend", "plausibility_weight", "plausible_ranges", "subtract_noise_spread", "cross_entropy_population",
-                  "cross_entropy_generations", "seed", "half_car_initial", "half_car_start_templates",
+                  "cross_entropy_generations", "seed", "half_car_initial", "half_car_start_templates", "half_car_wheel_restart",
                   "sprung_initial"});
     auto& o = c.consensus;
     // Starting point of the search: the nominal vehicle of the fleet's class, with the
@@ -305,6 +305,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
     r.get(k, "consensus", "refine_max_iterations", o.refine_max_iterations);
     r.get(k, "consensus", "plausibility_weight", o.plausibility_weight);
     r.get(k, "consensus", "subtract_noise_spread", o.subtract_noise_spread);
+    r.get(k, "consensus", "half_car_wheel_restart", o.half_car_wheel_restart);
     if (!(o.plausibility_weight >= 0)) r.fail("consensus.plausibility_weight", "must be >= 0");
     if (const auto n = k["plausible_ranges"]) {
       PlausibleHalfCarRanges& pr = o.plausible_ranges;

@@ -111,6 +111,13 @@ struct ConsensusOptions {
   /// any set for a free vehicle the LM runs from both starts and keeps the lower cost
   /// (ConsensusResult::alternative_start_kept).
   std::vector<std::optional<HalfCarParameters>> half_car_alternative_start;
+  /// LM only: after the search (both starts), each free vehicle's wheel groups (mu1, mu2,
+  /// Kt1, Kt2 over ms) go back to the first start, its body groups and shift stay as found,
+  /// and the LM runs again from there; the end of lower cost is kept
+  /// (ConsensusResult::wheel_restart_kept). Why: the wheels are seen only through the
+  /// short band, and a search started with the body wrong moves them to make up for it,
+  /// into a valley where every profile is amplified alike (docs/decisions.md D40).
+  bool half_car_wheel_restart = false;
   HalfCarRefine refine = HalfCarRefine::LevenbergMarquardt;
   /// LM only: search a shift along the road per free vehicle with its parameters (see above).
   bool search_vehicle_shift = true;
@@ -166,6 +173,8 @@ struct ConsensusResult {
   /// whether its end (lower cost) was kept over the first start's.
   bool alternative_start_run = false;
   bool alternative_start_kept = false;
+  /// ... and with ConsensusOptions::half_car_wheel_restart, whether the restart's end was kept.
+  bool wheel_restart_kept = false;
   /// ... and the search's cost with the vehicles given a second start put back at it (the
   /// others, and every shift, as found) over the cost found: how much worse the data of this
   /// section find those starts (NaN when no second start was run).
