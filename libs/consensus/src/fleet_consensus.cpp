@@ -118,8 +118,11 @@ ConsensusResult solve_fleet_consensus(std::span<const FleetPassInput> passes, co
                       median_band_snr(passes, 1.0) >= kCleanBandMinSnr;
   ConsensusOptions consensus = o.consensus;
   if (shift_gated && !(snr >= o.shift_min_band_snr)) consensus.search_vehicle_shift = false;
+  // One band for both only where nothing differs: the improved half-car's calibration
+  // (noise twin, cut in space, high-pass, end trim) applies also when the profile band
+  // the passes' noise chose (D28) is the calibration band's length (D41).
   if (!(o.calibration_shortest_wavelength_m > 0) ||
-      o.calibration_shortest_wavelength_m == o.profile_shortest_wavelength_m)
+      (!improved_half_car && o.calibration_shortest_wavelength_m == o.profile_shortest_wavelength_m))
     return solve_consensus(profile_data, consensus);
   const bool space_band = improved_half_car && o.calibration_space_band_margin > 0;
   const FleetDataOptions calibration_options = fleet_data_options(

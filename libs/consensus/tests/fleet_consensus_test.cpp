@@ -206,13 +206,45 @@ TEST(FleetConsensus, CalibrationBandRemovesNoiseBias) {
     return (iri_m_per_km(r.grid_m, r.consensus_m) - iri_true) / iri_true;
   };
   double band_single = 0, band_two = 0;
-  const double single = iri_error(1.0, &band_single), two = iri_error(2.0, &band_two);
-  std::printf("SNR 100, 6 half-cars, 12-25 m/s: calibrated at 1 m: IRI error %+.3f band error %.3f; "
+  // 0: the search on the profile band (1 m) itself, none of the calibration's terms.
+  const double single = iri_error(0.0, &band_single), two = iri_error(2.0, &band_two);
+  std::printf("SNR 100, 6 half-cars, 12-25 m/s: calibrated on the profile band (1 m): IRI error %+.3f band error %.3f; "
               "at 2 m: IRI error %+.3f band error %.3f\n",
               single, band_single, two, band_two);
   EXPECT_GT(single, 0.15) << "single-band calibration is biased towards noise-damping parameters";
   EXPECT_LT(std::abs(two), 0.05);
   EXPECT_LT(band_two, 0.8 * band_single);
+}
+
+// The profile band the passes' noise chose (D28) can be the calibration band's length
+// (1.5 m at recorder SNR ~30). The search then still runs on the calibration band's terms
+// (noise twin, cut in space, high-pass, end trim; D41): before, equal lengths meant one
+// band and none of them, as calibration_shortest_wavelength_m = 0 still asks. The Table 4
+// fleet at SNR 30 from its first vehicle: one band reads the noise as roughness.
+TEST(FleetConsensus, CalibrationAppliesWhenTheProfileBandIsAsLong) {
+  const auto fleet = table4_fleet();
+  const RoadProfile road = testing::paper_road(11, 260, 0.01, Iso8608Class::B);
+  const auto passes = fleet_passes(fleet, road, 30);
+  const auto solve = [&](double calibration_wavelength_m, double* iri_error) {
+    FleetConsensusOptions o;
+    o.consensus.half_car_initial = fleet[0];
+    o.profile_shortest_wavelength_m = 1.5;
+    o.calibration_shortest_wavelength_m = calibration_wavelength_m;
+    const ConsensusResult r = solve_fleet_consensus(passes, o);
+    std::vector<double> truth;
+    for (double x : r.grid_m) truth.push_back(road.at(x));
+    const double iri_true = iri_m_per_km(r.grid_m, truth);
+    *iri_error = (iri_m_per_km(r.grid_m, r.consensus_m) - iri_true) / iri_true;
+    return r;
+  };
+  double equal = 0, one_band = 0;
+  const ConsensusResult r_equal = solve(1.5, &equal), r_one = solve(0.0, &one_band);
+  std::printf("SNR 30, profile band 1.5 m: calibrated on 1.5 m IRI error %+.4f (J corrected %.4f); one band, "
+              "nothing of the calibration's, %+.4f\n", equal, r_equal.noise_corrected_objective, one_band);
+  EXPECT_TRUE(std::isfinite(r_equal.noise_corrected_objective)) << "the noise twin took part";
+  EXPECT_TRUE(std::isnan(r_one.noise_corrected_objective));
+  EXPECT_GT(one_band, 0.08) << "without the calibration's terms the noise reads as roughness";
+  EXPECT_LT(std::abs(equal), 0.05);
 }
 
 // The noise-adaptive refinement (fleet_consensus.h, D22): the passes' spectra decide.
