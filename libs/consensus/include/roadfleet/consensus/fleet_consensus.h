@@ -56,7 +56,9 @@ struct FleetConsensusOptions {
   double grid_spacing_m = 0.05;
   double margin_m = 0.0;
   double profile_shortest_wavelength_m = kShortestWavelength_m;
-  /// 0 calibrates on the profile band.
+  /// 0 calibrates on the profile band. Equal to profile_shortest_wavelength_m (as the
+  /// noise-adapted profile band can be), an improved half-car still calibrates with the
+  /// calibration's terms below (noise twin, cut in space, high-pass, end trim; D41).
   double calibration_shortest_wavelength_m = kCalibrationShortestWavelength_m;
   /// Half-car, improved mode: continue the search on the profile band when the passes'
   /// median band SNR there (median_band_snr) is at least this; 0 (default): never.
