@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -680,12 +681,13 @@ ConsensusResult half_car_improved(const FleetObjective& obj, const FleetObjectiv
       }
     }
     if (o.half_car_wheel_restart) {
-      // The wheel groups (ln(mu1/ms), ln(mu2/ms), ln(Kt1/ms), ln(Kt2/ms)) back at the
-      // start, the body as found: the LM can trade a wheel error for a body error on the
-      // way, and end where both are wrong (D40).
+      // The wheel groups back at the start, the body as found: the LM can trade a wheel
+      // error for a body error on the way, and end where both are wrong (D40).
+      // Indices into half_car_groups: ln(mu1/ms), ln(mu2/ms), ln(Kt1/ms), ln(Kt2/ms).
+      constexpr std::array<int, 4> kWheelGroups{1, 2, 7, 8};
       Eigen::VectorXd xr = lm.x;
       for (int s = 0; s < map.free; ++s)
-        for (const int i : {1, 2, 7, 8}) xr(lm_map.stride * s + i) = xl(lm_map.stride * s + i);
+        for (const int i : kWheelGroups) xr(lm_map.stride * s + i) = xl(lm_map.stride * s + i);
       auto lmr = run_lm(xr, o.refine_max_iterations);
       lm.iterations += lmr.iterations;
       lm.evaluations += lmr.evaluations;
