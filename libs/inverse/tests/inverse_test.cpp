@@ -137,21 +137,32 @@ struct Accuracy {
   double band_error, correlation, iri_error;  ///< iri_error relative, |IRI(est) - IRI(true)| / IRI(true)
 };
 
-// Profile per sample -> 0.05 m grid over the interior -> drift removal -> band error.
+// Profile per sample -> 0.05 m grid over the interior -> drift removal -> band error
+// against the truth through the same drift removal: what no inverse can know (the
+// polynomial of the unknown start and sensor bias, wavelengths past the 100 m cut-off)
+// leaks into 0.5-30 m on a 120 m pass (3-4 % of band error on these roads, seeds 7-9,
+// with the inverse itself at 0.7 %) and is the evaluation's, not the inverse's. The IRI
+// is against the true road.
 Accuracy accuracy_on_grid(const TestRoad& road, std::span<const double> chainage, std::span<const double> profile,
                           double margin_m = 10.0) {
   const double spacing = 0.05;
   const double start = std::ceil(chainage.front() / spacing) * spacing;
   const std::size_t count = static_cast<std::size_t>((chainage.back() - start) / spacing);
   const auto grid = uniform_grid(start, spacing, count);
-  const auto est = remove_drift(resample_on_chainage(chainage, profile, grid), spacing);
-  std::vector<double> truth(count);
-  for (std::size_t i = 0; i < count; ++i) truth[i] = road(grid[i]);
+  const auto resampled = resample_on_chainage(chainage, profile, grid);
+  const auto est = remove_drift(resampled, spacing);
+  std::vector<double> truth(count), truth_where_estimated(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    truth[i] = road(grid[i]);
+    truth_where_estimated[i] = std::isfinite(resampled[i]) ? truth[i] : NAN;  // same run as the estimate
+  }
+  const auto truth_drift_removed = remove_drift(truth_where_estimated, spacing);
   const auto m = static_cast<std::ptrdiff_t>(margin_m / spacing);
-  const std::span<const double> e(est.data() + m, count - 2 * m), t(truth.data() + m, count - 2 * m);
+  const auto interior = [&](const std::vector<double>& v) { return std::span<const double>(v).subspan(m, count - 2 * m); };
+  const auto e = interior(est), t = interior(truth), td = interior(truth_drift_removed);
   const auto g = std::span<const double>(grid).subspan(m, count - 2 * m);
   const double iri_true = iri_m_per_km(g, t), iri_est = iri_m_per_km(g, e);
-  return {band_error(e, t, spacing), band_correlation(e, t, spacing), std::abs(iri_est - iri_true) / iri_true};
+  return {band_error(e, td, spacing), band_correlation(e, td, spacing), std::abs(iri_est - iri_true) / iri_true};
 }
 
 TEST(InverseVsExactModel, SprungMassUnknownMovingStartWithBias) {
@@ -245,8 +256,9 @@ TEST(InverseVsExactModel, BandLimitFromTheNoiseFloorKeepsWhatIsClean) {
     std::printf(" chosen %.4f; no band limit %.4f\n", chosen, unfiltered);
     if (!std::isfinite(snr)) {
       // Clean data keep 0.5-1 m: the error is the inverse's own (no band limit at all),
-      // where the fixed 1 m default loses that band.
+      // within 1 % (issue 12), where the fixed 1 m default loses that band.
       EXPECT_TRUE(clean.measured);
+      EXPECT_LE(chosen, 0.01);
       EXPECT_EQ(clean.shortest_wavelength_m, kShortestWavelengthCandidates_m.front());
       EXPECT_LE(chosen, 1.05 * unfiltered);
       EXPECT_GT(error_at(kShortestWavelength_m), 2.5 * chosen);
