@@ -17,7 +17,8 @@ calibration_longest_wavelength_m: 50  # ... and high-passed at this wavelength: 
 calibration_end_trim_m: 10            # ... and not compared this close to the grid's ends (D32)
 calibration_band_edges_m: []          # ... and J averaged over the bands between these wavelengths, each normalised by its own power (D34) ...
 calibration_bands_min_vehicles: 6     # ... where the section has this many vehicles and its passes' band SNR at 1 m is >= 3
-calibration_refine_min_band_snr: 0   # 50: half-car search continued on the 1 m band where the passes are this clean (D22); off: on held-out seeds it helps mixed fleets, hurts near-nominal ones
+calibration_refine_min_band_snr: 0   # 50: half-car search continued on the 1 m band where the passes are this clean (D22); off: on held-out seeds it helps mixed fleets, hurts near-nominal ones (again on 551-580 with D41: main 1.2 / 5.7 % -> 2.7 / 8.7 %)
+newmark_gamma: 0.6            # inverse's Newmark gamma (beta from it, Eq. 10; D2): 0.6 forgets the unknown start; 0.52 / 0.55 on seen seeds 551-562: p90 7.8 / 7.6 % against 7.3 % (D43)
 settle_time_s: 0.3            # leading inverse samples discarded (unknown initial state)
 drift_cutoff_wavelength_m: 100.0  # remove_drift high-pass: gain 0.9999 at 30 m, keeps the IRI band 1.3-30 m
 # Half-car wheelbase D1 + D2, first found of: known vehicle (vehicles.yaml), wheelbase_m

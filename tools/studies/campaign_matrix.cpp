@@ -69,6 +69,7 @@ struct Row {
   /// iri_estimate is what averaging the passes removes, noise and misalignment).
   double iri_pass_mean = kNaN;
   double start_cost_ratio = kNaN;  ///< SectionResult::alternative_start_cost_ratio
+  std::string wheel_restart_kept;  ///< SectionResult::wheel_restart_kept, "1"/"0" where a search ran
   // IRI interval (pipeline/iri_interval.h): the reported one and the bootstrap part alone.
   double iri_low = kNaN, iri_high = kNaN, iri_bootstrap_low = kNaN, iri_bootstrap_high = kNaN;
   std::string flags;          ///< ';'-separated
@@ -113,6 +114,7 @@ double thread_cpu_s() {
 // error left can be split between its causes.
 struct Diagnosis {
   bool known_vehicles = false;   ///< the true vehicles (parameters, wheelbases) given
+  std::size_t known_vehicle_count = 0;  ///< only the campaign's first N vehicles given (an operator's calibrated few)
   bool known_wheelbases = false; ///< only the true half-car wheelbases given
   bool truth_templates = false;  ///< the true half-cars are the search's start templates
   bool truth_registration = false;  ///< the passes registered with the true half-cars; the search not told them
@@ -143,6 +145,10 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
     if (!std::isnan(diagnosis.refine_min_band_snr)) config.calibration_refine_min_band_snr = diagnosis.refine_min_band_snr;
     CalibrationBook book = make_calibration_book(config);
     if (diagnosis.known_vehicles) add_known_vehicles(campaign.vehicles, book, config);
+    else if (diagnosis.known_vehicle_count > 0)
+      add_known_vehicles(std::span<const Vehicle>(campaign.vehicles)
+                             .first(std::min(diagnosis.known_vehicle_count, campaign.vehicles.size())),
+                         book, config);
     // The campaign's true half-cars, for the diagnoses that give them to one step.
     std::map<std::string, HalfCarParameters> truth;
     for (const Vehicle& v : campaign.vehicles)
@@ -252,6 +258,7 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
         for (const auto& p : r.pass_profiles_m)
           sum += iri_in_direction(r.chainage_m, p, r.section.direction == TravelDirection::reverse);
         row.start_cost_ratio = r.alternative_start_cost_ratio;
+        if (r.status == SectionStatus::solved) row.wheel_restart_kept = r.wheel_restart_kept ? "1" : "0";
         if (!r.pass_profiles_m.empty()) row.iri_pass_mean = sum / static_cast<double>(r.pass_profiles_m.size());
         ++run.solved;
         run.solved_expected += is_expected;
@@ -373,7 +380,7 @@ constexpr const char* kSectionsCsvHeader =
     "n_vehicles,n_passes,section_id,direction,reported_length_m,status,expected,section_passes,section_vehicles,iri_estimate_m_per_km,"
     "iri_true_m_per_km,iri_signed_error,band_correlation,iri_filtered_correlation,iri_filtered_offset_m,"
     "datum_bound_m,datum_error_over_bound,objective,iri_low_m_per_km,iri_high_m_per_km,iri_bootstrap_low_m_per_km,"
-    "iri_bootstrap_high_m_per_km,iri_in_interval,flags,at_junction,iri_pass_mean_m_per_km,start_cost_ratio\n";
+    "iri_bootstrap_high_m_per_km,iri_in_interval,flags,at_junction,iri_pass_mean_m_per_km,start_cost_ratio,wheel_restart_kept\n";
 
 void write_rows(std::ostream& o, const CampaignRun& r) {
   o.precision(6);
@@ -385,7 +392,8 @@ void write_rows(std::ostream& o, const CampaignRun& r) {
       << x.iri_true << ',' << x.iri_signed_error << ',' << x.band_correlation << ',' << x.rho << ',' << x.offset_m
       << ',' << x.datum_bound_m << ',' << x.datum_ratio << ',' << x.objective << ',' << x.iri_low << ','
       << x.iri_high << ',' << x.iri_bootstrap_low << ',' << x.iri_bootstrap_high << ','
-      << (x.solved() ? (x.covered() ? "1" : "0") : "") << ',' << x.flags << ',' << (x.at_junction ? 1 : 0) << ',' << x.iri_pass_mean << ',' << x.start_cost_ratio << '\n';
+      << (x.solved() ? (x.covered() ? "1" : "0") : "") << ',' << x.flags << ',' << (x.at_junction ? 1 : 0) << ',' << x.iri_pass_mean << ',' << x.start_cost_ratio << ','
+      << x.wheel_restart_kept << '\n';
 }
 
 // A CSV file of the outputs, its header written; throws naming the file if it cannot be.
@@ -615,6 +623,8 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", a.seeds, "these seeds instead of the set's (diagnosis)");
   app.add_flag("--known-vehicles", a.diagnosis.known_vehicles,
                "diagnosis: give the solver the true vehicles (parameters and wheelbases)");
+  app.add_option("--known-vehicle-count", a.diagnosis.known_vehicle_count,
+                 "give the solver the true vehicles of the campaign's first N only (calibrated by the operator)");
   app.add_flag("--known-wheelbases", a.diagnosis.known_wheelbases,
                "diagnosis: give the solver the true half-car wheelbases only");
   app.add_flag("--registration-errors", a.diagnosis.registration_errors,

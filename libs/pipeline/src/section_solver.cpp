@@ -56,6 +56,7 @@ std::vector<PassSegment> segment_pass(const NetworkProjector& projector, const P
   const double wb = hc ? wheelbase.wheelbase_m : 0.0;
   InverseOptions inv;
   inv.settle_time_s = config.settle_time_s;
+  inv.newmark = NewmarkConstants::with_gamma(config.newmark_gamma);
   const std::size_t settle = settling_samples(inv, dt);
 
   for (const MatchedSpan& span : spans) {
@@ -285,6 +286,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     fco.consensus = config.consensus;
     fco.consensus.objective.threads = config.threads;
     fco.inverse.settle_time_s = config.settle_time_s;
+    fco.inverse.newmark = NewmarkConstants::with_gamma(config.newmark_gamma);
     fco.grid_spacing_m = config.grid_spacing_m;
     // The profile band follows the passes' noise floor for half-cars (D28) where nothing
     // else keeps the noise out: every vehicle known, or estimated by a search that takes
@@ -444,6 +446,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     }
     r.objective = cr.objective;
     r.alternative_start_cost_ratio = cr.alternative_start_cost_ratio;
+    r.wheel_restart_kept = cr.wheel_restart_kept;
     // The passes' disagreement without what their sensor noise alone makes, where the search
     // took it out (D32): noise is not inconsistency.
     const double disagreement =

@@ -33,6 +33,7 @@ TEST(PipelineConfig, DefaultFileMatchesDefaults) {
   EXPECT_EQ(c.min_distinct_vehicles, d.min_distinct_vehicles);
   EXPECT_EQ(c.shortest_wavelength_m, d.shortest_wavelength_m);
   EXPECT_EQ(c.drift_cutoff_wavelength_m, d.drift_cutoff_wavelength_m);
+  EXPECT_EQ(c.newmark_gamma, d.newmark_gamma);
   EXPECT_EQ(c.alignment.max_lag_m, d.alignment.max_lag_m);
   EXPECT_EQ(c.calibrate_sections, d.calibrate_sections);
   EXPECT_NEAR(c.iri.speed_mps, d.iri.speed_mps, 1e-9);
@@ -77,6 +78,13 @@ TEST(PipelineConfig, ErrorsNameFileAndKey) {
         << e.what();
   }
   EXPECT_EQ(parse_pipeline_config(YAML::Load("alignment: {reference_candidates: 1}"), "x").alignment.reference_candidates, 1u);
+  try {
+    parse_pipeline_config(YAML::Load("newmark_gamma: 0.5"), "cfg.yaml");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cfg.yaml: newmark_gamma: expected 0.5 < gamma <= 1"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(parse_pipeline_config(YAML::Load("newmark_gamma: 0.55"), "x").newmark_gamma, 0.55);
   for (const char* bad : {"consensus: {plausible_ranges: {damping_ratio: [0.5, 0.1]}}",
                           "consensus: {plausible_ranges: {damping_ratio: 0.1}}",
                           "consensus: {plausible_ranges: {damping: [0.1, 0.5]}}"}) {

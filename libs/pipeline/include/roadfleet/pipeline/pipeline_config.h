@@ -98,6 +98,8 @@ struct PipelineConfig {
   /// fleet_consensus.h; D27); 0: always (consensus.search_vehicle_shift false: never).
   double vehicle_shift_min_band_snr = FleetConsensusOptions{}.shift_min_band_snr;
   double settle_time_s = 0.3;         ///< InverseOptions::settle_time_s
+  /// Newmark gamma of the inverse (InverseOptions::newmark, beta from it as Eq. 10; D2).
+  double newmark_gamma = InverseOptions{}.newmark.gamma;
   /// remove_drift cut-off (drift_removal.h): 100 m keeps the IRI band 1.3-30 m (gain 0.9999 at 30 m).
   double drift_cutoff_wavelength_m = kDriftCutoffWavelength_m;
   /// The search starts from the nominal vehicle of the fleet's class (YAML

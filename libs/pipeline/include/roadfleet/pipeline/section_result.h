@@ -80,6 +80,8 @@ struct SectionResult {
   /// Half-car search with second starts (an earlier estimate, a diagnosis's): its cost with
   /// those vehicles put back at them over the cost found (ConsensusResult); NaN without.
   double alternative_start_cost_ratio = std::numeric_limits<double>::quiet_NaN();
+  /// Half-car search: the wheels' restart from their start (D40) ended lower and was kept.
+  bool wheel_restart_kept = false;
   double solve_seconds = 0.0;
 
   bool has_profile() const { return status == SectionStatus::solved || status == SectionStatus::fast_path; }
