@@ -6,19 +6,9 @@
 #include "fft_plans.h"
 
 namespace roadfleet {
-namespace {
-
-// The transform's length is free: a power of two, whose FFT is the fastest.
-std::size_t power_of_two_at_least(std::size_t n) {
-  std::size_t m = 1;
-  while (m < n) m <<= 1;
-  return m;
-}
-
-}  // namespace
 
 std::vector<double> lagged_products(std::span<const double> a, std::span<const double> b, std::size_t max_lag) {
-  const std::size_t L = power_of_two_at_least(std::max(a.size(), b.size()) + max_lag + 1);
+  const std::size_t L = fft::fast_length_at_least(std::max(a.size(), b.size()) + max_lag + 1);
   fft::Plan& forward = fft::plan_for(fft::Transform::real_to_complex, L);
   const std::size_t bins = L / 2 + 1;
   std::fill(std::copy(a.begin(), a.end(), forward.real), forward.real + L, 0.0);

@@ -17,7 +17,7 @@ using cd = std::complex<double>;
 
 // What a DFT of m points needs besides the data, per direction (sign -1 forward, +1
 // backward): the chirp w_t = e^(sign i pi t^2 / m) and the transform of its conjugate over
-// the power-of-two length L >= 2m - 1. For a DCT of n points: the quarter-sample twiddles
+// the FFT-friendly length L >= 2m - 1 (fft_plans.h). For a DCT of n points: the quarter-sample twiddles
 // e^(sign i pi k / 2n) (k < n) and, n even, the half-length unpacking twiddles
 // e^(sign 2 pi i k / n) (k < n / 2).
 struct Chirp {
@@ -38,8 +38,7 @@ const Chirp& chirp(std::size_t n, int sign) {
   if (chirps.size() >= kMaxChirps) chirps.clear();
   Chirp& c = chirps[key];
   const std::size_t m = dft_size(n);
-  c.len = 1;
-  while (c.len < 2 * m - 1) c.len <<= 1;
+  c.len = fft::fast_length_at_least(2 * m - 1);
   c.w.resize(m);
   for (std::size_t t = 0; t < m; ++t) {
     const auto t2 = static_cast<unsigned long long>(t) * t % (2ull * m);  // t^2 mod 2m: exact phase

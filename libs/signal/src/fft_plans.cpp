@@ -46,6 +46,18 @@ void Plan::execute() {
   }
 }
 
+std::size_t fast_length_at_least(std::size_t n) {
+  std::size_t best = 2;
+  while (best < n) best <<= 1;  // a power of two bounds the search
+  for (std::size_t p5 = 2; p5 < best; p5 *= 5)
+    for (std::size_t p3 = p5; p3 < best; p3 *= 3) {
+      std::size_t m = p3;
+      while (m < n) m <<= 1;
+      best = std::min(best, m);
+    }
+  return best;
+}
+
 Plan& plan_for(Transform transform, std::size_t n) {
   // A few dozen sizes per thread. Bounded by points held (buffers and twiddles are a few
   // times that many values: a few MB per thread at the bound).
