@@ -40,7 +40,7 @@ class Plan {
 
 /// The smallest even n' >= n with no prime factor above 5: kissfft's radix-2/3/4/5 lengths
 /// run at about the same time per point as a power of two (measured: 2 880 points 12.9 ns,
-/// 4 096 points 13.5 ns), and lie within 1.07 x of n where a power of two wastes up to 2 x.
+/// 4 096 points 13.5 ns), and lie within 1.11 x of n (n >= 200) where a power of two wastes up to 2 x.
 std::size_t fast_length_at_least(std::size_t n);
 
 /// This thread's plan of `transform` for n points (n >= 1). The reference stays valid
