@@ -7,7 +7,7 @@
 // Each is the DFT of a real sequence of n points (Makhoul 1980: the even samples then the
 // odd ones reversed, and a quarter-sample twiddle), for even n as one complex DFT of n / 2
 // points (even and odd samples packed as real and imaginary parts), that DFT by
-// Bluestein's chirp-z identity on power-of-two FFTs, X_k = w*_k sum_j (x_j w*_j) w_(k-j),
+// Bluestein's chirp-z identity on FFTs of 2^a 3^b 5^c points (fft_plans.h), X_k = w*_k sum_j (x_j w*_j) w_(k-j),
 // w_t = e^(i pi t^2 / m): profile lengths change with every pass, and a length with a
 // large prime factor is slow to transform directly (kissfft: O(n p); FFTW: ~8 ms to plan
 // against ~0.1 ms to run, docs/decisions.md D35).

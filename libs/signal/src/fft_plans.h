@@ -1,7 +1,7 @@
 #pragma once
 // FFTs kept per thread, for the signal library's transforms (private header).
 //
-// Eigen's FFT (kissfft) of lengths the library chooses: powers of two (Bluestein for the
+// Eigen's FFT (kissfft) of lengths the library chooses: even 2^a 3^b 5^c (Bluestein for the
 // cosine transforms of any length, dct.h; the zero-padded lag products) and the Welch
 // segments. A plan (its twiddles) is made once per thread and size; the buffers stay with
 // it. Deterministic: the same input gives the same bits on every run and thread.
