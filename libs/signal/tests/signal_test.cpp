@@ -13,6 +13,7 @@
 #include "roadfleet/signal/detrend.h"
 #include "roadfleet/signal/resample.h"
 #include "roadfleet/signal/statistics.h"
+#include "../src/fft_plans.h"  // private: the FFT lengths the transforms choose
 
 namespace roadfleet {
 namespace {
@@ -122,6 +123,21 @@ TEST(BandPass, AnyLengthMatchesTheDirectTransform) {
     EXPECT_GT(max_val, 1e-4) << n;
     EXPECT_LT(max_err, 1e-10 * max_val) << n;
   }
+}
+
+TEST(FftLength, SmallestEvenWithFactorsTwoThreeFive) {
+  const auto smooth_even = [](std::size_t m) {
+    if (m % 2) return false;
+    for (std::size_t p : {2u, 3u, 5u})
+      while (m % p == 0) m /= p;
+    return m == 1;
+  };
+  for (std::size_t n = 1; n <= 5000; ++n) {
+    std::size_t want = n;
+    while (!smooth_even(want)) ++want;
+    ASSERT_EQ(fft::fast_length_at_least(n), want) << n;
+  }
+  EXPECT_EQ(fft::fast_length_at_least(2799), 2880u);  // a Bluestein length: 4 096 as a power of two
 }
 
 TEST(CrossCorrelation, LaggedProductsEqualTheDirectSums) {
