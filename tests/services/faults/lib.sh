@@ -96,7 +96,9 @@ wait_until() {  # wait_until SECONDS DESCRIPTION COMMAND...: poll every 0.5 s
   for _ in $(seq 1 $(( secs * 2 ))); do "$@" > /dev/null 2>&1 && return 0; sleep 0.5; done
   fail "$what not within $secs s"
 }
-status_json() { "$fleetctl" status --json --timeout 2 2> /dev/null; }
+# status_timeout_s: how long a snapshot listens (a new participant must discover the services
+# first: under a parallel ctest's load that took longer than 2 s, seen in CI 2026-12-21 #10).
+status_json() { "$fleetctl" status --json --timeout "${status_timeout_s:-2}" 2> /dev/null; }
 # health FIELD-EXPR: python expression over `s` (services by id) from fleetctl status --json
 health_is() {
   status_json > "$work/status.json" || return 1

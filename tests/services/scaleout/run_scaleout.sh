@@ -13,6 +13,7 @@
 # Prints the figures.
 domain_salt=89
 source "$(dirname "$0")/../faults/lib.sh"
+status_timeout_s=5  # five services and four agents to discover per snapshot, beside other tests
 here_so=$src/tests/services/scaleout
 # Known vehicles (default): every section takes the calibrated fast path, whose result does
 # not depend on which solver solves what when, so the service must equal the offline solve.
