@@ -24,9 +24,7 @@ struct AxleProfilesOnGrid {
 // placement), both axles on the grid (settling samples left out).
 AxleProfilesOnGrid profiles_on_grid(const PassSegment& s, double wheelbase_m, const std::vector<double>& grid,
                                     const PipelineConfig& config) {
-  InverseOptions inv;
-  inv.settle_time_s = config.settle_time_s;
-  inv.newmark = NewmarkConstants::with_gamma(config.newmark_gamma);
+  InverseOptions inv = inverse_options(config);
   inv.band_limit_cutoff_hz = band_limit_cutoff_hz(1.05 * s.max_speed_mps, config.wheelbase_estimate.shortest_wavelength_m);
   const HalfCarParameters p = nominal_half_car_at(config.consensus.half_car_initial, wheelbase_m);
   const AxleProfiles ap = invert_half_car(p, s.accel_mps2, s.pitch_rate_radps, s.dt_s, inv);

@@ -348,6 +348,13 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& path) {
   return parse_pipeline_config(load_yaml_file(path), path.string());
 }
 
+InverseOptions inverse_options(const PipelineConfig& c) {
+  InverseOptions o;
+  o.settle_time_s = c.settle_time_s;
+  o.newmark = NewmarkConstants::with_gamma(c.newmark_gamma);
+  return o;
+}
+
 double wheelbase_for(const PipelineConfig& c, const std::string& id) {
   if (const auto it = c.known_wheelbase_m.find(id); it != c.known_wheelbase_m.end()) return it->second;
   const auto it = c.wheelbase_m.find(id);

@@ -54,9 +54,7 @@ std::vector<PassSegment> segment_pass(const NetworkProjector& projector, const P
   const WheelbaseChoice wheelbase = hc ? choose_pass_wheelbase(config, pass) : WheelbaseChoice{};
   if (!wheelbase.warning.empty()) warn(wheelbase.warning);
   const double wb = hc ? wheelbase.wheelbase_m : 0.0;
-  InverseOptions inv;
-  inv.settle_time_s = config.settle_time_s;
-  inv.newmark = NewmarkConstants::with_gamma(config.newmark_gamma);
+  const InverseOptions inv = inverse_options(config);
   const std::size_t settle = settling_samples(inv, dt);
 
   for (const MatchedSpan& span : spans) {
@@ -285,8 +283,7 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     FleetConsensusOptions fco;
     fco.consensus = config.consensus;
     fco.consensus.objective.threads = config.threads;
-    fco.inverse.settle_time_s = config.settle_time_s;
-    fco.inverse.newmark = NewmarkConstants::with_gamma(config.newmark_gamma);
+    fco.inverse = inverse_options(config);
     fco.grid_spacing_m = config.grid_spacing_m;
     // The profile band follows the passes' noise floor for half-cars (D28) where nothing
     // else keeps the noise out: every vehicle known, or estimated by a search that takes

@@ -56,7 +56,7 @@ TEST(SectionRegistration, RoundOnesReferenceAmongSeveralVehiclesKeepsTheFleetTog
   std::vector<FleetPassInput> inputs;
   FleetConsensusOptions fco;
   fco.grid_spacing_m = config.grid_spacing_m;
-  fco.inverse.settle_time_s = config.settle_time_s;
+  fco.inverse = inverse_options(config);
   for (const PassSegment& s : segs) {
     inputs.push_back({s.vehicle_id, s.model, s.dt_s, s.accel_mps2, s.pitch_rate_radps, s.front_chainage_m, s.wheelbase_m});
     fco.max_speed_mps = std::max(fco.max_speed_mps, s.max_speed_mps);

@@ -176,6 +176,10 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
 /// Reads a file; throws std::runtime_error naming the file (and key) on any problem.
 PipelineConfig load_pipeline_config(const std::filesystem::path& path);
 
+/// The inverse's options the configuration sets (settle_time_s, newmark_gamma); the band
+/// limit is each caller's.
+InverseOptions inverse_options(const PipelineConfig& config);
+
 /// Wheelbase for a half-car vehicle from the configuration alone: known vehicle, else
 /// config.wheelbase_m[id], else the default (no pass header, no estimate; those are
 /// resolve_wheelbase's, wheelbase.h).
