@@ -1,4 +1,4 @@
-roadfleet_library(pipeline DEPS roadfleet::yaml_file roadfleet::export roadfleet::consensus roadfleet::roughness roadfleet::geo roadfleet::passfile
+roadfleet_library(pipeline DEPS roadfleet::yaml_file roadfleet::export roadfleet::consensus roadfleet::roughness roadfleet::signal roadfleet::geo roadfleet::passfile
                   roadfleet::inverse roadfleet::road yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog)
 roadfleet_tests(pipeline DEPS roadfleet::scenario roadfleet::campaign)
 # fast_path_bench: fast-path sections/s on the demo campaign with known vehicles (issue 10).

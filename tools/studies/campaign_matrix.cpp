@@ -68,6 +68,7 @@ struct Row {
   /// Mean over the section's passes of each pass profile's IRI (diagnosis: the gap to
   /// iri_estimate is what averaging the passes removes, noise and misalignment).
   double iri_pass_mean = kNaN;
+  double iri_noise_fraction = kNaN;  // SectionResult::iri_noise_m_per_km over its iri_with_noise_m_per_km
   double start_cost_ratio = kNaN;  ///< SectionResult::alternative_start_cost_ratio
   std::string wheel_restart_kept;  ///< SectionResult::wheel_restart_kept, "1"/"0" where a search ran
   // IRI interval (pipeline/iri_interval.h): the reported one and the bootstrap part alone.
@@ -260,6 +261,7 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
         row.start_cost_ratio = r.alternative_start_cost_ratio;
         if (r.status == SectionStatus::solved) row.wheel_restart_kept = r.wheel_restart_kept ? "1" : "0";
         if (!r.pass_profiles_m.empty()) row.iri_pass_mean = sum / static_cast<double>(r.pass_profiles_m.size());
+        row.iri_noise_fraction = r.iri_noise_m_per_km / r.iri_with_noise_m_per_km;
         ++run.solved;
         run.solved_expected += is_expected;
       }
@@ -380,7 +382,7 @@ constexpr const char* kSectionsCsvHeader =
     "n_vehicles,n_passes,section_id,direction,reported_length_m,status,expected,section_passes,section_vehicles,iri_estimate_m_per_km,"
     "iri_true_m_per_km,iri_signed_error,band_correlation,iri_filtered_correlation,iri_filtered_offset_m,"
     "datum_bound_m,datum_error_over_bound,objective,iri_low_m_per_km,iri_high_m_per_km,iri_bootstrap_low_m_per_km,"
-    "iri_bootstrap_high_m_per_km,iri_in_interval,flags,at_junction,iri_pass_mean_m_per_km,start_cost_ratio,wheel_restart_kept\n";
+    "iri_bootstrap_high_m_per_km,iri_in_interval,flags,at_junction,iri_pass_mean_m_per_km,start_cost_ratio,wheel_restart_kept,iri_noise_fraction\n";
 
 void write_rows(std::ostream& o, const CampaignRun& r) {
   o.precision(6);
@@ -393,7 +395,7 @@ void write_rows(std::ostream& o, const CampaignRun& r) {
       << ',' << x.datum_bound_m << ',' << x.datum_ratio << ',' << x.objective << ',' << x.iri_low << ','
       << x.iri_high << ',' << x.iri_bootstrap_low << ',' << x.iri_bootstrap_high << ','
       << (x.solved() ? (x.covered() ? "1" : "0") : "") << ',' << x.flags << ',' << (x.at_junction ? 1 : 0) << ',' << x.iri_pass_mean << ',' << x.start_cost_ratio << ','
-      << x.wheel_restart_kept << '\n';
+      << x.wheel_restart_kept << ',' << x.iri_noise_fraction << '\n';
 }
 
 // A CSV file of the outputs, its header written; throws naming the file if it cannot be.

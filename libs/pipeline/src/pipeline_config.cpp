@@ -55,7 +55,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   const Reader r{source};
   r.check_keys(node, "",
                {"grid_spacing_m", "section_margin_m", "min_coverage_margin_m", "road_end_allowance_m", "min_distinct_vehicles",
-                "map_matching", "shortest_wavelength_m", "profile_band_min_snr", "calibration_shortest_wavelength_m", "calibration_refine_min_band_snr", "calibration_space_band_margin", "calibration_longest_wavelength_m", "calibration_end_trim_m", "calibration_band_edges_m", "calibration_bands_min_vehicles", "vehicle_shift_min_band_snr", "settle_time_s", "newmark_gamma", "drift_cutoff_wavelength_m", "consensus",
+                "map_matching", "shortest_wavelength_m", "profile_band_min_snr", "subtract_noise_power", "calibration_shortest_wavelength_m", "calibration_refine_min_band_snr", "calibration_space_band_margin", "calibration_longest_wavelength_m", "calibration_end_trim_m", "calibration_band_edges_m", "calibration_bands_min_vehicles", "vehicle_shift_min_band_snr", "settle_time_s", "newmark_gamma", "drift_cutoff_wavelength_m", "consensus",
                 "alignment", "iri", "default_wheelbase_m", "wheelbase_m", "wheelbase_estimate", "fast_path", "min_fast_path_passes", "max_disagreement", "calibration_merge",
                 "calibrate_sections", "search_from_estimates", "reregistration_rounds", "threads", "iri_interval", "interval_min_vehicles", "max_relative_interval_width",
                 "junction_tolerance_m", "junction_continuation_m"});
@@ -71,6 +71,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   r.get(node, "", "shortest_wavelength_m", c.shortest_wavelength_m);
   r.positive("shortest_wavelength_m", c.shortest_wavelength_m);
   r.get(node, "", "profile_band_min_snr", c.profile_band_min_snr);
+  r.get(node, "", "subtract_noise_power", c.subtract_noise_power);
   if (!(c.profile_band_min_snr >= 0)) r.fail("profile_band_min_snr", "must be >= 0");
   r.get(node, "", "calibration_shortest_wavelength_m", c.calibration_shortest_wavelength_m);
   if (c.calibration_shortest_wavelength_m < 0) r.fail("calibration_shortest_wavelength_m", "must be >= 0");

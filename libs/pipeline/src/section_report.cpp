@@ -8,6 +8,7 @@
 #include "roadfleet/inverse/drift_removal.h"
 #include "roadfleet/roughness/iri.h"
 #include "roadfleet/roughness/iso8608_class.h"
+#include "roadfleet/signal/noise_power.h"
 
 namespace roadfleet {
 
@@ -29,15 +30,24 @@ std::vector<std::string> section_flags(const SectionResult& r, const PipelineCon
 }
 
 void report_section(const Section& section, const ConsensusResult& cr, const PipelineConfig& config,
-                    SectionResult& r) {
+                    SectionResult& r, const ConsensusResult* noise_twin, bool net_of_noise) {
   const bool hc = cr.model == VehicleModel::half_car;
   const std::size_t G = cr.grid_m.size();
   const std::size_t P = static_cast<std::size_t>(cr.profiles.cols()) / (hc ? 2 : 1);
   const double h = config.grid_spacing_m;
   if (G < 2) throw std::runtime_error("the passes have no common stretch");
-  std::vector<double> mean(G, 0.0);
-  for (std::size_t g = 0; g < G; ++g) mean[g] = cr.profiles.row(static_cast<Eigen::Index>(g)).mean();
-  const std::vector<double> consensus = remove_drift(mean, h, config.drift_cutoff_wavelength_m);
+  const auto fleet_profile = [&](const ConsensusResult& c) {
+    std::vector<double> mean(G, 0.0);
+    for (std::size_t g = 0; g < G; ++g) mean[g] = c.profiles.row(static_cast<Eigen::Index>(g)).mean();
+    return remove_drift(mean, h, config.drift_cutoff_wavelength_m);
+  };
+  const bool twin = noise_twin && noise_twin->profiles.rows() == static_cast<Eigen::Index>(G) &&
+                    noise_twin->profiles.cols() == cr.profiles.cols();
+  const std::vector<double> with_noise = fleet_profile(cr);
+  const std::vector<double> noise = twin ? fleet_profile(*noise_twin) : std::vector<double>{};
+  // The twin's fleet profile is a draw of the noise the fleet profile carries (D44).
+  const std::vector<double> consensus =
+      twin && net_of_noise ? subtract_noise_power(with_noise, noise) : with_noise;
   std::vector<std::vector<double>> passes(P);
   for (std::size_t p = 0; p < P; ++p)
     passes[p] = remove_drift(pass_profile(cr.profiles, p, hc), h, config.drift_cutoff_wavelength_m);
@@ -67,13 +77,18 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
 
   // IRI in the direction of travel.
   const bool forward = section.direction == TravelDirection::forward;
-  std::vector<double> dist(n), elev(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    const std::size_t k = forward ? j : n - 1 - j;
-    dist[j] = forward ? r.chainage_m[k] - report_lo : report_hi - r.chainage_m[k];
-    elev[j] = r.elevation_m[k];
-  }
-  r.iri_m_per_km = iri_m_per_km(dist, elev, config.iri);
+  const auto iri_of = [&](const std::vector<double>& on_grid) {
+    std::vector<double> dist(n), elev(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::size_t k = forward ? j : n - 1 - j;
+      dist[j] = forward ? r.chainage_m[k] - report_lo : report_hi - r.chainage_m[k];
+      elev[j] = interpolate_on_grid(on_grid, grid_lo, h, r.chainage_m[k]);
+    }
+    return iri_m_per_km(dist, elev, config.iri);
+  };
+  r.iri_m_per_km = iri_of(consensus);
+  r.iri_with_noise_m_per_km = consensus == with_noise ? r.iri_m_per_km : iri_of(with_noise);
+  if (twin) r.iri_noise_m_per_km = iri_of(noise);
   try {
     Iso8608FitOptions io = config.iso8608;
     io.max_frequency_cycles_per_m = std::min(io.max_frequency_cycles_per_m, 0.5 / r.profile_shortest_wavelength_m);

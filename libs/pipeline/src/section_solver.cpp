@@ -361,15 +361,18 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     }
 
     ConsensusResult cr;
+    std::optional<FleetData> twin;  // the passes' noise twins in the profile band (noise_twin.h)
+    const auto twin_data = [&]() -> const FleetData& {
+      if (!twin) twin = prepare_fleet_data(noise_twin_passes(inputs), profile_band);
+      return *twin;
+    };
     if (el.path == SolvePath::fast_path) {
       const FleetData aligned = fd0 ? realigned_fleet_data(*fd0, inputs, profile_band) : prepare_fleet_data(inputs, profile_band);
       cr = profiles_with(aligned, vehicles.current, fco.consensus.objective);
-      if (hc && config.consensus.subtract_noise_spread) {
-        const FleetData twin = prepare_fleet_data(noise_twin_passes(inputs), profile_band);
+      if (hc && config.consensus.subtract_noise_spread)
         cr.noise_corrected_objective =
             noise_corrected_objective(FleetObjective(aligned, fco.consensus.objective),
-                                      FleetObjective(twin, fco.consensus.objective), cr.half_car);
-      }
+                                      FleetObjective(twin_data(), fco.consensus.objective), cr.half_car);
       r.status = SectionStatus::fast_path;
     } else {
       if (hc) fco.consensus.anchor_half_car.assign(r.n_vehicles, std::nullopt);
@@ -455,7 +458,14 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       r.calibrations.clear();
       return finish();
     }
-    report_section(section, cr, config, r);
+    {
+      // What the sensor noise alone makes of the fleet profile: the twins through the
+      // parameters and shifts the profile was made with (SectionResult::iri_noise_m_per_km).
+      const FleetObjective twin_objective(twin_data(), fco.consensus.objective);
+      const ConsensusResult noise = hc ? evaluate_consensus(twin_objective, cr.half_car, cr.vehicle_shift_m)
+                                       : evaluate_consensus(twin_objective, cr.m_over_k_s2);
+      report_section(section, cr, config, r, &noise, hc && all_known && config.subtract_noise_power);
+    }
     if (r.status == SectionStatus::solved && r.iri_m_per_km > kMaxIriAmplification * iri_before_search) {
       r.status = SectionStatus::inconsistent_passes;
       r.message += "consensus IRI " + std::to_string(r.iri_m_per_km) + " m/km is more than " +
@@ -475,11 +485,17 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       }
       in.report_start_m = r.reported_start_m();
       in.report_end_m = r.reported_end_m();
-      in.iri_m_per_km = r.iri_m_per_km;
+      // The bootstrap's replicates carry the noise; the interval is scaled as the IRI was
+      // by taking the noise's power out (D44).
+      in.iri_m_per_km = r.iri_with_noise_m_per_km;
       in.grid_spacing_m = config.grid_spacing_m;
       in.drift_cutoff_wavelength_m = config.drift_cutoff_wavelength_m;
       in.iri = config.iri;
       r.iri_interval = iri_interval(section, in, config.iri_interval);
+      if (const double net = r.iri_m_per_km / r.iri_with_noise_m_per_km; std::isfinite(net) && net != 1.0)
+        for (double* v : {&r.iri_interval.low_m_per_km, &r.iri_interval.high_m_per_km,
+                          &r.iri_interval.bootstrap_low_m_per_km, &r.iri_interval.bootstrap_high_m_per_km})
+          *v *= net;
     }
     r.flags = section_flags(r, config);
   } catch (const std::exception& e) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "roadfleet/pipeline/evaluation.h"
@@ -134,6 +135,34 @@ TEST(PipelineAcceptance, Slow_SprungMass1kmSixVehicles) {
   EXPECT_LE(sum.median_iri_error, 0.05);
   EXPECT_LE(sum.worst_iri_error, 0.10);
   EXPECT_GE(sum.worst_band_correlation, 0.9);
+}
+
+TEST(PipelineAcceptance, Slow_KnownHalfCarsReportTheRoadNetOfTheSensorNoise) {
+  // The vehicles given, SNR 30, one pass each of six: every fleet profile carries the mean
+  // of six passes' noise through the inverse, which adds its power to the road's (D44).
+  // Measured (seed 2026): mean signed IRI error +3.8 % with the noise, -1.7 % net of it;
+  // median |error| 4.4 -> 1.3 %, band correlation median 0.900 -> 0.919.
+  ScenarioConfig sc;
+  sc.snr_power_ratio = 30.0;
+  sc.passes_per_vehicle = 1;
+  PipelineConfig pc;
+  const auto mean_signed_error = [](const EvaluationSummary& sum) {
+    double e = 0.0;
+    std::size_t n = 0;
+    for (const auto& s : sum.sections)
+      if (std::isfinite(s.iri_estimate_m_per_km)) e += s.iri_estimate_m_per_km / s.iri_true_m_per_km - 1.0, ++n;
+    return n ? e / static_cast<double>(n) : NAN;
+  };
+  pc.subtract_noise_power = false;
+  const double with_noise = mean_signed_error(run(sc, pc, nullptr, true));
+  pc.subtract_noise_power = true;
+  const auto sum = run(sc, pc, nullptr, true);
+  const double net = mean_signed_error(sum);
+  std::printf("  mean signed IRI error: %+.1f %% with the noise, %+.1f %% net of it\n", 100 * with_noise, 100 * net);
+  EXPECT_EQ(sum.sections_without_profile, 0u);
+  EXPECT_GT(with_noise, 0.0);
+  EXPECT_LT(std::abs(net), 0.5 * with_noise);
+  EXPECT_LE(sum.median_iri_error, 0.03);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "roadfleet/signal/butterworth.h"
 #include "roadfleet/signal/cross_correlation.h"
 #include "roadfleet/signal/detrend.h"
+#include "roadfleet/signal/noise_power.h"
 #include "roadfleet/signal/resample.h"
 #include "roadfleet/signal/statistics.h"
 #include "../src/fft_plans.h"  // private: the FFT lengths the transforms choose
@@ -138,6 +139,41 @@ TEST(FftLength, SmallestEvenWithFactorsTwoThreeFive) {
     ASSERT_EQ(fft::fast_length_at_least(n), want) << n;
   }
   EXPECT_EQ(fft::fast_length_at_least(2799), 2880u);  // a Bluestein length: 4 096 as a power of two
+}
+
+// A road-like profile (random walk: power ~ k^-2) plus a noise whose power rises with the
+// wavenumber (white noise differenced: an inverse's amplified noise), and an independent
+// draw of that noise: the result's rms in the 0.5-4 m band is the road's within 10 %
+// (the raw profile's 1.41 x; seeds 1-7: 0.95-1.12 x), and the long waves, where the noise is negligible, stay.
+TEST(NoisePower, SubtractionLeavesTheRoadsPowerInTheBand) {
+  const std::size_t n = 2400;
+  const double h = 0.05;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const auto noise = [&] {
+    std::vector<double> w(n + 1), out(n);
+    for (double& v : w) v = normal(rng);
+    for (std::size_t i = 0; i < n; ++i) out[i] = 2.4e-3 * (w[i + 1] - w[i]);
+    return out;
+  };
+  std::vector<double> road(n);
+  double y = 0;
+  for (double& v : road) v = (y += 2e-4 * normal(rng));
+  road = detrend_polynomial(road, 1);
+  const std::vector<double> n1 = noise(), n2 = noise();
+  std::vector<double> measured(n);
+  for (std::size_t i = 0; i < n; ++i) measured[i] = road[i] + n1[i];
+  const std::vector<double> net = subtract_noise_power(measured, n2);
+  const auto band_rms = [&](const std::vector<double>& v, double lo, double hi) {
+    return rms(band_pass_wavelength(v, h, lo, hi));
+  };
+  const double road_band = band_rms(road, 0.5, 4.0);
+  EXPECT_GT(band_rms(measured, 0.5, 4.0) / road_band, 1.3);
+  EXPECT_NEAR(band_rms(net, 0.5, 4.0) / road_band, 1.0, 0.10);
+  EXPECT_NEAR(band_rms(net, 10.0, 60.0) / band_rms(road, 10.0, 60.0), 1.0, 0.02);
+  // A draw of zeros (noise-free passes) changes nothing.
+  EXPECT_EQ(subtract_noise_power(measured, std::vector<double>(n, 0.0)), measured);
+  EXPECT_THROW(subtract_noise_power(measured, std::vector<double>(n - 1, 0.0)), std::invalid_argument);
 }
 
 TEST(CrossCorrelation, LaggedProductsEqualTheDirectSums) {

@@ -77,6 +77,11 @@ struct PipelineConfig {
   /// median band SNR reaches this (noise_adapted_shortest_wavelength_m,
   /// consensus/fleet_consensus.h; D28); 0: always shortest_wavelength_m.
   double profile_band_min_snr = kCleanBandMinSnr;
+  /// Sections of known half-cars (vehicles.yaml): the fleet profile is reported net of the
+  /// power its passes' sensor noise adds (signal/noise_power.h, with the passes' noise
+  /// twins; D44). Not for estimated vehicles: their estimate damps the road by about as
+  /// much as the noise adds, so the two errors cancel and one alone would not.
+  bool subtract_noise_power = true;
   /// The consensus searches the vehicle parameters on data band-limited at max speed /
   /// this, where sensor noise does not bias them (consensus/fleet_consensus.h); 0 uses
   /// shortest_wavelength_m.

@@ -26,7 +26,11 @@ std::vector<double> pass_profile(const Eigen::MatrixXd& profiles, std::size_t pa
 /// iso_class and gd_n0_m3 (an ISO 8608 fit problem goes to result.message). Throws
 /// std::runtime_error when the passes' common stretch does not cover the section.
 /// `consensus` is on the grid of spacing config.grid_spacing_m starting at consensus.grid_m[0].
+/// `noise_twin`, when given: the same parameters' profiles of the passes' noise twins
+/// (consensus/noise_twin.h) on the same grid. The IRI of their fleet profile over the same
+/// stretch goes to result.iri_noise_m_per_km, and with `net_of_noise` the fleet profile is
+/// reported net of that profile's power (signal/noise_power.h; D44).
 void report_section(const Section& section, const ConsensusResult& consensus, const PipelineConfig& config,
-                    SectionResult& result);
+                    SectionResult& result, const ConsensusResult* noise_twin = nullptr, bool net_of_noise = false);
 
 }  // namespace roadfleet

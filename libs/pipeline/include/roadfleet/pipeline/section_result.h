@@ -64,6 +64,12 @@ struct SectionResult {
   /// Each pass's aligned profile on the same grid (mean of its axles for half-cars), for plots.
   std::vector<std::vector<double>> pass_profiles_m;
   double iri_m_per_km = std::numeric_limits<double>::quiet_NaN();
+  /// The IRI the passes' sensor noise alone gives the fleet profile: its noise twin's
+  /// (consensus/noise_twin.h) through the same parameters, band and stretch; NaN without.
+  double iri_noise_m_per_km = std::numeric_limits<double>::quiet_NaN();
+  /// The fleet profile's IRI before the noise's power was taken out of it
+  /// (PipelineConfig::subtract_noise_power); iri_m_per_km where it was not.
+  double iri_with_noise_m_per_km = std::numeric_limits<double>::quiet_NaN();
   /// Its 90 % interval (iri_interval.h, docs/decisions.md D18); NaN without a profile.
   IriInterval iri_interval;
   std::vector<std::string> flags;  ///< kFlag*, on sections with a profile
