@@ -161,6 +161,7 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
     }
     if (diagnosis.truth_registration) config.registration_half_car = truth;
     if (diagnosis.truth_start) config.alternative_start_half_car = truth;
+    config.report_noise_iri = true;  // the CSV's iri_noise_fraction
     if (diagnosis.known_wheelbases)
       for (const auto& [id, hc] : truth) config.wheelbase_m[id] = hc.wheelbase_m();
     SolveReport report;

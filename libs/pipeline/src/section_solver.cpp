@@ -458,13 +458,16 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       r.calibrations.clear();
       return finish();
     }
-    {
-      // What the sensor noise alone makes of the fleet profile: the twins through the
-      // parameters and shifts the profile was made with (SectionResult::iri_noise_m_per_km).
+    // What the sensor noise alone makes of the fleet profile: the twins through the
+    // parameters and shifts the profile was made with (D44).
+    const bool net_of_noise = hc && all_known && config.subtract_noise_power;
+    if (net_of_noise || config.report_noise_iri) {
       const FleetObjective twin_objective(twin_data(), fco.consensus.objective);
       const ConsensusResult noise = hc ? evaluate_consensus(twin_objective, cr.half_car, cr.vehicle_shift_m)
                                        : evaluate_consensus(twin_objective, cr.m_over_k_s2);
-      report_section(section, cr, config, r, &noise, hc && all_known && config.subtract_noise_power);
+      report_section(section, cr, config, r, &noise, net_of_noise);
+    } else {
+      report_section(section, cr, config, r);
     }
     if (r.status == SectionStatus::solved && r.iri_m_per_km > kMaxIriAmplification * iri_before_search) {
       r.status = SectionStatus::inconsistent_passes;

@@ -134,6 +134,10 @@ struct PipelineConfig {
   /// of the half-car search by vehicle_id (ConsensusOptions::half_car_alternative_start, in
   /// place of the book's estimate); the lower cost is kept.
   std::map<std::string, HalfCarParameters> alternative_start_half_car;
+  /// Diagnosis only (the campaign matrix), not read from the YAML: every section's noise
+  /// twins are put through its parameters for SectionResult::iri_noise_m_per_km, also where
+  /// nothing is taken out of the profile (subtract_noise_power applies; D44).
+  bool report_noise_iri = false;
   /// Wheelbase from the data (wheelbase_estimate.h): YAML `wheelbase_estimate:`.
   WheelbaseEstimateOptions wheelbase_estimate{};
   /// A section whose vehicles are all calibrated is inverted directly with the known
