@@ -1,6 +1,7 @@
 #include "roadfleet/consensus/noise_twin.h"
 
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 #include "roadfleet/inverse/noise_floor.h"
@@ -18,14 +19,30 @@ std::vector<double> white_noise_like(std::span<const double> signal, double dt_s
   return out;
 }
 
+// FNV-1a over what tells one pass from another: its vehicle, length and the bits of its
+// first and last measured samples (not its chainage: the registration moves that, by
+// amounts that differ in the last bits with the order the passes are summed in).
+std::uint64_t content_key(const FleetPassInput& p) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  const auto mix = [&](const void* data, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
+  };
+  mix(p.vehicle_id.data(), p.vehicle_id.size());
+  const std::uint64_t n = p.accel_mps2.size();
+  mix(&n, sizeof n);
+  for (const std::vector<double>* v : {&p.accel_mps2, &p.pitch_rate_radps})
+    if (!v->empty()) mix(&v->front(), sizeof(double)), mix(&v->back(), sizeof(double));
+  return h;
+}
+
 }  // namespace
 
 std::vector<FleetPassInput> noise_twin_passes(std::span<const FleetPassInput> passes, std::uint64_t seed) {
   std::vector<FleetPassInput> twins;
   twins.reserve(passes.size());
-  for (std::size_t i = 0; i < passes.size(); ++i) {
-    const FleetPassInput& p = passes[i];
-    std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + i);
+  for (const FleetPassInput& p : passes) {
+    std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull ^ content_key(p));
     FleetPassInput t = p;
     t.accel_mps2 = white_noise_like(p.accel_mps2, p.dt_s, rng);
     if (!p.pitch_rate_radps.empty()) t.pitch_rate_radps = white_noise_like(p.pitch_rate_radps, p.dt_s, rng);

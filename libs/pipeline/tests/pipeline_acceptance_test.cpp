@@ -140,8 +140,8 @@ TEST(PipelineAcceptance, Slow_SprungMass1kmSixVehicles) {
 TEST(PipelineAcceptance, Slow_KnownHalfCarsReportTheRoadNetOfTheSensorNoise) {
   // The vehicles given, SNR 30, one pass each of six: every fleet profile carries the mean
   // of six passes' noise through the inverse, which adds its power to the road's (D44).
-  // Measured (seed 2026): mean signed IRI error +3.8 % with the noise, -1.7 % net of it;
-  // median |error| 4.4 -> 1.3 %, band correlation median 0.900 -> 0.919.
+  // Measured (seed 2026): mean signed IRI error +3.8 % with the noise, -1.2 % net of it;
+  // median |error| 4.4 -> 1.1 %, band correlation median 0.900 -> 0.923.
   ScenarioConfig sc;
   sc.snr_power_ratio = 30.0;
   sc.passes_per_vehicle = 1;

@@ -16,7 +16,10 @@
 // is an estimate of the noise's share of the data's spread (an independent realisation:
 // unbiased, with a relative error of about 1 / sqrt(grid points x profiles)), which the
 // half-car search subtracts (ConsensusOptions::subtract_noise_spread, consensus.h).
-// Noise-free signals give a twin of zeros. The realisation is fixed by the seed.
+// Noise-free signals give a twin of zeros. The realisation is fixed by the seed and each
+// pass's own content (its vehicle, length, first and last samples), not by its place in the
+// list: the fleet-solver and fleetctl hand a section's passes over in different orders, and
+// the twins must not differ with it (D44 takes them out of the published profile).
 #include <cstdint>
 #include <span>
 #include <vector>
