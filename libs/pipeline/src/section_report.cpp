@@ -46,8 +46,8 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
   const std::vector<double> with_noise = fleet_profile(cr);
   const std::vector<double> noise = twin ? fleet_profile(*noise_twin) : std::vector<double>{};
   // The twin's fleet profile is a draw of the noise the fleet profile carries (D44).
-  const std::vector<double> consensus =
-      twin && net_of_noise ? subtract_noise_power(with_noise, noise) : with_noise;
+  const bool netted = twin && net_of_noise;
+  const std::vector<double> consensus = netted ? subtract_noise_power(with_noise, noise) : with_noise;
   std::vector<std::vector<double>> passes(P);
   for (std::size_t p = 0; p < P; ++p)
     passes[p] = remove_drift(pass_profile(cr.profiles, p, hc), h, config.drift_cutoff_wavelength_m);
@@ -87,7 +87,7 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
     return iri_m_per_km(dist, elev, config.iri);
   };
   r.iri_m_per_km = iri_of(consensus);
-  r.iri_with_noise_m_per_km = consensus == with_noise ? r.iri_m_per_km : iri_of(with_noise);
+  r.iri_with_noise_m_per_km = netted ? iri_of(with_noise) : r.iri_m_per_km;
   if (twin) r.iri_noise_m_per_km = iri_of(noise);
   try {
     Iso8608FitOptions io = config.iso8608;
