@@ -533,13 +533,10 @@ LmOutcome levenberg_marquardt(const FleetObjective& obj, const FleetObjective* t
 
 }  // namespace
 
-double noise_corrected_objective(const FleetObjective& obj, const FleetObjective& twin,
-                                 std::span<const HalfCarParameters> params, std::span<const double> shift_m) {
+double noise_corrected_objective(const FleetObjective& obj, const FleetObjective& twin, const Eigen::MatrixXd& profiles,
+                                 const Eigen::MatrixXd& twin_profiles) {
   // Per compared band (FleetObjectiveOptions::band_edges_m): spread and mean power.
-  const auto spread_and_power = [&](const FleetObjective& o) {
-    Eigen::MatrixXd R = o.profiles(params);
-    shift_profiles(o.data(), shift_m, R);
-    o.detrend_columns(R);
+  const auto spread_and_power = [&](const FleetObjective& o, const Eigen::MatrixXd& R) {
     std::vector<std::pair<double, double>> out;
     for (std::size_t b = 0; b < o.band_count(); ++b) {
       Eigen::MatrixXd Rb = o.compared_band(R, b);
@@ -549,7 +546,7 @@ double noise_corrected_objective(const FleetObjective& obj, const FleetObjective
     }
     return out;
   };
-  const auto data = spread_and_power(obj), noise = spread_and_power(twin);
+  const auto data = spread_and_power(obj, profiles), noise = spread_and_power(twin, twin_profiles);
   const double P = static_cast<double>(obj.data().profile_count());
   double cost = 0.0;
   for (std::size_t b = 0; b < data.size(); ++b) {
@@ -560,6 +557,17 @@ double noise_corrected_objective(const FleetObjective& obj, const FleetObjective
     cost += std::max(S - Sn, 0.05 * S) / denominator / static_cast<double>(data.size());
   }
   return cost;
+}
+
+double noise_corrected_objective(const FleetObjective& obj, const FleetObjective& twin,
+                                 std::span<const HalfCarParameters> params, std::span<const double> shift_m) {
+  const auto detrended = [&](const FleetObjective& o) {
+    Eigen::MatrixXd R = o.profiles(params);
+    shift_profiles(o.data(), shift_m, R);
+    o.detrend_columns(R);
+    return R;
+  };
+  return noise_corrected_objective(obj, twin, detrended(obj), detrended(twin));
 }
 
 namespace {

@@ -366,13 +366,25 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       if (!twin) twin = prepare_fleet_data(noise_twin_passes(inputs), profile_band);
       return *twin;
     };
+    // The twins through the parameters and shifts the profile is made with: what the sensor
+    // noise alone makes of it (the disagreement flag's J, D32; the profile net of it, D44).
+    std::optional<ConsensusResult> noise;
+    const auto noise_profiles = [&]() -> const ConsensusResult& {
+      if (!noise) {
+        const FleetObjective twin_objective(twin_data(), fco.consensus.objective);
+        noise = hc ? evaluate_consensus(twin_objective, cr.half_car, cr.vehicle_shift_m)
+                   : evaluate_consensus(twin_objective, cr.m_over_k_s2);
+      }
+      return *noise;
+    };
     if (el.path == SolvePath::fast_path) {
       const FleetData aligned = fd0 ? realigned_fleet_data(*fd0, inputs, profile_band) : prepare_fleet_data(inputs, profile_band);
       cr = profiles_with(aligned, vehicles.current, fco.consensus.objective);
       if (hc && config.consensus.subtract_noise_spread)
         cr.noise_corrected_objective =
             noise_corrected_objective(FleetObjective(aligned, fco.consensus.objective),
-                                      FleetObjective(twin_data(), fco.consensus.objective), cr.half_car);
+                                      FleetObjective(twin_data(), fco.consensus.objective), cr.profiles,
+                                      noise_profiles().profiles);
       r.status = SectionStatus::fast_path;
     } else {
       if (hc) fco.consensus.anchor_half_car.assign(r.n_vehicles, std::nullopt);
@@ -458,17 +470,9 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       r.calibrations.clear();
       return finish();
     }
-    // What the sensor noise alone makes of the fleet profile: the twins through the
-    // parameters and shifts the profile was made with (D44).
     const bool net_of_noise = hc && all_known && config.subtract_noise_power;
-    if (net_of_noise || config.report_noise_iri) {
-      const FleetObjective twin_objective(twin_data(), fco.consensus.objective);
-      const ConsensusResult noise = hc ? evaluate_consensus(twin_objective, cr.half_car, cr.vehicle_shift_m)
-                                       : evaluate_consensus(twin_objective, cr.m_over_k_s2);
-      report_section(section, cr, config, r, &noise, net_of_noise);
-    } else {
-      report_section(section, cr, config, r);
-    }
+    if (net_of_noise || config.report_noise_iri) report_section(section, cr, config, r, &noise_profiles(), net_of_noise);
+    else report_section(section, cr, config, r);
     if (r.status == SectionStatus::solved && r.iri_m_per_km > kMaxIriAmplification * iri_before_search) {
       r.status = SectionStatus::inconsistent_passes;
       r.message += "consensus IRI " + std::to_string(r.iri_m_per_km) + " m/km is more than " +

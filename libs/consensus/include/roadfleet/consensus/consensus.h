@@ -209,5 +209,10 @@ ConsensusResult evaluate_consensus(const FleetObjective& objective, std::span<co
 /// vehicle's profiles shifted by shift_m (empty: none) in both.
 double noise_corrected_objective(const FleetObjective& objective, const FleetObjective& twin,
                                  std::span<const HalfCarParameters> per_vehicle, std::span<const double> shift_m = {});
+/// The same from profiles already made: `profiles` and `twin_profiles` as evaluate_consensus
+/// returns them (ConsensusResult::profiles: shifted and detrended) for the same parameters
+/// and shifts on `objective`'s and `twin`'s data; the same value to the last bit.
+double noise_corrected_objective(const FleetObjective& objective, const FleetObjective& twin,
+                                 const Eigen::MatrixXd& profiles, const Eigen::MatrixXd& twin_profiles);
 
 }  // namespace roadfleet
