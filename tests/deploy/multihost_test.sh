@@ -134,8 +134,10 @@ done
 log "veh-01, veh-02 (joined after the solver) delivered both passes: $(( $(date +%s) - t0 )) s"
 first_acked='all(c(f"vehicle-agent-{v}", "acked") >= 1 for v in ["veh-03","veh-04"])'
 wait_until 90 "veh-03 and veh-04 having their first pass acked" health_is "$first_acked"
-health_is 'all(c(f"vehicle-agent-{v}", "source_remaining") == 1 for v in ["veh-03","veh-04"])' ||
-  fail "veh-03/veh-04 recorded their second pass before the first was acked (machine too slow for the real-time timing)"
+# The second pass must cross the outage: not yet recorded, or recorded and still pending in
+# the spool (on a loaded machine the first ack can come after the second recording).
+health_is 'all(c(f"vehicle-agent-{v}", "acked") == 1 for v in ["veh-03","veh-04"])' ||
+  fail "veh-03/veh-04 had their second pass acked before the links could drop (machine too slow for the real-time timing)"
 log "links of veh-03 and veh-04 down for $outage_s s"
 for v in veh-03 veh-04; do link "$v" down; done
 t_down=$(date +%s)
