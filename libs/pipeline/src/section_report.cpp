@@ -77,18 +77,24 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
 
   // IRI in the direction of travel.
   const bool forward = section.direction == TravelDirection::forward;
-  const auto iri_of = [&](const std::vector<double>& on_grid) {
+  // `reported`: samples at r.chainage_m.
+  const auto iri_of = [&](const std::vector<double>& reported) {
     std::vector<double> dist(n), elev(n);
     for (std::size_t j = 0; j < n; ++j) {
       const std::size_t k = forward ? j : n - 1 - j;
       dist[j] = forward ? r.chainage_m[k] - report_lo : report_hi - r.chainage_m[k];
-      elev[j] = interpolate_on_grid(on_grid, grid_lo, h, r.chainage_m[k]);
+      elev[j] = reported[k];
     }
     return iri_m_per_km(dist, elev, config.iri);
   };
-  r.iri_m_per_km = iri_of(consensus);
-  r.iri_with_noise_m_per_km = netted ? iri_of(with_noise) : r.iri_m_per_km;
-  if (twin) r.iri_noise_m_per_km = iri_of(noise);
+  const auto on_report = [&](const std::vector<double>& on_grid) {
+    std::vector<double> out(n);
+    for (std::size_t j = 0; j < n; ++j) out[j] = interpolate_on_grid(on_grid, grid_lo, h, r.chainage_m[j]);
+    return out;
+  };
+  r.iri_m_per_km = iri_of(r.elevation_m);
+  r.iri_with_noise_m_per_km = netted ? iri_of(on_report(with_noise)) : r.iri_m_per_km;
+  if (twin) r.iri_noise_m_per_km = iri_of(on_report(noise));
   try {
     Iso8608FitOptions io = config.iso8608;
     io.max_frequency_cycles_per_m = std::min(io.max_frequency_cycles_per_m, 0.5 / r.profile_shortest_wavelength_m);
