@@ -58,7 +58,7 @@ struct Row {
   double snr = 0, gnss_sigma_m = 0, gnss_tau_s = 0, gnss_rate_hz = 0;
   std::size_t vehicles = 0, passes = 0;
   // Section
-  std::string section_id, direction, status;
+  std::string section_id, direction, status, message;
   double reported_length_m = 0;  ///< of the stretch solved (clipped at road ends)
   bool expected = false;
   std::size_t section_passes = 0, section_vehicles = 0;
@@ -69,6 +69,7 @@ struct Row {
   /// iri_estimate is what averaging the passes removes, noise and misalignment).
   double iri_pass_mean = kNaN;
   double iri_noise_fraction = kNaN;  // SectionResult::iri_noise_m_per_km over its iri_with_noise_m_per_km
+  double iri_pass_power_ratio = kNaN;  // SectionResult::iri_pass_power_m_per_km over its iri_m_per_km
   double start_cost_ratio = kNaN;  ///< SectionResult::alternative_start_cost_ratio
   std::string wheel_restart_kept;  ///< SectionResult::wheel_restart_kept, "1"/"0" where a search ran
   // IRI interval (pipeline/iri_interval.h): the reported one and the bootstrap part alone.
@@ -92,7 +93,7 @@ struct WheelbaseRow {
 // offset is the same for every pass of the section (its datum).
 struct RegistrationRow {
   std::string section_id, pass_id, vehicle_id;
-  double chainage_error_m = kNaN, offset_m = kNaN;
+  double chainage_error_m = kNaN, offset_m = kNaN, correlation = kNaN;
 };
 
 struct CampaignRun {
@@ -186,7 +187,8 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
           if (seg == segs->second.end() || t == truth_of.end()) continue;
           run.registrations.push_back(
               {sr.section.section_id, a.pass_id, a.vehicle_id,
-               chainage_error_m(seg->front_chainage_m, t->second->route_chainage_m, seg->first_sample), a.offset_m});
+               chainage_error_m(seg->front_chainage_m, t->second->route_chainage_m, seg->first_sample), a.offset_m,
+               a.correlation});
         }
       }
     }
@@ -230,6 +232,8 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
       row.section_id = r.section.section_id;
       row.direction = std::string(to_string(r.section.direction));
       row.status = to_string(r.status);
+      row.message = r.message;
+      std::replace_if(row.message.begin(), row.message.end(), [](char c) { return c == ',' || c == '\n' || c == '"'; }, ';');
       row.expected = is_expected;
       row.section_passes = r.n_passes;
       row.section_vehicles = r.n_vehicles;
@@ -263,6 +267,7 @@ CampaignRun run_campaign(const CampaignMatrixSpec& matrix, std::uint64_t seed, c
         if (r.status == SectionStatus::solved) row.wheel_restart_kept = r.wheel_restart_kept ? "1" : "0";
         if (!r.pass_profiles_m.empty()) row.iri_pass_mean = sum / static_cast<double>(r.pass_profiles_m.size());
         row.iri_noise_fraction = r.iri_noise_m_per_km / r.iri_with_noise_m_per_km;
+        row.iri_pass_power_ratio = r.iri_pass_power_m_per_km / r.iri_m_per_km;
         ++run.solved;
         run.solved_expected += is_expected;
       }
@@ -383,7 +388,7 @@ constexpr const char* kSectionsCsvHeader =
     "n_vehicles,n_passes,section_id,direction,reported_length_m,status,expected,section_passes,section_vehicles,iri_estimate_m_per_km,"
     "iri_true_m_per_km,iri_signed_error,band_correlation,iri_filtered_correlation,iri_filtered_offset_m,"
     "datum_bound_m,datum_error_over_bound,objective,iri_low_m_per_km,iri_high_m_per_km,iri_bootstrap_low_m_per_km,"
-    "iri_bootstrap_high_m_per_km,iri_in_interval,flags,at_junction,iri_pass_mean_m_per_km,start_cost_ratio,wheel_restart_kept,iri_noise_fraction\n";
+    "iri_bootstrap_high_m_per_km,iri_in_interval,flags,at_junction,iri_pass_mean_m_per_km,start_cost_ratio,wheel_restart_kept,iri_noise_fraction,iri_pass_power_ratio,message\n";
 
 void write_rows(std::ostream& o, const CampaignRun& r) {
   o.precision(6);
@@ -396,7 +401,7 @@ void write_rows(std::ostream& o, const CampaignRun& r) {
       << ',' << x.datum_bound_m << ',' << x.datum_ratio << ',' << x.objective << ',' << x.iri_low << ','
       << x.iri_high << ',' << x.iri_bootstrap_low << ',' << x.iri_bootstrap_high << ','
       << (x.solved() ? (x.covered() ? "1" : "0") : "") << ',' << x.flags << ',' << (x.at_junction ? 1 : 0) << ',' << x.iri_pass_mean << ',' << x.start_cost_ratio << ','
-      << x.wheel_restart_kept << ',' << x.iri_noise_fraction << '\n';
+      << x.wheel_restart_kept << ',' << x.iri_noise_fraction << ',' << x.iri_pass_power_ratio << ',' << x.message << '\n';
 }
 
 // A CSV file of the outputs, its header written; throws naming the file if it cannot be.
@@ -425,12 +430,12 @@ void write_wheelbases_csv(const fs::path& path, const std::vector<CampaignRun>& 
 
 // OUT/registration.csv (--registration-errors).
 void write_registration_csv(const fs::path& path, const std::vector<CampaignRun>& runs) {
-  std::ofstream o = open_csv(path, "campaign_id,family,snr,section_id,pass_id,vehicle_id,chainage_error_m,offset_m\n");
+  std::ofstream o = open_csv(path, "campaign_id,family,snr,section_id,pass_id,vehicle_id,chainage_error_m,offset_m,correlation\n");
   for (const auto& r : runs)
     for (const RegistrationRow& g : r.registrations)
       o << r.spec.campaign_id << ',' << to_string(r.spec.family) << ',' << fmt(r.spec.snr_power_ratio, "%g") << ','
         << g.section_id << ',' << g.pass_id << ',' << g.vehicle_id << ',' << fmt(g.chainage_error_m, "%.4f") << ','
-        << fmt(g.offset_m, "%.4f") << '\n';
+        << fmt(g.offset_m, "%.4f") << ',' << fmt(g.correlation, "%.3f") << '\n';
 }
 
 // "wheelbase error over N half-cars: median |e| .., p90 .., worst .., mean signed .."

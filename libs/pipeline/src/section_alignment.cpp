@@ -56,7 +56,7 @@ BandPassedProfile band_passed_for_pair(const std::vector<double>& profile, std::
 // band_passed_for_pair) given.
 SectionAlignment align_section_band_passed(const std::vector<std::vector<double>>& profiles, double h,
                                            std::size_t reference_index, const AlignmentOptions& o,
-                                           std::vector<BandPassedProfile> moving) {
+                                           std::vector<BandPassedProfile> moving, const GridStretch& must_cover) {
   const std::size_t P = profiles.size();
   SectionAlignment out;
   out.reference_pass = reference_index;
@@ -83,6 +83,40 @@ SectionAlignment align_section_band_passed(const std::vector<std::vector<double>
       offsets[p] = ar[p].valid ? ar[p].offset_m : 0.0;
     }
     reference = mean_aligned(profiles, offsets, h, reference.size());
+  }
+
+  // Far offsets (header, step 2b).
+  if (o.far_max_lag_m > o.max_lag_m) {
+    std::vector<double> correlations;
+    for (const AlignmentResult& a : ar)
+      if (a.valid) correlations.push_back(a.correlation);
+    if (correlations.size() >= 3) {
+      const double median_correlation = median(correlations);
+      bool moved = false;
+      for (std::size_t p = 0; p < P; ++p) {
+        if (ar[p].valid && ar[p].correlation >= median_correlation) continue;
+        // Against the others only: the mean holds the pass itself at its false offset.
+        std::vector<std::vector<double>> others;
+        std::vector<double> others_offsets;
+        for (std::size_t q = 0; q < P; ++q)
+          if (q != p) others.push_back(profiles[q]), others_offsets.push_back(offsets[q]);
+        const AlignmentResult far = align_profiles(mean_aligned(others, others_offsets, h, reference.size()), profiles[p],
+                                                   h, o.far_max_lag_m, o.min_wavelength_m, o.max_wavelength_m);
+        if (!far.valid || far.correlation < median_correlation || std::abs(far.offset_m - offsets[p]) < h) continue;
+        // Moved by the offset, the pass covers [first h - offset, last h - offset].
+        const auto finite = [](double v) { return std::isfinite(v); };
+        const auto first = std::find_if(profiles[p].begin(), profiles[p].end(), finite);
+        const auto last = std::find_if(profiles[p].rbegin(), profiles[p].rend(), finite);
+        if (first == profiles[p].end()) continue;
+        const double lo = h * static_cast<double>(first - profiles[p].begin()) - far.offset_m;
+        const double hi = h * static_cast<double>(profiles[p].rend() - last - 1) - far.offset_m;
+        if (lo > must_cover.lo_m || hi < must_cover.hi_m) continue;
+        ar[p] = far;
+        offsets[p] = far.offset_m;
+        moved = true;
+      }
+      if (moved) reference = mean_aligned(profiles, offsets, h, reference.size());
+    }
   }
 
   // False peaks (header, step 2).
@@ -131,12 +165,12 @@ SectionAlignment align_section_band_passed(const std::vector<std::vector<double>
 }  // namespace
 
 SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double h, std::size_t reference_index,
-                               const AlignmentOptions& o) {
+                               const AlignmentOptions& o, const GridStretch& must_cover) {
   std::vector<BandPassedProfile> moving(profiles.size());
   if (reference_index < profiles.size())
     for (std::size_t p = 0; p < profiles.size(); ++p)
       moving[p] = band_passed_for_pair(profiles[p], std::min(profiles[p].size(), profiles[reference_index].size()), h, o);
-  return align_section_band_passed(profiles, h, reference_index, o, std::move(moving));
+  return align_section_band_passed(profiles, h, reference_index, o, std::move(moving), must_cover);
 }
 
 std::vector<std::size_t> reference_candidates(std::span<const std::size_t> samples,
@@ -155,8 +189,10 @@ std::vector<std::size_t> reference_candidates(std::span<const std::size_t> sampl
 }
 
 SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double h,
-                               std::span<const std::size_t> candidates, const AlignmentOptions& o) {
-  if (candidates.size() < 2) return align_section(profiles, h, candidates.empty() ? 0 : candidates.front(), o);
+                               std::span<const std::size_t> candidates, const AlignmentOptions& o,
+                               const GridStretch& must_cover) {
+  if (candidates.size() < 2)
+    return align_section(profiles, h, candidates.empty() ? 0 : candidates.front(), o, must_cover);
   // Each profile band-passed once, for the choice and the alignment after it: with one
   // size (a section's grid) align_profiles of two profiles is align_band_passed of their
   // band-passed runs, and every pair length is that size.
@@ -180,8 +216,8 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
     const std::pair<double, double> score{median(correlations), mean(correlations)};
     if (score > best_score) best_score = score, best = c;
   }
-  return one_size ? align_section_band_passed(profiles, h, best, o, std::move(band_passed))
-                  : align_section(profiles, h, best, o);
+  return one_size ? align_section_band_passed(profiles, h, best, o, std::move(band_passed), must_cover)
+                  : align_section(profiles, h, best, o, must_cover);
 }
 
 void apply_section_alignment(const SectionAlignment& a, double grid_start_m, double h,

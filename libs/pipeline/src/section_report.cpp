@@ -30,7 +30,7 @@ std::vector<std::string> section_flags(const SectionResult& r, const PipelineCon
 }
 
 void report_section(const Section& section, const ConsensusResult& cr, const PipelineConfig& config,
-                    SectionResult& r, const ConsensusResult* noise_twin, bool net_of_noise) {
+                    SectionResult& r, const ConsensusResult* noise_twin, NoiseCorrection correction) {
   const bool hc = cr.model == VehicleModel::half_car;
   const std::size_t G = cr.grid_m.size();
   const std::size_t P = static_cast<std::size_t>(cr.profiles.cols()) / (hc ? 2 : 1);
@@ -45,12 +45,18 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
                     noise_twin->profiles.cols() == cr.profiles.cols();
   const std::vector<double> with_noise = fleet_profile(cr);
   const std::vector<double> noise = twin ? fleet_profile(*noise_twin) : std::vector<double>{};
-  // The twin's fleet profile is a draw of the noise the fleet profile carries (D44).
-  const bool netted = twin && net_of_noise;
-  const std::vector<double> consensus = netted ? subtract_noise_power(with_noise, noise) : with_noise;
-  std::vector<std::vector<double>> passes(P);
+  std::vector<std::vector<double>> passes(P), pass_noise(twin ? P : 0);
   for (std::size_t p = 0; p < P; ++p)
     passes[p] = remove_drift(pass_profile(cr.profiles, p, hc), h, config.drift_cutoff_wavelength_m);
+  for (std::size_t p = 0; p < pass_noise.size(); ++p)
+    pass_noise[p] = remove_drift(pass_profile(noise_twin->profiles, p, hc), h, config.drift_cutoff_wavelength_m);
+  // The twins' profiles are a draw of the noise the passes' profiles carry (D44, D45).
+  const auto matched = [&] { return match_pass_power(with_noise, passes, pass_noise); };
+  const bool netted = twin && correction != NoiseCorrection::none;
+  const std::vector<double> consensus = !netted ? with_noise
+                                        : correction == NoiseCorrection::fleet_noise_power
+                                            ? subtract_noise_power(with_noise, noise)
+                                            : matched();
 
   const double grid_lo = cr.grid_m.front(), grid_hi = grid_lo + h * static_cast<double>(G - 1);
   const auto not_covered = [&] {
@@ -94,7 +100,11 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
   };
   r.iri_m_per_km = iri_of(r.elevation_m);
   r.iri_with_noise_m_per_km = netted ? iri_of(on_report(with_noise)) : r.iri_m_per_km;
-  if (twin) r.iri_noise_m_per_km = iri_of(on_report(noise));
+  if (twin) {
+    r.iri_noise_m_per_km = iri_of(on_report(noise));
+    r.iri_pass_power_m_per_km =
+        correction == NoiseCorrection::pass_power ? r.iri_m_per_km : iri_of(on_report(matched()));
+  }
   try {
     Iso8608FitOptions io = config.iso8608;
     io.max_frequency_cycles_per_m = std::min(io.max_frequency_cycles_per_m, 0.5 / r.profile_shortest_wavelength_m);

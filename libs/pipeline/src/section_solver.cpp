@@ -330,7 +330,11 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
     const auto registration = [&](const ConsensusResult& c) {
       std::vector<std::vector<double>> profiles(segs.size());
       for (std::size_t p = 0; p < segs.size(); ++p) profiles[p] = pass_profile(c.profiles, p, hc);
-      return align_section(profiles, fd0->spacing_m, reference, config.alignment);
+      // A far offset must leave the pass covering the section and the coverage margin
+      // (section_alignment.h step 2b): else the passes' common stretch would not.
+      const GridStretch must_cover{section.start_m - config.min_coverage_margin_m - fd0->grid_start_m,
+                                   section.end_m + config.min_coverage_margin_m - fd0->grid_start_m};
+      return align_section(profiles, fd0->spacing_m, reference, config.alignment, must_cover);
     };
     const auto record_alignments = [&](const std::vector<PassAlignment>& passes) {
       r.alignments = passes;
@@ -470,9 +474,13 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       r.calibrations.clear();
       return finish();
     }
-    const bool net_of_noise = hc && all_known && config.subtract_noise_power;
-    if (net_of_noise || config.report_noise_iri) report_section(section, cr, config, r, &noise_profiles(), net_of_noise);
-    else report_section(section, cr, config, r);
+    const NoiseCorrection correction = hc && all_known && config.subtract_noise_power ? NoiseCorrection::fleet_noise_power
+                                       : !hc && config.sprung_mass_pass_power            ? NoiseCorrection::pass_power
+                                                                                         : NoiseCorrection::none;
+    if (correction != NoiseCorrection::none || config.report_noise_iri)
+      report_section(section, cr, config, r, &noise_profiles(), correction);
+    else
+      report_section(section, cr, config, r);
     if (r.status == SectionStatus::solved && r.iri_m_per_km > kMaxIriAmplification * iri_before_search) {
       r.status = SectionStatus::inconsistent_passes;
       r.message += "consensus IRI " + std::to_string(r.iri_m_per_km) + " m/km is more than " +

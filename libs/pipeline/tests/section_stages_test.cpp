@@ -231,6 +231,35 @@ TEST(SectionAlignment, RoundOnesReferenceIsThePassTheOthersAgreeWith) {
   EXPECT_EQ(align_section(profiles, h, std::size_t{0}, o).reference_pass, 0u);
 }
 
+TEST(SectionAlignment, PassFartherThanTheWindowIsFoundInTheFarSearch) {
+  // Five passes within a metre and one 14 m off (a GNSS error correlated over the pass):
+  // beyond max_lag_m of the others, so the first search cannot find it.
+  const double h = 0.05;
+  const std::size_t n = 3000;
+  const std::vector<double> road = random_profile(n + 800, 13);
+  const std::vector<double> d{0.4, -0.3, 0.8, 0.1, -0.6, 14.0};
+  std::vector<std::vector<double>> profiles;
+  for (double dp : d) {
+    std::vector<double> p(n);
+    for (std::size_t j = 0; j < n; ++j) p[j] = interpolate_on_grid(road, -20.0, h, static_cast<double>(j) * h + dp);
+    profiles.push_back(p);
+  }
+  AlignmentOptions o;
+  o.windowed.window_m = 0;
+  double mean_d = 0;  // the datum: the mean of the five (the far pass is more than 2 m off)
+  for (std::size_t p = 0; p < 5; ++p) mean_d += d[p] / 5;
+  const double want = -(d[5] - mean_d);
+  const SectionAlignment near = align_section(profiles, h, 0, o);
+  EXPECT_GT(std::abs(near.passes[5].offset_m - want), 1.0);
+  o.far_max_lag_m = 25.0;
+  const SectionAlignment far = align_section(profiles, h, 0, o);
+  ASSERT_TRUE(far.passes[5].valid);
+  EXPECT_NEAR(far.passes[5].offset_m, want, 0.02);
+  EXPECT_GT(far.passes[5].correlation, 0.99);
+  // The others keep their offsets, now about a datum the far pass no longer pulls.
+  for (std::size_t p = 0; p < 5; ++p) EXPECT_NEAR(far.passes[p].offset_m, -(d[p] - mean_d), 0.01) << p;
+}
+
 TEST(SectionReport, ProfileIriAndRoadEnd) {
   // A consensus of two identical sprung-mass passes carrying a 5 m sine on 0..140 m.
   const double h = 0.05;

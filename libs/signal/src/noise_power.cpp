@@ -38,4 +38,42 @@ std::vector<double> subtract_noise_power(std::span<const double> profile_m, std:
   return out;
 }
 
+std::vector<double> match_pass_power(std::span<const double> profile_m, std::span<const std::vector<double>> passes_m,
+                                     std::span<const std::vector<double>> pass_noise_draws_m,
+                                     const NoisePowerOptions& options, double max_gain) {
+  const std::size_t n = profile_m.size();
+  if (passes_m.size() != pass_noise_draws_m.size())
+    throw std::invalid_argument("match_pass_power: one noise draw per pass expected");
+  for (std::size_t p = 0; p < passes_m.size(); ++p)
+    if (passes_m[p].size() != n || pass_noise_draws_m[p].size() != n)
+      throw std::invalid_argument("match_pass_power: a pass or noise draw differs in length from the profile");
+  std::vector<double> out(profile_m.begin(), profile_m.end());
+  if (n < 4 || passes_m.empty()) return out;
+  std::vector<double> x(n), y(n);
+  // Prefix sums of the profile's power and of the passes' mean net power.
+  std::vector<double> cx(n + 1, 0.0), ct(n + 1, 0.0), t(n, 0.0);
+  const double w = 1.0 / static_cast<double>(passes_m.size());
+  for (std::size_t p = 0; p < passes_m.size(); ++p) {
+    dct::dct2(passes_m[p], y);
+    for (std::size_t k = 0; k < n; ++k) t[k] += w * y[k] * y[k];
+    dct::dct2(pass_noise_draws_m[p], y);
+    for (std::size_t k = 0; k < n; ++k) t[k] -= w * y[k] * y[k];
+  }
+  dct::dct2(profile_m, x);
+  for (std::size_t k = 0; k < n; ++k) cx[k + 1] = cx[k] + x[k] * x[k], ct[k + 1] = ct[k] + t[k];
+  const double lo_gain = std::sqrt(1.0 - options.max_noise_fraction);
+  for (std::size_t k = 1; k < n; ++k) {
+    const double kd = static_cast<double>(k);
+    const auto lo = static_cast<std::size_t>(std::max(1.0, std::floor(kd / std::numbers::sqrt2)));
+    const auto hi = std::min(n - 1, static_cast<std::size_t>(std::ceil(kd * std::numbers::sqrt2)));
+    const double power = cx[hi + 1] - cx[lo], target = ct[hi + 1] - ct[lo];
+    if (!(power > 0)) continue;
+    x[k] *= std::clamp(std::sqrt(std::max(target, 0.0) / power), lo_gain, max_gain);
+  }
+  dct::dct3(x, out);
+  const double scale = 1.0 / (2.0 * static_cast<double>(n));
+  for (double& v : out) v *= scale;
+  return out;
+}
+
 }  // namespace roadfleet

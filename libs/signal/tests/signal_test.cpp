@@ -176,6 +176,47 @@ TEST(NoisePower, SubtractionLeavesTheRoadsPowerInTheBand) {
   EXPECT_THROW(subtract_noise_power(measured, std::vector<double>(n - 1, 0.0)), std::invalid_argument);
 }
 
+TEST(NoisePower, PassPowerRestoresWhatTheMeanOfShiftedPassesLoses) {
+  // Six passes of one road, each shifted by a few decimetres (a registration error) and
+  // carrying its own noise: their mean loses the short wavelengths where the shifts put
+  // them out of phase; scaled to the passes' power net of their noise it has the road's.
+  const std::size_t n = 2400, P = 6;
+  const double h = 0.05;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<double> road(n + 200);
+  double y = 0;
+  for (double& v : road) v = (y += 2e-4 * normal(rng));
+  const auto noise = [&] {
+    std::vector<double> w(n + 1), out(n);
+    for (double& v : w) v = normal(rng);
+    for (std::size_t i = 0; i < n; ++i) out[i] = 1.2e-3 * (w[i + 1] - w[i]);
+    return out;
+  };
+  const std::vector<int> shift_samples{0, 2, -2, 3, -3, 1};  // 0.1 m rms
+  std::vector<std::vector<double>> passes(P), draws(P);
+  std::vector<double> mean(n, 0.0), truth(n);
+  for (std::size_t i = 0; i < n; ++i) truth[i] = road[i + 100];
+  truth = detrend_polynomial(truth, 1);
+  for (std::size_t p = 0; p < P; ++p) {
+    const std::vector<double> e = noise();
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = road[static_cast<std::size_t>(static_cast<int>(i) + 100 + shift_samples[p])] + e[i];
+    passes[p] = detrend_polynomial(x, 1);
+    draws[p] = noise();
+    for (std::size_t i = 0; i < n; ++i) mean[i] += passes[p][i] / static_cast<double>(P);
+  }
+  const auto band_rms = [&](const std::vector<double>& v, double lo, double hi) {
+    return rms(band_pass_wavelength(v, h, lo, hi));
+  };
+  const double road_band = band_rms(truth, 0.5, 2.0);
+  EXPECT_LT(band_rms(mean, 0.5, 2.0) / road_band, 0.9);
+  const std::vector<double> matched = match_pass_power(mean, passes, draws);
+  EXPECT_NEAR(band_rms(matched, 0.5, 2.0) / road_band, 1.0, 0.08);
+  EXPECT_NEAR(band_rms(matched, 10.0, 60.0) / band_rms(truth, 10.0, 60.0), 1.0, 0.03);
+  EXPECT_THROW(match_pass_power(mean, passes, std::span(draws).first(P - 1)), std::invalid_argument);
+}
+
 TEST(CrossCorrelation, LaggedProductsEqualTheDirectSums) {
   // Unequal lengths, lags beyond the shorter signal's end, a prime length: every lag's sum
   // over the overlap, terms outside either signal zero.

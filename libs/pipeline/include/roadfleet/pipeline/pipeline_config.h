@@ -29,6 +29,10 @@ namespace roadfleet {
 struct AlignmentOptions {
   bool enabled = true;
   double max_lag_m = 10.0;          ///< search window +- this
+  /// > max_lag_m: the passes that correlate worse than the fleet's median (or have no peak)
+  /// are searched again in +- this and take a peak there that correlates at least as well
+  /// as the fleet's median (section_alignment.h step 2b); 0: off.
+  double far_max_lag_m = 0.0;
   double min_wavelength_m = 1.0;    ///< band of the correlated profiles
   double max_wavelength_m = 30.0;
   /// Refinement rounds: round 1 aligns to the reference pass, later rounds to the mean of
@@ -82,6 +86,14 @@ struct PipelineConfig {
   /// twins; D44). Not for estimated vehicles: their estimate damps the road by about as
   /// much as the noise adds, so the two errors cancel and one alone would not.
   bool subtract_noise_power = true;
+  /// Sprung-mass sections: the fleet profile is reported scaled, octave by octave, to its
+  /// passes' mean power net of their noise twins' (signal/noise_power.h match_pass_power;
+  /// D45). The passes' registration scatter (a few decimetres, and false peaks at SNR 30)
+  /// puts their 1-10 m content out of phase, so their mean loses roughness that each pass
+  /// has. Not for half-cars: their search registers each vehicle's profiles (a shift per
+  /// vehicle), and the power of a pass inverted with estimated parameters carries their
+  /// errors, which the mean averages out.
+  bool sprung_mass_pass_power = true;
   /// The consensus searches the vehicle parameters on data band-limited at max speed /
   /// this, where sensor noise does not bias them (consensus/fleet_consensus.h); 0 uses
   /// shortest_wavelength_m.

@@ -11,6 +11,15 @@
 //     a weaker correlation than the fleet's median is searched again in a narrow window
 //     (+-kOutlierOffset_m) around the median. A pass that really is shifted correlates as
 //     well as the others at its offset and keeps it.
+//  2b. Far offsets (AlignmentOptions::far_max_lag_m, before step 2): a GNSS error correlated
+//     over tens of seconds is nearly constant over a pass, so a pass's chainage can err by
+//     2-3 sigma (10-15 m at 5 m), two passes' by more than max_lag_m apart: the true peak lies
+//     outside the window and the pass takes a false one inside it (seen 581-610: sprung-mass
+//     sections 10-19 % low from 1-3 passes of 11-24 placed 8-12 m off). Every pass that
+//     correlates worse than the fleet's median (or has no peak) is searched again, against
+//     the mean of the other aligned passes, in +-far_max_lag_m, and takes a peak there only if it
+//     correlates at least as well as the fleet's median: a wider window alone gives every
+//     pass more false peaks to take (581-610 with max_lag_m 20: sections lost).
 //  3. Datum: each pass's map-matched chainage errs independently (~0.3-0.5 m with 3 m GPS
 //     over tens of fixes), so the fleet's mean offset over the passes within
 //     kOutlierOffset_m of the median is the best absolute chainage the GPS gives (the
@@ -20,6 +29,7 @@
 //     (align_profiles_windowed).
 // A pass whose peak is invalid keeps offset 0 and no datum correction.
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -50,10 +60,17 @@ struct SectionAlignment {
   std::size_t reference_pass = 0;  ///< round 1's reference (index into the profiles)
 };
 
+/// A stretch of the profiles' grid, in metres from its point 0 (default: empty).
+struct GridStretch {
+  double lo_m = std::numeric_limits<double>::infinity();
+  double hi_m = -std::numeric_limits<double>::infinity();
+};
+
 /// Aligns `profiles` (one per pass, same grid of spacing_m, NaN where not covered);
-/// `reference` is the index of the round-1 reference pass.
+/// `reference` is the index of the round-1 reference pass. A far offset (step 2b) is taken
+/// only if the pass, moved by it, still covers `must_cover` (where the section is solved).
 SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double spacing_m,
-                               std::size_t reference, const AlignmentOptions& options);
+                               std::size_t reference, const AlignmentOptions& options, const GridStretch& must_cover = {});
 
 /// The same, the round-1 reference chosen among `reference_candidates` (indices into
 /// profiles): the one the other passes correlate best with (median peak correlation; equal
@@ -64,7 +81,8 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
 /// (held-out S407's reverse lane: the slowest pass was a bus inverted with the nominal
 /// truck; the cars settled 6.5 m from the buses and trucks, registration error 3.5 m rms).
 SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double spacing_m,
-                               std::span<const std::size_t> reference_candidates, const AlignmentOptions& options);
+                               std::span<const std::size_t> reference_candidates, const AlignmentOptions& options,
+                               const GridStretch& must_cover = {});
 
 /// Round-1 reference candidates: each vehicle's longest segment (most samples: the
 /// slowest, least noise per metre), longest first, at most `count`; equal lengths in

@@ -26,11 +26,19 @@ std::vector<double> pass_profile(const Eigen::MatrixXd& profiles, std::size_t pa
 /// iso_class and gd_n0_m3 (an ISO 8608 fit problem goes to result.message). Throws
 /// std::runtime_error when the passes' common stretch does not cover the section.
 /// `consensus` is on the grid of spacing config.grid_spacing_m starting at consensus.grid_m[0].
+/// What the passes' noise twins take out of the reported fleet profile.
+enum class NoiseCorrection {
+  none,
+  fleet_noise_power,  ///< the twins' fleet profile's power (subtract_noise_power, D44)
+  pass_power,         ///< scaled to the passes' power net of their twins' (match_pass_power, D45)
+};
+
 /// `noise_twin`, when given: the same parameters' profiles of the passes' noise twins
 /// (consensus/noise_twin.h) on the same grid. The IRI of their fleet profile over the same
-/// stretch goes to result.iri_noise_m_per_km, and with `net_of_noise` the fleet profile is
-/// reported net of that profile's power (signal/noise_power.h; D44).
+/// stretch goes to result.iri_noise_m_per_km, and the fleet profile is reported corrected
+/// as `correction` says (signal/noise_power.h).
 void report_section(const Section& section, const ConsensusResult& consensus, const PipelineConfig& config,
-                    SectionResult& result, const ConsensusResult* noise_twin = nullptr, bool net_of_noise = false);
+                    SectionResult& result, const ConsensusResult* noise_twin = nullptr,
+                    NoiseCorrection correction = NoiseCorrection::none);
 
 }  // namespace roadfleet

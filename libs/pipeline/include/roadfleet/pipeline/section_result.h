@@ -67,9 +67,14 @@ struct SectionResult {
   /// The IRI the passes' sensor noise alone gives the fleet profile: its noise twin's
   /// (consensus/noise_twin.h) through the same parameters, band and stretch; NaN without.
   double iri_noise_m_per_km = std::numeric_limits<double>::quiet_NaN();
-  /// The fleet profile's IRI before the noise's power was taken out of it
-  /// (PipelineConfig::subtract_noise_power); iri_m_per_km where it was not.
+  /// The fleet profile's IRI before the noise twins corrected it (the noise's power taken
+  /// out, PipelineConfig::subtract_noise_power; or scaled to the passes' power,
+  /// sprung_mass_pass_power); iri_m_per_km where they did not.
   double iri_with_noise_m_per_km = std::numeric_limits<double>::quiet_NaN();
+  /// The IRI of the fleet profile scaled to its passes' mean power net of their noise
+  /// twins' (signal/noise_power.h match_pass_power): iri_m_per_km where that is what is
+  /// reported (sprung_mass_pass_power), a diagnosis elsewhere; NaN without twins.
+  double iri_pass_power_m_per_km = std::numeric_limits<double>::quiet_NaN();
   /// Its 90 % interval (iri_interval.h, docs/decisions.md D18); NaN without a profile.
   IriInterval iri_interval;
   std::vector<std::string> flags;  ///< kFlag*, on sections with a profile

@@ -31,4 +31,14 @@ struct NoisePowerOptions {
 std::vector<double> subtract_noise_power(std::span<const double> profile_m, std::span<const double> noise_draw_m,
                                          const NoisePowerOptions& options = {});
 
+/// `profile_m` scaled, octave by octave (bins as above, phase kept), so that its power is
+/// the mean power of `passes_m` less the mean power of `pass_noise_draws_m` (one draw of each
+/// pass's own noise, same grid): the road's power as one pass carries it, which a mean over
+/// passes loses where their profiles disagree in phase (parameter or registration errors)
+/// and gains where their noise adds. Gains are bounded to [sqrt(1 - max_noise_fraction),
+/// max_gain]. Throws std::invalid_argument on different sizes.
+std::vector<double> match_pass_power(std::span<const double> profile_m, std::span<const std::vector<double>> passes_m,
+                                     std::span<const std::vector<double>> pass_noise_draws_m,
+                                     const NoisePowerOptions& options = {}, double max_gain = 2.0);
+
 }  // namespace roadfleet
