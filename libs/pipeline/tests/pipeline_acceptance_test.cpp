@@ -71,6 +71,15 @@ EvaluationSummary run(const ScenarioConfig& sc, const PipelineConfig& pc, SolveR
   return sum;
 }
 
+// Mean over the sections with a profile of IRI estimate / truth - 1.
+double mean_signed_iri_error(const EvaluationSummary& sum) {
+  double e = 0.0;
+  std::size_t n = 0;
+  for (const auto& s : sum.sections)
+    if (std::isfinite(s.iri_estimate_m_per_km)) e += s.iri_estimate_m_per_km / s.iri_true_m_per_km - 1.0, ++n;
+  return n ? e / static_cast<double>(n) : NAN;
+}
+
 TEST(PipelineAcceptance, Slow_HalfCar1kmSixVehicles) {
   ScenarioConfig sc;
   PipelineConfig pc;
@@ -131,10 +140,34 @@ TEST(PipelineAcceptance, Slow_SprungMass1kmSixVehicles) {
   PipelineConfig pc;
   const auto sum = run(sc, pc);
   EXPECT_EQ(sum.sections_without_profile, 0u);
-  // Issue 4 targets; measured (seed 2026) IRI error 2.3 % / 4.4 %, correlation 0.979 / 0.943.
+  // Issue 4 targets; measured (seed 2026) IRI error 1.6 % / 3.9 %, correlation 0.968 / 0.918
+  // (2.1 % / 4.4 %, 0.978 / 0.943 as the passes' mean, sprung_mass_pass_power off).
   EXPECT_LE(sum.median_iri_error, 0.05);
   EXPECT_LE(sum.worst_iri_error, 0.10);
   EXPECT_GE(sum.worst_band_correlation, 0.9);
+}
+
+TEST(PipelineAcceptance, Slow_KnownSprungMassesReportTheRoughnessEachPassHas) {
+  // Six known sprung masses, SNR 30, two passes each: the fleet profile carries the mean of
+  // the passes' noise, and their registration scatter (0.2-1 m here) puts some of their
+  // 1-10 m content out of phase; each pass's power net of its noise twin's is the road's
+  // (D45). Measured (seed 2026): mean signed IRI error +5.0 % as the passes' mean, +1.0 % at
+  // their power; median |error| 5.1 -> 2.4 %.
+  ScenarioConfig sc;
+  sc.model = VehicleModel::sprung_mass;
+  sc.snr_power_ratio = 30.0;
+  PipelineConfig pc;
+  pc.sprung_mass_pass_power = false;
+  const auto mean = run(sc, pc, nullptr, true);
+  pc.sprung_mass_pass_power = true;
+  const auto matched = run(sc, pc, nullptr, true);
+  std::printf("  mean signed IRI error: %+.1f %% the passes' mean, %+.1f %% at their power; median |error| %.1f -> %.1f %%\n",
+              100 * mean_signed_iri_error(mean), 100 * mean_signed_iri_error(matched), 100 * mean.median_iri_error,
+              100 * matched.median_iri_error);
+  EXPECT_EQ(matched.sections_without_profile, 0u);
+  EXPECT_GT(mean_signed_iri_error(mean), 0.02);
+  EXPECT_LT(std::abs(mean_signed_iri_error(matched)), 0.5 * mean_signed_iri_error(mean));
+  EXPECT_LE(matched.median_iri_error, 0.035);
 }
 
 TEST(PipelineAcceptance, Slow_KnownHalfCarsReportTheRoadNetOfTheSensorNoise) {
@@ -146,18 +179,11 @@ TEST(PipelineAcceptance, Slow_KnownHalfCarsReportTheRoadNetOfTheSensorNoise) {
   sc.snr_power_ratio = 30.0;
   sc.passes_per_vehicle = 1;
   PipelineConfig pc;
-  const auto mean_signed_error = [](const EvaluationSummary& sum) {
-    double e = 0.0;
-    std::size_t n = 0;
-    for (const auto& s : sum.sections)
-      if (std::isfinite(s.iri_estimate_m_per_km)) e += s.iri_estimate_m_per_km / s.iri_true_m_per_km - 1.0, ++n;
-    return n ? e / static_cast<double>(n) : NAN;
-  };
   pc.subtract_noise_power = false;
-  const double with_noise = mean_signed_error(run(sc, pc, nullptr, true));
+  const double with_noise = mean_signed_iri_error(run(sc, pc, nullptr, true));
   pc.subtract_noise_power = true;
   const auto sum = run(sc, pc, nullptr, true);
-  const double net = mean_signed_error(sum);
+  const double net = mean_signed_iri_error(sum);
   std::printf("  mean signed IRI error: %+.1f %% with the noise, %+.1f %% net of it\n", 100 * with_noise, 100 * net);
   EXPECT_EQ(sum.sections_without_profile, 0u);
   EXPECT_GT(with_noise, 0.0);
