@@ -140,7 +140,7 @@ TEST(PipelineAcceptance, Slow_SprungMass1kmSixVehicles) {
   PipelineConfig pc;
   const auto sum = run(sc, pc);
   EXPECT_EQ(sum.sections_without_profile, 0u);
-  // Issue 4 targets; measured (seed 2026) IRI error 1.6 % / 3.9 %, correlation 0.968 / 0.918
+  // Issue 4 targets; measured (seed 2026) IRI error 0.5 % / 3.1 %, correlation 0.969 / 0.947
   // (2.1 % / 4.4 %, 0.978 / 0.943 as the passes' mean, sprung_mass_pass_power off).
   EXPECT_LE(sum.median_iri_error, 0.05);
   EXPECT_LE(sum.worst_iri_error, 0.10);
@@ -151,8 +151,8 @@ TEST(PipelineAcceptance, Slow_KnownSprungMassesReportTheRoughnessEachPassHas) {
   // Six known sprung masses, SNR 30, two passes each: the fleet profile carries the mean of
   // the passes' noise, and their registration scatter (0.2-1 m here) puts some of their
   // 1-10 m content out of phase; each pass's power net of its noise twin's is the road's
-  // (D45). Measured (seed 2026): mean signed IRI error +5.0 % as the passes' mean, +1.0 % at
-  // their power; median |error| 5.1 -> 2.4 %.
+  // (D45). Measured (seed 2026): mean signed IRI error +5.0 % as the passes' mean, -0.8 % at
+  // their power; median |error| 5.1 -> 1.0 % (the vehicles estimated: +6.4 -> +2.6 %, 6.7 -> 2.9 %).
   ScenarioConfig sc;
   sc.model = VehicleModel::sprung_mass;
   sc.snr_power_ratio = 30.0;
@@ -167,7 +167,7 @@ TEST(PipelineAcceptance, Slow_KnownSprungMassesReportTheRoughnessEachPassHas) {
   EXPECT_EQ(matched.sections_without_profile, 0u);
   EXPECT_GT(mean_signed_iri_error(mean), 0.02);
   EXPECT_LT(std::abs(mean_signed_iri_error(matched)), 0.5 * mean_signed_iri_error(mean));
-  EXPECT_LE(matched.median_iri_error, 0.035);
+  EXPECT_LE(matched.median_iri_error, 0.025);
 }
 
 TEST(PipelineAcceptance, Slow_KnownHalfCarsReportTheRoadNetOfTheSensorNoise) {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "dct.h"
+#include "roadfleet/signal/statistics.h"
 
 namespace roadfleet {
 
@@ -41,33 +42,34 @@ std::vector<double> subtract_noise_power(std::span<const double> profile_m, std:
 std::vector<double> match_pass_power(std::span<const double> profile_m, std::span<const std::vector<double>> passes_m,
                                      std::span<const std::vector<double>> pass_noise_draws_m,
                                      const NoisePowerOptions& options, double max_gain) {
-  const std::size_t n = profile_m.size();
-  if (passes_m.size() != pass_noise_draws_m.size())
-    throw std::invalid_argument("match_pass_power: one noise draw per pass expected");
-  for (std::size_t p = 0; p < passes_m.size(); ++p)
+  const std::size_t n = profile_m.size(), P = passes_m.size();
+  if (P != pass_noise_draws_m.size()) throw std::invalid_argument("match_pass_power: one noise draw per pass expected");
+  for (std::size_t p = 0; p < P; ++p)
     if (passes_m[p].size() != n || pass_noise_draws_m[p].size() != n)
       throw std::invalid_argument("match_pass_power: a pass or noise draw differs in length from the profile");
   std::vector<double> out(profile_m.begin(), profile_m.end());
-  if (n < 4 || passes_m.empty()) return out;
-  std::vector<double> x(n), y(n);
-  // Prefix sums of the profile's power and of the passes' mean net power.
-  std::vector<double> cx(n + 1, 0.0), ct(n + 1, 0.0), t(n, 0.0);
-  const double w = 1.0 / static_cast<double>(passes_m.size());
-  for (std::size_t p = 0; p < passes_m.size(); ++p) {
+  if (n < 4 || P == 0) return out;
+  // Prefix sums of the profile's power and of each pass's net power (its power less its
+  // draw's): an octave's sum in O(1) per bin and pass.
+  std::vector<double> x(n), y(n), z(n), cx(n + 1, 0.0);
+  std::vector<std::vector<double>> cp(P, std::vector<double>(n + 1, 0.0));
+  for (std::size_t p = 0; p < P; ++p) {
     dct::dct2(passes_m[p], y);
-    for (std::size_t k = 0; k < n; ++k) t[k] += w * y[k] * y[k];
-    dct::dct2(pass_noise_draws_m[p], y);
-    for (std::size_t k = 0; k < n; ++k) t[k] -= w * y[k] * y[k];
+    dct::dct2(pass_noise_draws_m[p], z);
+    for (std::size_t k = 0; k < n; ++k) cp[p][k + 1] = cp[p][k] + y[k] * y[k] - z[k] * z[k];
   }
   dct::dct2(profile_m, x);
-  for (std::size_t k = 0; k < n; ++k) cx[k + 1] = cx[k] + x[k] * x[k], ct[k + 1] = ct[k] + t[k];
+  for (std::size_t k = 0; k < n; ++k) cx[k + 1] = cx[k] + x[k] * x[k];
   const double lo_gain = std::sqrt(1.0 - options.max_noise_fraction);
+  std::vector<double> octave(P);
   for (std::size_t k = 1; k < n; ++k) {
     const double kd = static_cast<double>(k);
     const auto lo = static_cast<std::size_t>(std::max(1.0, std::floor(kd / std::numbers::sqrt2)));
     const auto hi = std::min(n - 1, static_cast<std::size_t>(std::ceil(kd * std::numbers::sqrt2)));
-    const double power = cx[hi + 1] - cx[lo], target = ct[hi + 1] - ct[lo];
+    const double power = cx[hi + 1] - cx[lo];
     if (!(power > 0)) continue;
+    for (std::size_t p = 0; p < P; ++p) octave[p] = cp[p][hi + 1] - cp[p][lo];
+    const double target = median(octave);
     x[k] *= std::clamp(std::sqrt(std::max(target, 0.0) / power), lo_gain, max_gain);
   }
   dct::dct3(x, out);

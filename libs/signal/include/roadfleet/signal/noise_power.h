@@ -32,11 +32,14 @@ std::vector<double> subtract_noise_power(std::span<const double> profile_m, std:
                                          const NoisePowerOptions& options = {});
 
 /// `profile_m` scaled, octave by octave (bins as above, phase kept), so that its power is
-/// the mean power of `passes_m` less the mean power of `pass_noise_draws_m` (one draw of each
-/// pass's own noise, same grid): the road's power as one pass carries it, which a mean over
-/// passes loses where their profiles disagree in phase (parameter or registration errors)
-/// and gains where their noise adds. Gains are bounded to [sqrt(1 - max_noise_fraction),
-/// max_gain]. Throws std::invalid_argument on different sizes.
+/// the median over the passes of each one's power net of its noise draw's (`passes_m[p]`
+/// less `pass_noise_draws_m[p]`, one draw of that pass's own noise, same grid): the road's
+/// power as one pass carries it, which a mean over passes loses where their profiles
+/// disagree in phase (registration errors) and gains where their noise adds. The median, not
+/// the mean: a pass inverted with parameters a few per cent off carries the road at a gain
+/// 1 + e, and the mean of (1 + e)^2 over passes exceeds 1 by the spread of e, its median
+/// does not. Gains are bounded to [sqrt(1 - max_noise_fraction), max_gain]. Throws
+/// std::invalid_argument on different sizes.
 std::vector<double> match_pass_power(std::span<const double> profile_m, std::span<const std::vector<double>> passes_m,
                                      std::span<const std::vector<double>> pass_noise_draws_m,
                                      const NoisePowerOptions& options = {}, double max_gain = 2.0);
