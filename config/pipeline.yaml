@@ -11,7 +11,7 @@ junction_continuation_m: 60.0 # a pass keeps this much of its record beyond a ju
 shortest_wavelength_m: 1.0    # band limit of the measured signals: cut-off = max speed / this (inverse/band_limit.h)
 profile_band_min_snr: 3.0     # ... sections of known half-cars: lengthened (1.5, 2 m) until the passes' median band SNR reaches this (D28; 0: off)
 subtract_noise_power: true    # ... and their fleet profiles net of the power the passes' sensor noise adds, octave by octave (signal/noise_power.h, D44)
-sprung_mass_pass_power: true  # sprung-mass fleet profiles scaled, octave by octave, to their passes' mean power net of their noise (signal/noise_power.h, D45)
+sprung_mass_pass_power: true  # sprung-mass fleet profiles scaled, octave by octave, to their passes' median power net of their noise (signal/noise_power.h, D45)
 calibration_shortest_wavelength_m: 1.5  # vehicle parameters searched on >= 1.5 m only: no noise bias (consensus/fleet_consensus.h)
 vehicle_shift_min_band_snr: 50   # half-car search also shifts each vehicle's profiles along the road where the passes are this clean (D27)
 calibration_space_band_margin: 1.5  # half-car search cuts the calibration band in space on the grid, the time band limit this much wider: every pass compares the same band whatever its speed (D32, default since D39; 0: off)

@@ -170,6 +170,18 @@ std::vector<double> random_profile(std::size_t n, unsigned seed) {
   return out;
 }
 
+// Pass p sees road(x + d_p) on n points of spacing h, `road` starting at road_start_m.
+std::vector<std::vector<double>> shifted_passes(const std::vector<double>& road, double road_start_m, double h,
+                                                std::size_t n, const std::vector<double>& d) {
+  std::vector<std::vector<double>> profiles;
+  for (double dp : d) {
+    std::vector<double> p(n);
+    for (std::size_t j = 0; j < n; ++j) p[j] = interpolate_on_grid(road, road_start_m, h, static_cast<double>(j) * h + dp);
+    profiles.push_back(p);
+  }
+  return profiles;
+}
+
 TEST(SectionAlignment, RecoversOffsetsAndTakesTheFleetMeanAsDatum) {
   const double h = 0.05;
   const std::size_t n = 3000;  // 150 m
@@ -177,12 +189,7 @@ TEST(SectionAlignment, RecoversOffsetsAndTakesTheFleetMeanAsDatum) {
   // pass p sees road(x + d_p): its chainage x lags the truth by d_p, so its offset (subtracted
   // from its chainage) is -d_p, relative to the fleet's mean.
   const std::vector<double> d{0.4, -0.3, 0.8, 0.1, -0.6};
-  std::vector<std::vector<double>> profiles;
-  for (double dp : d) {
-    std::vector<double> p(n);
-    for (std::size_t j = 0; j < n; ++j) p[j] = interpolate_on_grid(road, -10.0, h, static_cast<double>(j) * h + dp);
-    profiles.push_back(p);
-  }
+  const std::vector<std::vector<double>> profiles = shifted_passes(road, -10.0, h, n, d);
   AlignmentOptions o;
   o.windowed.window_m = 0;
   const SectionAlignment a = align_section(profiles, h, 0, o);
@@ -238,12 +245,7 @@ TEST(SectionAlignment, PassFartherThanTheWindowIsFoundInTheFarSearch) {
   const std::size_t n = 3000;
   const std::vector<double> road = random_profile(n + 800, 13);
   const std::vector<double> d{0.4, -0.3, 0.8, 0.1, -0.6, 14.0};
-  std::vector<std::vector<double>> profiles;
-  for (double dp : d) {
-    std::vector<double> p(n);
-    for (std::size_t j = 0; j < n; ++j) p[j] = interpolate_on_grid(road, -20.0, h, static_cast<double>(j) * h + dp);
-    profiles.push_back(p);
-  }
+  const std::vector<std::vector<double>> profiles = shifted_passes(road, -20.0, h, n, d);
   AlignmentOptions o;
   o.windowed.window_m = 0;
   double mean_d = 0;  // the datum: the mean of the five (the far pass is more than 2 m off)

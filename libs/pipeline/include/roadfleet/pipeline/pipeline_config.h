@@ -87,7 +87,7 @@ struct PipelineConfig {
   /// much as the noise adds, so the two errors cancel and one alone would not.
   bool subtract_noise_power = true;
   /// Sprung-mass sections: the fleet profile is reported scaled, octave by octave, to its
-  /// passes' mean power net of their noise twins' (signal/noise_power.h match_pass_power;
+  /// passes' median power net of their noise twins' (signal/noise_power.h match_pass_power;
   /// D45). The passes' registration scatter (a few decimetres, and false peaks at SNR 30)
   /// puts their 1-10 m content out of phase, so their mean loses roughness that each pass
   /// has. Not for half-cars: their search registers each vehicle's profiles (a shift per

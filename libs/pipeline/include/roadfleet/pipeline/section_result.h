@@ -71,7 +71,7 @@ struct SectionResult {
   /// out, PipelineConfig::subtract_noise_power; or scaled to the passes' power,
   /// sprung_mass_pass_power); iri_m_per_km where they did not.
   double iri_with_noise_m_per_km = std::numeric_limits<double>::quiet_NaN();
-  /// The IRI of the fleet profile scaled to its passes' mean power net of their noise
+  /// The IRI of the fleet profile scaled to its passes' median power net of their noise
   /// twins' (signal/noise_power.h match_pass_power): iri_m_per_km where that is what is
   /// reported (sprung_mass_pass_power), a diagnosis elsewhere; NaN without twins.
   double iri_pass_power_m_per_km = std::numeric_limits<double>::quiet_NaN();
