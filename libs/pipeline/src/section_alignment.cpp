@@ -29,13 +29,22 @@ std::vector<double> shifted_profile(const std::vector<double>& in, double spacin
 
 namespace {
 
-// Mean of the aligned profiles where any covers the grid point (NaN elsewhere).
-std::vector<double> mean_aligned(const std::vector<std::vector<double>>& profiles, const std::vector<double>& offsets,
-                                 double h, std::size_t size) {
+// Each profile moved by its offset (shifted_profile).
+std::vector<std::vector<double>> shifted_profiles(const std::vector<std::vector<double>>& profiles,
+                                                  const std::vector<double>& offsets, double h) {
+  std::vector<std::vector<double>> out(profiles.size());
+  for (std::size_t p = 0; p < profiles.size(); ++p) out[p] = shifted_profile(profiles[p], h, offsets[p]);
+  return out;
+}
+
+// Mean of the shifted profiles but `skip` where any covers the grid point (NaN elsewhere).
+std::vector<double> mean_of_shifted(const std::vector<std::vector<double>>& shifted, std::size_t size,
+                                    std::size_t skip = static_cast<std::size_t>(-1)) {
   std::vector<double> sum(size, 0.0);
   std::vector<int> count(size, 0);
-  for (std::size_t p = 0; p < profiles.size(); ++p) {
-    const auto s = shifted_profile(profiles[p], h, offsets[p]);
+  for (std::size_t p = 0; p < shifted.size(); ++p) {
+    if (p == skip) continue;
+    const auto& s = shifted[p];
     for (std::size_t j = 0; j < s.size() && j < size; ++j)
       if (std::isfinite(s[j])) {
         sum[j] += s[j];
@@ -44,6 +53,12 @@ std::vector<double> mean_aligned(const std::vector<std::vector<double>>& profile
   }
   for (std::size_t j = 0; j < size; ++j) sum[j] = count[j] ? sum[j] / count[j] : NAN;
   return sum;
+}
+
+// Mean of the aligned profiles where any covers the grid point (NaN elsewhere).
+std::vector<double> mean_aligned(const std::vector<std::vector<double>>& profiles, const std::vector<double>& offsets,
+                                 double h, std::size_t size) {
+  return mean_of_shifted(shifted_profiles(profiles, offsets, h), size);
 }
 
 // Pass p's profile band-passed, cut to the length it is correlated at with the reference.
@@ -92,16 +107,14 @@ SectionAlignment align_section_band_passed(const std::vector<std::vector<double>
       if (a.valid) correlations.push_back(a.correlation);
     if (correlations.size() >= 3) {
       const double median_correlation = median(correlations);
+      std::vector<std::vector<double>> shifted = shifted_profiles(profiles, offsets, h);  // at offsets, kept current
       bool moved = false;
       for (std::size_t p = 0; p < P; ++p) {
         if (ar[p].valid && ar[p].correlation >= median_correlation) continue;
         // Against the others only: the mean holds the pass itself at its false offset.
-        std::vector<std::vector<double>> others;
-        std::vector<double> others_offsets;
-        for (std::size_t q = 0; q < P; ++q)
-          if (q != p) others.push_back(profiles[q]), others_offsets.push_back(offsets[q]);
-        const AlignmentResult far = align_profiles(mean_aligned(others, others_offsets, h, reference.size()), profiles[p],
-                                                   h, o.far_max_lag_m, o.min_wavelength_m, o.max_wavelength_m);
+        const AlignmentResult far =
+            align_band_passed(band_passed(mean_of_shifted(shifted, reference.size(), p), pair_size(p)), moving[p], h,
+                              o.far_max_lag_m, o.max_wavelength_m);
         if (!far.valid || far.correlation < median_correlation || std::abs(far.offset_m - offsets[p]) < h) continue;
         // Moved by the offset, the pass covers [first h - offset, last h - offset].
         const auto finite = [](double v) { return std::isfinite(v); };
@@ -113,9 +126,10 @@ SectionAlignment align_section_band_passed(const std::vector<std::vector<double>
         if (lo > must_cover.lo_m || hi < must_cover.hi_m) continue;
         ar[p] = far;
         offsets[p] = far.offset_m;
+        shifted[p] = shifted_profile(profiles[p], h, offsets[p]);
         moved = true;
       }
-      if (moved) reference = mean_aligned(profiles, offsets, h, reference.size());
+      if (moved) reference = mean_of_shifted(shifted, reference.size());
     }
   }
 

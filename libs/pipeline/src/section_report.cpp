@@ -45,7 +45,10 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
                     noise_twin->profiles.cols() == cr.profiles.cols();
   const std::vector<double> with_noise = fleet_profile(cr);
   const std::vector<double> noise = twin ? fleet_profile(*noise_twin) : std::vector<double>{};
-  std::vector<std::vector<double>> passes(P), pass_noise(twin ? P : 0);
+  // The passes' own noise draws: for the pass-power profile where it is reported or, as a
+  // diagnosis, asked for (PipelineConfig::report_noise_iri).
+  const bool pass_power = twin && (correction == NoiseCorrection::pass_power || config.report_noise_iri);
+  std::vector<std::vector<double>> passes(P), pass_noise(pass_power ? P : 0);
   for (std::size_t p = 0; p < P; ++p)
     passes[p] = remove_drift(pass_profile(cr.profiles, p, hc), h, config.drift_cutoff_wavelength_m);
   for (std::size_t p = 0; p < pass_noise.size(); ++p)
@@ -100,11 +103,10 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
   };
   r.iri_m_per_km = iri_of(r.elevation_m);
   r.iri_with_noise_m_per_km = netted ? iri_of(on_report(with_noise)) : r.iri_m_per_km;
-  if (twin) {
-    r.iri_noise_m_per_km = iri_of(on_report(noise));
+  if (twin) r.iri_noise_m_per_km = iri_of(on_report(noise));
+  if (pass_power)
     r.iri_pass_power_m_per_km =
         correction == NoiseCorrection::pass_power ? r.iri_m_per_km : iri_of(on_report(matched()));
-  }
   try {
     Iso8608FitOptions io = config.iso8608;
     io.max_frequency_cycles_per_m = std::min(io.max_frequency_cycles_per_m, 0.5 / r.profile_shortest_wavelength_m);

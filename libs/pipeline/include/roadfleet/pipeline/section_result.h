@@ -73,7 +73,8 @@ struct SectionResult {
   double iri_with_noise_m_per_km = std::numeric_limits<double>::quiet_NaN();
   /// The IRI of the fleet profile scaled to its passes' median power net of their noise
   /// twins' (signal/noise_power.h match_pass_power): iri_m_per_km where that is what is
-  /// reported (sprung_mass_pass_power), a diagnosis elsewhere; NaN without twins.
+  /// reported (sprung_mass_pass_power), a diagnosis elsewhere (PipelineConfig::report_noise_iri);
+  /// NaN otherwise.
   double iri_pass_power_m_per_km = std::numeric_limits<double>::quiet_NaN();
   /// Its 90 % interval (iri_interval.h, docs/decisions.md D18); NaN without a profile.
   IriInterval iri_interval;
