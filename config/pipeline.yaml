@@ -12,6 +12,9 @@ shortest_wavelength_m: 1.0    # band limit of the measured signals: cut-off = ma
 profile_band_min_snr: 3.0     # ... sections of known half-cars: lengthened (1.5, 2 m) until the passes' median band SNR reaches this (D28; 0: off)
 subtract_noise_power: true    # ... and their fleet profiles net of the power the passes' sensor noise adds, octave by octave (signal/noise_power.h, D44)
 sprung_mass_pass_power: true  # sprung-mass fleet profiles scaled, octave by octave, to their passes' median power net of their noise (signal/noise_power.h, D45)
+half_car_pass_power:          # estimated half-cars: the fleet profile moves toward that power as the noise's share s of its IRI grows (D47)
+  noise_share_from: 0.2       # ... not at all for s <= this (>= 1: off)
+  noise_share_to: 0.4         # ... fully for s >= this, linearly between
 calibration_shortest_wavelength_m: 1.5  # vehicle parameters searched on >= 1.5 m only: no noise bias (consensus/fleet_consensus.h)
 vehicle_shift_min_band_snr: 50   # half-car search also shifts each vehicle's profiles along the road where the passes are this clean (D27)
 calibration_space_band_margin: 1.5  # half-car search cuts the calibration band in space on the grid, the time band limit this much wider: every pass compares the same band whatever its speed (D32, default since D39; 0: off)
@@ -84,6 +87,9 @@ alignment:                    # cross-correlation registration of the passes (pi
   far_max_lag_m: 25.0         # passes that correlate worse than the median are searched again in +- this (section_alignment.h step 2b; 0: off)
   min_wavelength_m: 1.0
   max_wavelength_m: 30.0
+  coarse_min_wavelength_m: 0.0   # 8: first registered in 8-60 m, where a pass inverted with parameters far from its vehicle's still has the road's shape; then 1-30 m within +-fine_max_lag_m of that (D48; 0: off)
+  coarse_max_wavelength_m: 60.0
+  fine_max_lag_m: 3.0
   iterations: 2               # 1: against the reference pass; more: against the mean of the aligned passes
   window_m: 25.0              # then a residual offset varying along the pass, from windows of this length (0: off)
   window_step_m: 8.0

@@ -84,7 +84,11 @@ std::vector<MeasuredWheelbase> measure_wheelbases_in_section(const Section& sect
     fronts[p] = axles[p].front_m;
     if (segs[p]->accel_mps2.size() > segs[reference]->accel_mps2.size()) reference = p;
   }
-  const SectionAlignment al = align_section(fronts, h, reference, config.alignment);
+  // One band: the fleet check was validated with it, and the coarse stage (D48) moved a
+  // misplaced wheelbase's correction past its bound in FleetWheelbase tests.
+  AlignmentOptions one_band = config.alignment;
+  one_band.coarse_min_wavelength_m = 0;
+  const SectionAlignment al = align_section(fronts, h, reference, one_band);
   std::vector<std::vector<double>> registered(P);
   for (std::size_t p = 0; p < P; ++p)
     if (al.passes[p].valid) registered[p] = slope(shifted_profile(fronts[p], h, al.passes[p].offset_m), h);

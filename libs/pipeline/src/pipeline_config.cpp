@@ -55,7 +55,7 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   const Reader r{source};
   r.check_keys(node, "",
                {"grid_spacing_m", "section_margin_m", "min_coverage_margin_m", "road_end_allowance_m", "min_distinct_vehicles",
-                "map_matching", "shortest_wavelength_m", "profile_band_min_snr", "subtract_noise_power", "sprung_mass_pass_power", "calibration_shortest_wavelength_m", "calibration_refine_min_band_snr", "calibration_space_band_margin", "calibration_longest_wavelength_m", "calibration_end_trim_m", "calibration_band_edges_m", "calibration_bands_min_vehicles", "vehicle_shift_min_band_snr", "settle_time_s", "newmark_gamma", "drift_cutoff_wavelength_m", "consensus",
+                "map_matching", "shortest_wavelength_m", "profile_band_min_snr", "subtract_noise_power", "sprung_mass_pass_power", "half_car_pass_power", "calibration_shortest_wavelength_m", "calibration_refine_min_band_snr", "calibration_space_band_margin", "calibration_longest_wavelength_m", "calibration_end_trim_m", "calibration_band_edges_m", "calibration_bands_min_vehicles", "vehicle_shift_min_band_snr", "settle_time_s", "newmark_gamma", "drift_cutoff_wavelength_m", "consensus",
                 "alignment", "iri", "default_wheelbase_m", "wheelbase_m", "wheelbase_estimate", "fast_path", "min_fast_path_passes", "max_disagreement", "calibration_merge",
                 "calibrate_sections", "search_from_estimates", "reregistration_rounds", "threads", "iri_interval", "interval_min_vehicles", "max_relative_interval_width",
                 "junction_tolerance_m", "junction_continuation_m"});
@@ -73,6 +73,15 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   r.get(node, "", "profile_band_min_snr", c.profile_band_min_snr);
   r.get(node, "", "subtract_noise_power", c.subtract_noise_power);
   r.get(node, "", "sprung_mass_pass_power", c.sprung_mass_pass_power);
+  if (const auto w = node["half_car_pass_power"]) {
+    const std::string p = "half_car_pass_power";
+    r.check_keys(w, p, {"noise_share_from", "noise_share_to"});
+    auto& o = c.half_car_pass_power;
+    r.get(w, p, "noise_share_from", o.noise_share_from);
+    r.get(w, p, "noise_share_to", o.noise_share_to);
+    if (!(o.noise_share_from >= 0)) r.fail(p + ".noise_share_from", "must be >= 0 (>= 1: off)");
+    if (!(o.noise_share_to > o.noise_share_from)) r.fail(p + ".noise_share_to", "must be > noise_share_from");
+  }
   if (!(c.profile_band_min_snr >= 0)) r.fail("profile_band_min_snr", "must be >= 0");
   r.get(node, "", "calibration_shortest_wavelength_m", c.calibration_shortest_wavelength_m);
   if (c.calibration_shortest_wavelength_m < 0) r.fail("calibration_shortest_wavelength_m", "must be >= 0");
@@ -215,7 +224,8 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
   }
   if (const auto a = node["alignment"]) {
     r.check_keys(a, "alignment",
-                 {"enabled", "max_lag_m", "far_max_lag_m", "min_wavelength_m", "max_wavelength_m", "iterations", "window_m",
+                 {"enabled", "max_lag_m", "far_max_lag_m", "min_wavelength_m", "max_wavelength_m", "coarse_min_wavelength_m",
+                  "coarse_max_wavelength_m", "fine_max_lag_m", "iterations", "window_m",
                   "window_step_m", "window_max_lag_m", "window_min_correlation", "reference_candidates"});
     r.get(a, "alignment", "window_m", c.alignment.windowed.window_m);
     r.get(a, "alignment", "window_step_m", c.alignment.windowed.step_m);
@@ -228,6 +238,12 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
     r.get(a, "alignment", "far_max_lag_m", o.far_max_lag_m);
     r.get(a, "alignment", "min_wavelength_m", o.min_wavelength_m);
     r.get(a, "alignment", "max_wavelength_m", o.max_wavelength_m);
+    r.get(a, "alignment", "coarse_min_wavelength_m", o.coarse_min_wavelength_m);
+    r.get(a, "alignment", "coarse_max_wavelength_m", o.coarse_max_wavelength_m);
+    r.get(a, "alignment", "fine_max_lag_m", o.fine_max_lag_m);
+    if (o.coarse_min_wavelength_m != 0 && !(o.coarse_min_wavelength_m > 0 && o.coarse_max_wavelength_m > o.coarse_min_wavelength_m))
+      r.fail("alignment.coarse_min_wavelength_m", "need 0 (off) or 0 < coarse_min_wavelength_m < coarse_max_wavelength_m");
+    r.positive("alignment.fine_max_lag_m", o.fine_max_lag_m);
     r.get(a, "alignment", "iterations", o.iterations);
     r.get(a, "alignment", "reference_candidates", o.reference_candidates);
     if (o.reference_candidates < 1) r.fail("alignment.reference_candidates", "must be >= 1");

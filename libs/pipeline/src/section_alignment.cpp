@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -176,16 +177,16 @@ SectionAlignment align_section_band_passed(const std::vector<std::vector<double>
   return out;
 }
 
-}  // namespace
-
-SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double h, std::size_t reference_index,
-                               const AlignmentOptions& o, const GridStretch& must_cover) {
+SectionAlignment align_one_band(const std::vector<std::vector<double>>& profiles, double h, std::size_t reference_index,
+                                const AlignmentOptions& o, const GridStretch& must_cover) {
   std::vector<BandPassedProfile> moving(profiles.size());
   if (reference_index < profiles.size())
     for (std::size_t p = 0; p < profiles.size(); ++p)
       moving[p] = band_passed_for_pair(profiles[p], std::min(profiles[p].size(), profiles[reference_index].size()), h, o);
   return align_section_band_passed(profiles, h, reference_index, o, std::move(moving), must_cover);
 }
+
+}  // namespace
 
 std::vector<std::size_t> reference_candidates(std::span<const std::size_t> samples,
                                               std::span<const std::size_t> vehicle,
@@ -202,11 +203,13 @@ std::vector<std::size_t> reference_candidates(std::span<const std::size_t> sampl
   return out;
 }
 
-SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double h,
-                               std::span<const std::size_t> candidates, const AlignmentOptions& o,
-                               const GridStretch& must_cover) {
+namespace {
+
+SectionAlignment align_one_band(const std::vector<std::vector<double>>& profiles, double h,
+                                std::span<const std::size_t> candidates, const AlignmentOptions& o,
+                                const GridStretch& must_cover) {
   if (candidates.size() < 2)
-    return align_section(profiles, h, candidates.empty() ? 0 : candidates.front(), o, must_cover);
+    return align_one_band(profiles, h, candidates.empty() ? 0 : candidates.front(), o, must_cover);
   // Each profile band-passed once, for the choice and the alignment after it: with one
   // size (a section's grid) align_profiles of two profiles is align_band_passed of their
   // band-passed runs, and every pair length is that size.
@@ -231,7 +234,79 @@ SectionAlignment align_section(const std::vector<std::vector<double>>& profiles,
     if (score > best_score) best_score = score, best = c;
   }
   return one_size ? align_section_band_passed(profiles, h, best, o, std::move(band_passed), must_cover)
-                  : align_section(profiles, h, best, o, must_cover);
+                  : align_one_band(profiles, h, best, o, must_cover);
+}
+
+// The coarse band's registration, then the fine band's within +-fine_max_lag_m of it
+// (header). `align(profiles, options, must_cover)` is one band's.
+template <class AlignOneBand>
+SectionAlignment align_coarse_then_fine(const std::vector<std::vector<double>>& profiles, double h,
+                                        const AlignmentOptions& o, const GridStretch& must_cover,
+                                        const AlignOneBand& align) {
+  // The coarse band ends where every pass still overlaps the others by two of its longest
+  // wavelengths at the largest lag (align_band_passed's minimum overlap); narrower than an
+  // octave, the one band alone.
+  double shortest_run_m = std::numeric_limits<double>::infinity();
+  for (const std::vector<double>& x : profiles)
+    shortest_run_m = std::min(shortest_run_m, h * static_cast<double>(std::count_if(x.begin(), x.end(), [](double v) {
+                                                return std::isfinite(v);
+                                              })));
+  const double coarse_max_m =
+      std::min(o.coarse_max_wavelength_m, (shortest_run_m - std::max(o.max_lag_m, o.far_max_lag_m)) / 2.2);
+  if (!(o.coarse_min_wavelength_m > 0) || !(coarse_max_m >= 2 * o.coarse_min_wavelength_m))
+    return align(profiles, o, must_cover);
+  AlignmentOptions coarse = o;
+  coarse.min_wavelength_m = o.coarse_min_wavelength_m;
+  coarse.max_wavelength_m = coarse_max_m;
+  coarse.windowed.window_m = 0;
+  const SectionAlignment c = align(profiles, coarse, must_cover);
+  const std::size_t P = profiles.size();
+  std::vector<double> coarse_m(P, 0.0);
+  std::vector<std::vector<double>> moved(P);
+  for (std::size_t p = 0; p < P; ++p) {
+    if (c.passes[p].valid) coarse_m[p] = c.passes[p].offset_m + c.datum_offset_m;
+    moved[p] = shifted_profile(profiles[p], h, coarse_m[p]);
+  }
+  AlignmentOptions fine = o;
+  fine.max_lag_m = o.fine_max_lag_m;
+  fine.far_max_lag_m = 0;
+  SectionAlignment out = align(moved, fine, {});
+  out.reference_pass = c.reference_pass;
+  // Each pass's raw offset is the sum of the two; the datum (step 3) is taken again on it.
+  std::vector<double> raw, valid_raw;
+  for (std::size_t p = 0; p < P; ++p) {
+    PassAlignment& a = out.passes[p];
+    raw.push_back(coarse_m[p] + a.offset_m + (a.valid ? out.datum_offset_m : 0.0));
+    if (a.valid) valid_raw.push_back(raw.back());
+  }
+  out.datum_offset_m = 0.0;
+  if (!valid_raw.empty()) {
+    const double median_offset = median(valid_raw);
+    std::vector<double> inliers;
+    for (double v : valid_raw)
+      if (std::abs(v - median_offset) <= kOutlierOffset_m) inliers.push_back(v);
+    out.datum_offset_m = mean(inliers);
+  }
+  for (std::size_t p = 0; p < P; ++p)
+    out.passes[p].offset_m = out.passes[p].valid ? raw[p] - out.datum_offset_m : 0.0;
+  return out;
+}
+
+}  // namespace
+
+SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double h, std::size_t reference_index,
+                               const AlignmentOptions& o, const GridStretch& must_cover) {
+  return align_coarse_then_fine(profiles, h, o, must_cover,
+                                [&](const std::vector<std::vector<double>>& x, const AlignmentOptions& b,
+                                    const GridStretch& cover) { return align_one_band(x, h, reference_index, b, cover); });
+}
+
+SectionAlignment align_section(const std::vector<std::vector<double>>& profiles, double h,
+                               std::span<const std::size_t> candidates, const AlignmentOptions& o,
+                               const GridStretch& must_cover) {
+  return align_coarse_then_fine(profiles, h, o, must_cover,
+                                [&](const std::vector<std::vector<double>>& x, const AlignmentOptions& b,
+                                    const GridStretch& cover) { return align_one_band(x, h, candidates, b, cover); });
 }
 
 void apply_section_alignment(const SectionAlignment& a, double grid_start_m, double h,

@@ -47,20 +47,13 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
   const std::vector<double> noise = twin ? fleet_profile(*noise_twin) : std::vector<double>{};
   // The passes' own noise draws: for the pass-power profile where it is reported or, as a
   // diagnosis, asked for (PipelineConfig::report_noise_iri).
-  const bool pass_power = twin && (correction == NoiseCorrection::pass_power || config.report_noise_iri);
+  const bool pass_power = twin && (correction == NoiseCorrection::pass_power ||
+                                   correction == NoiseCorrection::pass_power_by_noise_share || config.report_noise_iri);
   std::vector<std::vector<double>> passes(P), pass_noise(pass_power ? P : 0);
   for (std::size_t p = 0; p < P; ++p)
     passes[p] = remove_drift(pass_profile(cr.profiles, p, hc), h, config.drift_cutoff_wavelength_m);
   for (std::size_t p = 0; p < pass_noise.size(); ++p)
     pass_noise[p] = remove_drift(pass_profile(noise_twin->profiles, p, hc), h, config.drift_cutoff_wavelength_m);
-  // The twins' profiles are a draw of the noise the passes' profiles carry (D44, D45).
-  const auto matched = [&] { return match_pass_power(with_noise, passes, pass_noise); };
-  const bool netted = twin && correction != NoiseCorrection::none;
-  const std::vector<double> consensus = !netted ? with_noise
-                                        : correction == NoiseCorrection::fleet_noise_power
-                                            ? subtract_noise_power(with_noise, noise)
-                                            : matched();
-
   const double grid_lo = cr.grid_m.front(), grid_hi = grid_lo + h * static_cast<double>(G - 1);
   const auto not_covered = [&] {
     return std::runtime_error("the passes' common stretch does not cover the section (" + std::to_string(grid_lo) +
@@ -71,18 +64,7 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
   if (!(report_hi - report_lo >= section.length_m() - 2 * config.road_end_allowance_m - 1e-9)) throw not_covered();
   const std::size_t n = static_cast<std::size_t>(std::floor((report_hi - report_lo) / h + 1e-9)) + 1;
   r.chainage_m.resize(n);
-  r.elevation_m.resize(n);
-  r.spread_m.resize(n);
-  r.pass_profiles_m.assign(P, std::vector<double>(n));
-  for (std::size_t j = 0; j < n; ++j) {
-    const double x = std::min(report_lo + static_cast<double>(j) * h, report_hi);
-    r.chainage_m[j] = x;
-    r.elevation_m[j] = interpolate_on_grid(consensus, grid_lo, h, x);
-    r.spread_m[j] = interpolate_on_grid(cr.spread_m, grid_lo, h, x);
-    for (std::size_t p = 0; p < P; ++p) r.pass_profiles_m[p][j] = interpolate_on_grid(passes[p], grid_lo, h, x);
-  }
-  for (double e : r.elevation_m)
-    if (!std::isfinite(e)) throw not_covered();
+  for (std::size_t j = 0; j < n; ++j) r.chainage_m[j] = std::min(report_lo + static_cast<double>(j) * h, report_hi);
 
   // IRI in the direction of travel.
   const bool forward = section.direction == TravelDirection::forward;
@@ -101,12 +83,41 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
     for (std::size_t j = 0; j < n; ++j) out[j] = interpolate_on_grid(on_grid, grid_lo, h, r.chainage_m[j]);
     return out;
   };
-  r.iri_m_per_km = iri_of(r.elevation_m);
-  r.iri_with_noise_m_per_km = netted ? iri_of(on_report(with_noise)) : r.iri_m_per_km;
+  const std::vector<double> reported_with_noise = on_report(with_noise);
+  for (double e : reported_with_noise)
+    if (!std::isfinite(e)) throw not_covered();
+  const double iri_with_noise = iri_of(reported_with_noise);
   if (twin) r.iri_noise_m_per_km = iri_of(on_report(noise));
+
+  // The twins' profiles are a draw of the noise the passes' profiles carry (D44, D45, D47).
+  PassPowerOptions pass_options;
+  if (correction == NoiseCorrection::pass_power_by_noise_share)
+    pass_options.weight = config.half_car_pass_power.weight(r.iri_noise_m_per_km / iri_with_noise);
+  const auto matched = [&](const PassPowerOptions& o) { return match_pass_power(with_noise, passes, pass_noise, {}, o); };
+  const bool netted = twin && correction != NoiseCorrection::none && pass_options.weight > 0;
+  const std::vector<double> consensus = !netted ? with_noise
+                                        : correction == NoiseCorrection::fleet_noise_power
+                                            ? subtract_noise_power(with_noise, noise)
+                                            : matched(pass_options);
+
+  r.elevation_m.resize(n);
+  r.spread_m.resize(n);
+  r.pass_profiles_m.assign(P, std::vector<double>(n));
+  for (std::size_t j = 0; j < n; ++j) {
+    const double x = r.chainage_m[j];
+    r.elevation_m[j] = interpolate_on_grid(consensus, grid_lo, h, x);
+    r.spread_m[j] = interpolate_on_grid(cr.spread_m, grid_lo, h, x);
+    for (std::size_t p = 0; p < P; ++p) r.pass_profiles_m[p][j] = interpolate_on_grid(passes[p], grid_lo, h, x);
+  }
+  for (double e : r.elevation_m)
+    if (!std::isfinite(e)) throw not_covered();
+
+  r.iri_m_per_km = netted ? iri_of(r.elevation_m) : iri_with_noise;
+  r.iri_with_noise_m_per_km = iri_with_noise;
   if (pass_power)
-    r.iri_pass_power_m_per_km =
-        correction == NoiseCorrection::pass_power ? r.iri_m_per_km : iri_of(on_report(matched()));
+    r.iri_pass_power_m_per_km = netted && pass_options.weight == 1 && correction != NoiseCorrection::fleet_noise_power
+                                    ? r.iri_m_per_km
+                                    : iri_of(on_report(matched({})));
   try {
     Iso8608FitOptions io = config.iso8608;
     io.max_frequency_cycles_per_m = std::min(io.max_frequency_cycles_per_m, 0.5 / r.profile_shortest_wavelength_m);

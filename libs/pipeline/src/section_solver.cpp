@@ -474,9 +474,11 @@ SectionResult solve_section(const Section& section, std::span<const PassSegment>
       r.calibrations.clear();
       return finish();
     }
+    const bool half_car_pass_power = hc && !all_known && config.half_car_pass_power.noise_share_from < 1;
     const NoiseCorrection correction = hc && all_known && config.subtract_noise_power ? NoiseCorrection::fleet_noise_power
                                        : !hc && config.sprung_mass_pass_power            ? NoiseCorrection::pass_power
-                                                                                         : NoiseCorrection::none;
+                                       : half_car_pass_power ? NoiseCorrection::pass_power_by_noise_share
+                                                             : NoiseCorrection::none;
     if (correction != NoiseCorrection::none || config.report_noise_iri)
       report_section(section, cr, config, r, &noise_profiles(), correction);
     else

@@ -191,5 +191,22 @@ TEST(PipelineAcceptance, Slow_KnownHalfCarsReportTheRoadNetOfTheSensorNoise) {
   EXPECT_LE(sum.median_iri_error, 0.03);
 }
 
+TEST(PipelineAcceptance, Slow_EstimatedHalfCarsAtSnr10MoveTowardTheirPassesPower) {
+  // Six unknown half-cars, SNR 10: noise makes a large share of the fleet profile's IRI, and
+  // the fleet mean keeps a sixth of its power and what the search did to damp it (D47).
+  ScenarioConfig sc;
+  sc.snr_power_ratio = 10.0;
+  PipelineConfig pc;
+  pc.half_car_pass_power.noise_share_from = 1.0;  // off
+  const auto mean = run(sc, pc);
+  pc.half_car_pass_power = PassPowerRamp{};
+  const auto ramp = run(sc, pc);
+  std::printf("  mean signed IRI error: %+.1f %% the fleet mean, %+.1f %% with the ramp; median |error| %.1f -> %.1f %%\n",
+              100 * mean_signed_iri_error(mean), 100 * mean_signed_iri_error(ramp), 100 * mean.median_iri_error,
+              100 * ramp.median_iri_error);
+  EXPECT_EQ(ramp.sections_without_profile, 0u);
+  EXPECT_LE(ramp.median_iri_error, 0.05);
+}
+
 }  // namespace
 }  // namespace roadfleet

@@ -248,6 +248,7 @@ TEST(SectionAlignment, PassFartherThanTheWindowIsFoundInTheFarSearch) {
   const std::vector<std::vector<double>> profiles = shifted_passes(road, -20.0, h, n, d);
   AlignmentOptions o;
   o.windowed.window_m = 0;
+  o.coarse_min_wavelength_m = 0;  // step 2b in one band
   double mean_d = 0;  // the datum: the mean of the five (the far pass is more than 2 m off)
   for (std::size_t p = 0; p < 5; ++p) mean_d += d[p] / 5;
   const double want = -(d[5] - mean_d);
@@ -260,6 +261,44 @@ TEST(SectionAlignment, PassFartherThanTheWindowIsFoundInTheFarSearch) {
   EXPECT_GT(far.passes[5].correlation, 0.99);
   // The others keep their offsets, now about a datum the far pass no longer pulls.
   for (std::size_t p = 0; p < 5; ++p) EXPECT_NEAR(far.passes[p].offset_m, -(d[p] - mean_d), 0.01) << p;
+}
+
+TEST(SectionAlignment, CoarseBandFirstKeepsAPassWhoseShortWavelengthsMisleadOnTheRoad) {
+  // A pass inverted with parameters far from its vehicle's (held-out S710: a truck with the
+  // nominal truck's parameters, 7 m off by its GNSS): its long wavelengths are still the
+  // road's, its short ones are not. Here they are the road's 5 m nearer the others, three times as
+  // strong, so in 1-30 m the pass correlates best 5 m from where it is (1 m from the others, no
+  // outlier); in 8-60 m it does not.
+  const double h = 0.05;
+  const std::size_t n = 3000;
+  const std::vector<double> fine = random_profile(n + 1200, 17);
+  std::vector<double> coarse(n + 1200, 0.0);
+  {
+    const std::vector<double> w = random_profile(n + 1200, 19);
+    for (std::size_t j = 0; j < coarse.size(); ++j)  // long wavelengths: a further 10 m moving average
+      for (std::size_t k = j; k < std::min(coarse.size(), j + 200); ++k) coarse[j] += 0.5 * w[k] / 200 * std::sqrt(200.0);
+  }
+  const std::vector<double> d{0.4, -0.3, 0.8, 0.1, -0.6, 6.0};
+  const std::vector<std::vector<double>> long_part = shifted_passes(coarse, -30.0, h, n, d);
+  std::vector<double> d_short = d;
+  d_short[5] -= 5.0;
+  const std::vector<std::vector<double>> short_part = shifted_passes(fine, -30.0, h, n, d_short);
+  std::vector<std::vector<double>> profiles(d.size(), std::vector<double>(n));
+  for (std::size_t p = 0; p < d.size(); ++p)
+    for (std::size_t j = 0; j < n; ++j) profiles[p][j] = long_part[p][j] + (p == 5 ? 3.0 : 1.0) * short_part[p][j];
+  AlignmentOptions o;
+  o.windowed.window_m = 0;
+  double mean_d = 0;
+  for (std::size_t p = 0; p < 5; ++p) mean_d += d[p] / 5;
+  const double want = -(d[5] - mean_d);
+  o.coarse_min_wavelength_m = 0;
+  const SectionAlignment one_band = align_section(profiles, h, 0, o);
+  EXPECT_GT(std::abs(one_band.passes[5].offset_m - want), 3.0) << one_band.passes[5].offset_m;
+  o.coarse_min_wavelength_m = 8.0;
+  const SectionAlignment two_bands = align_section(profiles, h, 0, o);
+  ASSERT_TRUE(two_bands.passes[5].valid);
+  EXPECT_NEAR(two_bands.passes[5].offset_m, want, 0.3);
+  for (std::size_t p = 0; p < 5; ++p) EXPECT_NEAR(two_bands.passes[p].offset_m, -(d[p] - mean_d), 0.05) << p;
 }
 
 TEST(SectionReport, ProfileIriAndRoadEnd) {

@@ -41,14 +41,16 @@ std::vector<double> subtract_noise_power(std::span<const double> profile_m, std:
 
 std::vector<double> match_pass_power(std::span<const double> profile_m, std::span<const std::vector<double>> passes_m,
                                      std::span<const std::vector<double>> pass_noise_draws_m,
-                                     const NoisePowerOptions& options, double max_gain) {
+                                     const NoisePowerOptions& options, const PassPowerOptions& pass_options) {
   const std::size_t n = profile_m.size(), P = passes_m.size();
   if (P != pass_noise_draws_m.size()) throw std::invalid_argument("match_pass_power: one noise draw per pass expected");
+  if (!(pass_options.weight >= 0 && pass_options.weight <= 1))
+    throw std::invalid_argument("match_pass_power: weight must be in [0, 1]");
   for (std::size_t p = 0; p < P; ++p)
     if (passes_m[p].size() != n || pass_noise_draws_m[p].size() != n)
       throw std::invalid_argument("match_pass_power: a pass or noise draw differs in length from the profile");
   std::vector<double> out(profile_m.begin(), profile_m.end());
-  if (n < 4 || P == 0) return out;
+  if (n < 4 || P == 0 || pass_options.weight == 0) return out;
   // Prefix sums of the profile's power and of each pass's net power (its power less its
   // draw's): an octave's sum in O(1) per bin and pass.
   std::vector<double> x(n), y(n), z(n), cx(n + 1, 0.0);
@@ -70,7 +72,8 @@ std::vector<double> match_pass_power(std::span<const double> profile_m, std::spa
     if (!(power > 0)) continue;
     for (std::size_t p = 0; p < P; ++p) octave[p] = cp[p][hi + 1] - cp[p][lo];
     const double target = median(octave);
-    x[k] *= std::clamp(std::sqrt(std::max(target, 0.0) / power), lo_gain, max_gain);
+    const double gain = std::clamp(std::sqrt(std::max(target, 0.0) / power), lo_gain, pass_options.max_gain);
+    x[k] *= pass_options.weight == 1 ? gain : std::pow(gain, pass_options.weight);
   }
   dct::dct3(x, out);
   const double scale = 1.0 / (2.0 * static_cast<double>(n));

@@ -215,6 +215,16 @@ TEST(NoisePower, PassPowerRestoresWhatTheMeanOfShiftedPassesLoses) {
   EXPECT_NEAR(band_rms(matched, 0.5, 2.0) / road_band, 1.0, 0.08);
   EXPECT_NEAR(band_rms(matched, 10.0, 60.0) / band_rms(truth, 10.0, 60.0), 1.0, 0.03);
   EXPECT_THROW(match_pass_power(mean, passes, std::span(draws).first(P - 1)), std::invalid_argument);
+  // Half the weight: the geometric mean of the two powers, so the amplitude's square root.
+  PassPowerOptions half;
+  half.weight = 0.5;
+  const double half_band = band_rms(match_pass_power(mean, passes, draws, {}, half), 0.5, 2.0);
+  EXPECT_NEAR(half_band, std::sqrt(band_rms(mean, 0.5, 2.0) * band_rms(matched, 0.5, 2.0)), 0.02 * half_band);
+  PassPowerOptions none;
+  none.weight = 0;
+  EXPECT_EQ(match_pass_power(mean, passes, draws, {}, none), mean);
+  none.weight = 1.5;
+  EXPECT_THROW(match_pass_power(mean, passes, draws, {}, none), std::invalid_argument);
 }
 
 TEST(CrossCorrelation, LaggedProductsEqualTheDirectSums) {

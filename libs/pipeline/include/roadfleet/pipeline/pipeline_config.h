@@ -24,6 +24,20 @@
 
 namespace roadfleet {
 
+/// How far an estimated half-car fleet profile moves toward its passes' median power
+/// (signal/noise_power.h match_pass_power, PassPowerOptions::weight) by the share s of its
+/// IRI that its passes' sensor noise makes (iri_noise over iri_with_noise, through the noise
+/// twins): weight 0 for s <= noise_share_from, 1 for s >= noise_share_to, linear between.
+struct PassPowerRamp {
+  double noise_share_from = 0.2;
+  double noise_share_to = 0.4;
+  double weight(double noise_share) const {
+    if (!(noise_share > noise_share_from)) return 0.0;
+    if (noise_share >= noise_share_to) return 1.0;
+    return (noise_share - noise_share_from) / (noise_share_to - noise_share_from);
+  }
+};
+
 /// Registration of each pass segment's profile against a reference before the consensus
 /// (GPS chainage of different passes disagrees by metres; see alignment.h).
 struct AlignmentOptions {
@@ -35,6 +49,12 @@ struct AlignmentOptions {
   double far_max_lag_m = 0.0;
   double min_wavelength_m = 1.0;    ///< band of the correlated profiles
   double max_wavelength_m = 30.0;
+  /// > 0: the passes are first registered in the band coarse_min..coarse_max_wavelength_m
+  /// (max_lag_m, far_max_lag_m as above), then in min..max_wavelength_m within
+  /// +-fine_max_lag_m of that (section_alignment.h, D48); 0: one band only.
+  double coarse_min_wavelength_m = 0.0;
+  double coarse_max_wavelength_m = 60.0;
+  double fine_max_lag_m = 3.0;
   /// Refinement rounds: round 1 aligns to the reference pass, later rounds to the mean of
   /// the aligned passes.
   int iterations = 2;
@@ -94,6 +114,13 @@ struct PipelineConfig {
   /// vehicle), and the power of a pass inverted with estimated parameters carries their
   /// errors, which the mean averages out.
   bool sprung_mass_pass_power = true;
+  /// Sections of estimated half-cars: the fleet profile moves toward its passes' median
+  /// power as noise's share of its IRI grows (PassPowerRamp; D47). Where the noise is a small
+  /// share the fleet mean is the better estimate (a pass's power carries its parameters'
+  /// error, which the mean averages out); where it is large, the mean keeps 1/P of the
+  /// noise's power and whatever the search did to damp it, and the passes' net power keeps
+  /// neither. YAML `half_car_pass_power: {noise_share_from, noise_share_to}`; from >= 1: off.
+  PassPowerRamp half_car_pass_power{};
   /// The consensus searches the vehicle parameters on data band-limited at max speed /
   /// this, where sensor noise does not bias them (consensus/fleet_consensus.h); 0 uses
   /// shortest_wavelength_m.

@@ -31,6 +31,8 @@ enum class NoiseCorrection {
   none,
   fleet_noise_power,  ///< the twins' fleet profile's power (subtract_noise_power, D44)
   pass_power,         ///< scaled to the passes' power net of their twins' (match_pass_power, D45)
+  /// toward that power by the noise's share of the IRI (PipelineConfig::half_car_pass_power, D47)
+  pass_power_by_noise_share,
 };
 
 /// `noise_twin`, when given: the same parameters' profiles of the passes' noise twins

@@ -31,6 +31,14 @@ struct NoisePowerOptions {
 std::vector<double> subtract_noise_power(std::span<const double> profile_m, std::span<const double> noise_draw_m,
                                          const NoisePowerOptions& options = {});
 
+struct PassPowerOptions {
+  double max_gain = 2.0;  ///< bound on an octave's amplitude gain
+  /// w in [0, 1]: each octave's gain g is applied as g^w, so that its power is
+  /// P_profile^(1 - w) P_passes^w, the geometric mean of the two estimates of the road's
+  /// power; 0 leaves the profile as it is, 1 gives it the passes' power.
+  double weight = 1.0;
+};
+
 /// `profile_m` scaled, octave by octave (bins as above, phase kept), so that its power is
 /// the median over the passes of each one's power net of its noise draw's (`passes_m[p]`
 /// less `pass_noise_draws_m[p]`, one draw of that pass's own noise, same grid): the road's
@@ -38,10 +46,11 @@ std::vector<double> subtract_noise_power(std::span<const double> profile_m, std:
 /// disagree in phase (registration errors) and gains where their noise adds. The median, not
 /// the mean: a pass inverted with parameters a few per cent off carries the road at a gain
 /// 1 + e, and the mean of (1 + e)^2 over passes exceeds 1 by the spread of e, its median
-/// does not. Gains are bounded to [sqrt(1 - max_noise_fraction), max_gain]. Throws
-/// std::invalid_argument on different sizes.
+/// does not. Gains are bounded to [sqrt(1 - max_noise_fraction), max_gain], then raised to
+/// pass_options.weight. Throws std::invalid_argument on different sizes or a weight outside
+/// [0, 1].
 std::vector<double> match_pass_power(std::span<const double> profile_m, std::span<const std::vector<double>> passes_m,
                                      std::span<const std::vector<double>> pass_noise_draws_m,
-                                     const NoisePowerOptions& options = {}, double max_gain = 2.0);
+                                     const NoisePowerOptions& options = {}, const PassPowerOptions& pass_options = {});
 
 }  // namespace roadfleet
