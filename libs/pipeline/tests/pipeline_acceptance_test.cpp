@@ -194,6 +194,8 @@ TEST(PipelineAcceptance, Slow_KnownHalfCarsReportTheRoadNetOfTheSensorNoise) {
 TEST(PipelineAcceptance, Slow_EstimatedHalfCarsAtSnr10MoveTowardTheirPassesPower) {
   // Six unknown half-cars, SNR 10: noise makes a large share of the fleet profile's IRI, and
   // the fleet mean keeps a sixth of its power and what the search did to damp it (D47).
+  // Measured (seed 2026): mean signed IRI error +2.8 -> +1.2 %, median |error| 2.0 -> 1.5 %,
+  // worst 9.1 -> 6.7 %.
   ScenarioConfig sc;
   sc.snr_power_ratio = 10.0;
   PipelineConfig pc;
@@ -205,7 +207,9 @@ TEST(PipelineAcceptance, Slow_EstimatedHalfCarsAtSnr10MoveTowardTheirPassesPower
               100 * mean_signed_iri_error(mean), 100 * mean_signed_iri_error(ramp), 100 * mean.median_iri_error,
               100 * ramp.median_iri_error);
   EXPECT_EQ(ramp.sections_without_profile, 0u);
-  EXPECT_LE(ramp.median_iri_error, 0.05);
+  EXPECT_LT(std::abs(mean_signed_iri_error(ramp)), 0.7 * std::abs(mean_signed_iri_error(mean)));
+  EXPECT_LE(ramp.median_iri_error, 0.03);
+  EXPECT_LE(ramp.worst_iri_error, 0.08);
 }
 
 }  // namespace
