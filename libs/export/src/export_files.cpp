@@ -109,7 +109,7 @@ std::string sections_csv(std::span<const SectionExport> sections) {
             num(s.solve_seconds, 4), joined(s.alignment_offsets_m, n4), num(s.pass_spread_rms_m, 6),
             text(joined(s.vehicle_ids, [](const std::string& id) { return id; })), opt(s.revision),
             opt(s.updated_unix_ns), num(s.iri_low_m_per_km, 6), num(s.iri_high_m_per_km, 6),
-            text(joined(s.flags, [](const std::string& f) { return f; }))});
+            text(joined(s.flags, [](const std::string& f) { return f; })), text(s.message)});
   return o;
 }
 
@@ -176,6 +176,7 @@ nlohmann::json sections_geojson(const RoadNetwork& net, std::span<const SectionE
                                         {"n_vehicles", s.n_vehicles},
                                         {"status", or_null(!s.status.empty(), s.status)},
                                         {"revision", or_null(s.revision.has_value(), s.revision.value_or(0))},
+                                        {"message", or_null(!s.message.empty(), s.message)},
                                     }});
   }
   return sections_to_geojson(net, features);

@@ -72,10 +72,10 @@ TEST(ExportFiles, SectionsCsvHeaderAndAbsentCells) {
   EXPECT_EQ(l[0],
             "section_id,road_id,direction,start_m,end_m,n_passes,n_vehicles,iri_m_per_km,iso8608_class,status,gd_n0_m3,"
             "objective,solve_seconds,alignment_offsets_m,pass_spread_rms_m,vehicle_ids,revision,"
-            "updated_unix_ns,iri_low_m_per_km,iri_high_m_per_km,flags");
+            "updated_unix_ns,iri_low_m_per_km,iri_high_m_per_km,flags,message");
   // RMS spread sqrt((1+4+4)/3) e-4 = 1.732..e-4; interval and flags as given
-  EXPECT_EQ(l[1], "R1/fwd/1,R1,fwd,100,100.2,4,3,2.34568,B,,,,,,0.000173205,veh-01;veh-02;veh-03,,,2.1,2.6,few_vehicles");
-  EXPECT_EQ(l[2], "R1/rev/0,R1,rev,0,100,1,1,,,,,,,,,,,,,,");
+  EXPECT_EQ(l[1], "R1/fwd/1,R1,fwd,100,100.2,4,3,2.34568,B,,,,,,0.000173205,veh-01;veh-02;veh-03,,,2.1,2.6,few_vehicles,");
+  EXPECT_EQ(l[2], "R1/rev/0,R1,rev,0,100,1,1,,,,,,,,,,,,,,,");
 }
 
 TEST(ExportFiles, SectionsCsvProvenanceAndQuoting) {
@@ -88,11 +88,13 @@ TEST(ExportFiles, SectionsCsvProvenanceAndQuoting) {
   s.revision = 7;
   s.updated_unix_ns = 1'800'000'000'000'000'001LL;
   s.road_id = "Main St, north";
+  s.message = "ISO 8608 class: too short, 100 m";
   const auto l = lines_of(sections_csv(std::vector{s}));
   ASSERT_EQ(l.size(), 2u);
   EXPECT_EQ(l[1],
             "R1/fwd/1,\"Main St, north\",fwd,100,100.2,4,3,2.34568,B,solved,3.2e-05,0.125,1.235,"
-            "0.1235;-0.5,0.000173205,veh-01;veh-02;veh-03,7,1800000000000000001,2.1,2.6,few_vehicles");
+            "0.1235;-0.5,0.000173205,veh-01;veh-02;veh-03,7,1800000000000000001,2.1,2.6,few_vehicles,"
+            "\"ISO 8608 class: too short, 100 m\"");
 }
 
 TEST(ExportFiles, ProfileCsvWithAndWithoutSpread) {

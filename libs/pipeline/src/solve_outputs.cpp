@@ -20,6 +20,7 @@ SectionExport to_section_export(const SectionResult& r) {
   e.objective = r.objective;
   e.solve_seconds = r.solve_seconds;
   for (const auto& a : r.alignments) e.alignment_offsets_m.push_back(a.offset_m);
+  e.message = r.message;
   if (!r.has_profile()) return e;
   e.iri_m_per_km = r.iri_m_per_km;
   e.iri_low_m_per_km = r.iri_interval.low_m_per_km;

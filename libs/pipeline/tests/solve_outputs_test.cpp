@@ -237,6 +237,7 @@ TEST_F(SolveOutputs, UnsolvedSectionIsARowWithoutProfile) {
   r.n_passes = 2;
   r.n_vehicles = 1;
   r.iso_class = Iso8608Class::C;  // meaningless without a profile: not written
+  r.message = "1 distinct vehicle(s); 3 needed";
   const SectionExport e = to_section_export(r);
   EXPECT_FALSE(e.has_profile());
   EXPECT_EQ(e.start_m, 100.0);
@@ -244,6 +245,8 @@ TEST_F(SolveOutputs, UnsolvedSectionIsARowWithoutProfile) {
   EXPECT_TRUE(std::isnan(e.iri_m_per_km));
   const auto line = sections_csv(std::vector{e});
   EXPECT_NE(line.find("\nR1/rev/1,R1,rev,100,200,2,1,,,insufficient_vehicles,"), std::string::npos) << line;
+  // Why, in the last column (the operator's question about a section without a profile).
+  EXPECT_NE(line.find(",1 distinct vehicle(s); 3 needed\n"), std::string::npos) << line;
 }
 
 }  // namespace

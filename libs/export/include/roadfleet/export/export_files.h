@@ -6,10 +6,11 @@
 //       section_id,road_id,direction,start_m,end_m,n_passes,n_vehicles,iri_m_per_km,
 //       iso8608_class (the contract), then status,gd_n0_m3,objective,
 //       solve_seconds,alignment_offsets_m,pass_spread_rms_m,vehicle_ids,revision,
-//       updated_unix_ns,iri_low_m_per_km,iri_high_m_per_km,flags. Lists
+//       updated_unix_ns,iri_low_m_per_km,iri_high_m_per_km,flags,message. Lists
 //       (alignment_offsets_m, vehicle_ids, flags) are ';'-separated; pass_spread_rms_m is
 //       the RMS of the passes' spread about the consensus (a spread, not an uncertainty);
-//       iri_low/high_m_per_km the IRI's 90 % interval (its uncertainty).
+//       iri_low/high_m_per_km the IRI's 90 % interval (its uncertainty); message why a
+//       section has no profile (an offline solve's; empty from the store).
 //   OUT/profiles/<section_file_stem>.csv   chainage_m,elevation_m[,spread_m] for each
 //       section with a profile (spread_m when the section has one).
 //   OUT/plots/<section_file_stem>.svg      section_plot_svg (section_plot.h), same sections.
@@ -19,7 +20,7 @@
 //       n_sections,objective,known,revision,updated_unix_ns.
 //   OUT/sections.geojson (given a road network)   each section as a LineString
 //       (geo sections_to_geojson) with iri_m_per_km, iso8608_class, n_passes,
-//       n_vehicles, status, revision.
+//       n_vehicles, status, revision, message.
 //   OUT/erd/sections/<section_file_stem>.erd   each section's profile as an ERD file (erd.h).
 //   OUT/erd/roads/<road_file_stem>.erd   each road lane's sections joined by chainage
 //       (profile_run.h: datums matched, a run per stretch without gaps); a lane with gaps
@@ -55,12 +56,12 @@ std::string section_file_stem(std::string_view section_id);
 /// File stem of a road lane's files: ("R1", "fwd") -> `R1_fwd`.
 std::string road_file_stem(std::string_view road_id, std::string_view direction);
 
-inline constexpr std::array<std::string_view, 21> kSectionsCsvColumns{
+inline constexpr std::array<std::string_view, 22> kSectionsCsvColumns{
     "section_id",  "road_id",         "direction",   "start_m",       "end_m",
     "n_passes",    "n_vehicles",      "iri_m_per_km", "iso8608_class", "status",
     "gd_n0_m3",    "objective",       "solve_seconds", "alignment_offsets_m",
     "pass_spread_rms_m", "vehicle_ids", "revision",  "updated_unix_ns",
-    "iri_low_m_per_km", "iri_high_m_per_km", "flags"};
+    "iri_low_m_per_km", "iri_high_m_per_km", "flags", "message"};
 
 /// sections.csv, header and one row per section, in the given order.
 std::string sections_csv(std::span<const SectionExport> sections);

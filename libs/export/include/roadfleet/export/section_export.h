@@ -53,6 +53,9 @@ struct SectionExport {
   double objective = std::numeric_limits<double>::quiet_NaN();  ///< consensus J
   double solve_seconds = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> alignment_offsets_m;  ///< per pass segment, as applied
+  /// Why a section has no profile, or what else the pipeline noted (SectionResult::message);
+  /// empty from the store, which keeps published profiles only.
+  std::string message;
 
   // Provenance of a stored profile (nullopt from an offline solve).
   std::optional<std::uint32_t> revision;
