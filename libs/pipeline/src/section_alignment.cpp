@@ -38,6 +38,16 @@ std::vector<std::vector<double>> shifted_profiles(const std::vector<std::vector<
   return out;
 }
 
+// The fleet's datum (header, step 3): the mean of the offsets within kOutlierOffset_m of
+// their median. `offsets` not empty.
+double fleet_datum(const std::vector<double>& offsets) {
+  const double median_offset = median(offsets);
+  std::vector<double> inliers;
+  for (double v : offsets)
+    if (std::abs(v - median_offset) <= kOutlierOffset_m) inliers.push_back(v);
+  return mean(inliers);
+}
+
 // Mean of the shifted profiles but `skip` where any covers the grid point (NaN elsewhere).
 std::vector<double> mean_of_shifted(const std::vector<std::vector<double>>& shifted, std::size_t size,
                                     std::size_t skip = static_cast<std::size_t>(-1)) {
@@ -157,13 +167,7 @@ SectionAlignment align_section_band_passed(const std::vector<std::vector<double>
   valid_offsets.clear();
   for (std::size_t p = 0; p < P; ++p)
     if (ar[p].valid) valid_offsets.push_back(offsets[p]);
-  if (!valid_offsets.empty()) {
-    const double median_offset = median(valid_offsets);
-    std::vector<double> inliers;
-    for (double v : valid_offsets)
-      if (std::abs(v - median_offset) <= kOutlierOffset_m) inliers.push_back(v);
-    out.datum_offset_m = mean(inliers);
-  }
+  if (!valid_offsets.empty()) out.datum_offset_m = fleet_datum(valid_offsets);
 
   // Residuals (step 4) in the aligned frame; offsets relative to the datum.
   ReferenceWindows reference_windows;  // the reference's windows band-passed once for all passes
@@ -279,14 +283,7 @@ SectionAlignment align_coarse_then_fine(const std::vector<std::vector<double>>& 
     raw.push_back(coarse_m[p] + a.offset_m + (a.valid ? out.datum_offset_m : 0.0));
     if (a.valid) valid_raw.push_back(raw.back());
   }
-  out.datum_offset_m = 0.0;
-  if (!valid_raw.empty()) {
-    const double median_offset = median(valid_raw);
-    std::vector<double> inliers;
-    for (double v : valid_raw)
-      if (std::abs(v - median_offset) <= kOutlierOffset_m) inliers.push_back(v);
-    out.datum_offset_m = mean(inliers);
-  }
+  out.datum_offset_m = valid_raw.empty() ? 0.0 : fleet_datum(valid_raw);
   for (std::size_t p = 0; p < P; ++p)
     out.passes[p].offset_m = out.passes[p].valid ? raw[p] - out.datum_offset_m : 0.0;
   return out;
