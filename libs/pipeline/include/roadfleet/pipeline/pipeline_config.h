@@ -110,9 +110,9 @@ struct PipelineConfig {
   /// passes' median power net of their noise twins' (signal/noise_power.h match_pass_power;
   /// D45). The passes' registration scatter (a few decimetres, and false peaks at SNR 30)
   /// puts their 1-10 m content out of phase, so their mean loses roughness that each pass
-  /// has. Not for half-cars: their search registers each vehicle's profiles (a shift per
-  /// vehicle), and the power of a pass inverted with estimated parameters carries their
-  /// errors, which the mean averages out.
+  /// has. Half-cars only by the noise's share (half_car_pass_power): their search registers
+  /// each vehicle's profiles (a shift per vehicle), and the power of a pass inverted with
+  /// estimated parameters carries their errors, which the mean averages out.
   bool sprung_mass_pass_power = true;
   /// Sections of estimated half-cars: the fleet profile moves toward its passes' median
   /// power as noise's share of its IRI grows (PassPowerRamp; D47). Where the noise is a small

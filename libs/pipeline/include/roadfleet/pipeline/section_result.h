@@ -68,13 +68,14 @@ struct SectionResult {
   /// (consensus/noise_twin.h) through the same parameters, band and stretch; NaN without.
   double iri_noise_m_per_km = std::numeric_limits<double>::quiet_NaN();
   /// The fleet profile's IRI before the noise twins corrected it (the noise's power taken
-  /// out, PipelineConfig::subtract_noise_power; or scaled to the passes' power,
-  /// sprung_mass_pass_power); iri_m_per_km where they did not.
+  /// out, PipelineConfig::subtract_noise_power; or scaled toward the passes' power,
+  /// sprung_mass_pass_power, half_car_pass_power); iri_m_per_km where they did not.
   double iri_with_noise_m_per_km = std::numeric_limits<double>::quiet_NaN();
   /// The IRI of the fleet profile scaled to its passes' median power net of their noise
-  /// twins' (signal/noise_power.h match_pass_power): iri_m_per_km where that is what is
-  /// reported (sprung_mass_pass_power), a diagnosis elsewhere (PipelineConfig::report_noise_iri);
-  /// NaN otherwise.
+  /// twins' (signal/noise_power.h match_pass_power, weight 1): iri_m_per_km where that is
+  /// what is reported (sprung_mass_pass_power; half_car_pass_power at a noise share of
+  /// noise_share_to or more), else computed where half_car_pass_power or
+  /// PipelineConfig::report_noise_iri asks for the passes' noise draws; NaN otherwise.
   double iri_pass_power_m_per_km = std::numeric_limits<double>::quiet_NaN();
   /// Its 90 % interval (iri_interval.h, docs/decisions.md D18); NaN without a profile.
   IriInterval iri_interval;
