@@ -80,7 +80,8 @@ PipelineConfig parse_pipeline_config(const YAML::Node& node, const std::string& 
     r.get(w, p, "noise_share_from", o.noise_share_from);
     r.get(w, p, "noise_share_to", o.noise_share_to);
     if (!(o.noise_share_from >= 0)) r.fail(p + ".noise_share_from", "must be >= 0 (>= 1: off)");
-    if (!(o.noise_share_to > o.noise_share_from)) r.fail(p + ".noise_share_to", "must be > noise_share_from");
+    if (o.noise_share_from < 1 && !(o.noise_share_to > o.noise_share_from))
+      r.fail(p + ".noise_share_to", "must be > noise_share_from (unless noise_share_from >= 1: off)");
   }
   if (!(c.profile_band_min_snr >= 0)) r.fail("profile_band_min_snr", "must be >= 0");
   r.get(node, "", "calibration_shortest_wavelength_m", c.calibration_shortest_wavelength_m);

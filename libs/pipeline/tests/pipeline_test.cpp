@@ -44,6 +44,10 @@ TEST(PipelineConfig, DefaultFileMatchesDefaults) {
   EXPECT_EQ(c.consensus.half_car_start_templates, d.consensus.half_car_start_templates);
   EXPECT_EQ(c.consensus.plausibility_weight, d.consensus.plausibility_weight);
   EXPECT_EQ(c.calibration_band_edges_m, d.calibration_band_edges_m);
+  EXPECT_EQ(c.half_car_pass_power.noise_share_from, d.half_car_pass_power.noise_share_from);
+  EXPECT_EQ(c.half_car_pass_power.noise_share_to, d.half_car_pass_power.noise_share_to);
+  EXPECT_EQ(c.alignment.coarse_min_wavelength_m, d.alignment.coarse_min_wavelength_m);
+  EXPECT_EQ(c.alignment.far_max_lag_m, d.alignment.far_max_lag_m);
   const auto& cr = c.consensus.plausible_ranges;
   const auto& dr = d.consensus.plausible_ranges;
   for (const auto& [a, b] : {std::pair{cr.suspension_frequency_hz, dr.suspension_frequency_hz},
@@ -85,6 +89,22 @@ TEST(PipelineConfig, ErrorsNameFileAndKey) {
     EXPECT_NE(std::string(e.what()).find("cfg.yaml: newmark_gamma: expected 0.5 < gamma <= 1"), std::string::npos) << e.what();
   }
   EXPECT_EQ(parse_pipeline_config(YAML::Load("newmark_gamma: 0.55"), "x").newmark_gamma, 0.55);
+  try {
+    parse_pipeline_config(YAML::Load("half_car_pass_power: {noise_share_from: 0.3, noise_share_to: 0.2}"), "cfg.yaml");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cfg.yaml: half_car_pass_power.noise_share_to: must be > noise_share_from"),
+              std::string::npos)
+        << e.what();
+  }
+  // Off: the ramp never reaches a noise share (at most 1).
+  const PassPowerRamp off = parse_pipeline_config(YAML::Load("half_car_pass_power: {noise_share_from: 1}"), "x").half_car_pass_power;
+  EXPECT_EQ(off.weight(0.99), 0.0);
+  const PassPowerRamp ramp;
+  EXPECT_EQ(ramp.weight(0.1), 0.0);
+  EXPECT_NEAR(ramp.weight(0.3), 0.5, 1e-12);
+  EXPECT_EQ(ramp.weight(0.5), 1.0);
+  EXPECT_EQ(ramp.weight(std::numeric_limits<double>::quiet_NaN()), 0.0);  // no noise twins
   for (const char* bad : {"consensus: {plausible_ranges: {damping_ratio: [0.5, 0.1]}}",
                           "consensus: {plausible_ranges: {damping_ratio: 0.1}}",
                           "consensus: {plausible_ranges: {damping: [0.1, 0.5]}}"}) {

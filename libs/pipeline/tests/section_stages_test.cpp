@@ -249,6 +249,7 @@ TEST(SectionAlignment, PassFartherThanTheWindowIsFoundInTheFarSearch) {
   AlignmentOptions o;
   o.windowed.window_m = 0;
   o.coarse_min_wavelength_m = 0;  // step 2b in one band
+  o.far_max_lag_m = 0;
   double mean_d = 0;  // the datum: the mean of the five (the far pass is more than 2 m off)
   for (std::size_t p = 0; p < 5; ++p) mean_d += d[p] / 5;
   const double want = -(d[5] - mean_d);

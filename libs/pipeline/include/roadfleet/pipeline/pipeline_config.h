@@ -46,7 +46,7 @@ struct AlignmentOptions {
   /// > max_lag_m: the passes that correlate worse than the fleet's median (or have no peak)
   /// are searched again in +- this and take a peak there that correlates at least as well
   /// as the fleet's median (section_alignment.h step 2b); 0: off.
-  double far_max_lag_m = 0.0;
+  double far_max_lag_m = 25.0;
   double min_wavelength_m = 1.0;    ///< band of the correlated profiles
   double max_wavelength_m = 30.0;
   /// > 0: the passes are first registered in the band coarse_min..coarse_max_wavelength_m
