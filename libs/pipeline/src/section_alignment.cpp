@@ -247,6 +247,7 @@ template <class AlignOneBand>
 SectionAlignment align_coarse_then_fine(const std::vector<std::vector<double>>& profiles, double h,
                                         const AlignmentOptions& o, const GridStretch& must_cover,
                                         const AlignOneBand& align) {
+  if (!(o.coarse_min_wavelength_m > 0)) return align(profiles, o, must_cover);
   // The coarse band ends where every pass still overlaps the others by two of its longest
   // wavelengths at the largest lag (align_band_passed's minimum overlap); narrower than an
   // octave, the one band alone.
@@ -257,8 +258,7 @@ SectionAlignment align_coarse_then_fine(const std::vector<std::vector<double>>& 
                                               })));
   const double coarse_max_m =
       std::min(o.coarse_max_wavelength_m, (shortest_run_m - std::max(o.max_lag_m, o.far_max_lag_m)) / 2.2);
-  if (!(o.coarse_min_wavelength_m > 0) || !(coarse_max_m >= 2 * o.coarse_min_wavelength_m))
-    return align(profiles, o, must_cover);
+  if (!(coarse_max_m >= 2 * o.coarse_min_wavelength_m)) return align(profiles, o, must_cover);
   AlignmentOptions coarse = o;
   coarse.min_wavelength_m = o.coarse_min_wavelength_m;
   coarse.max_wavelength_m = coarse_max_m;

@@ -45,15 +45,9 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
                     noise_twin->profiles.cols() == cr.profiles.cols();
   const std::vector<double> with_noise = fleet_profile(cr);
   const std::vector<double> noise = twin ? fleet_profile(*noise_twin) : std::vector<double>{};
-  // The passes' own noise draws: for the pass-power profile where it is reported or, as a
-  // diagnosis, asked for (PipelineConfig::report_noise_iri).
-  const bool pass_power = twin && (correction == NoiseCorrection::pass_power ||
-                                   correction == NoiseCorrection::pass_power_by_noise_share || config.report_noise_iri);
-  std::vector<std::vector<double>> passes(P), pass_noise(pass_power ? P : 0);
+  std::vector<std::vector<double>> passes(P);
   for (std::size_t p = 0; p < P; ++p)
     passes[p] = remove_drift(pass_profile(cr.profiles, p, hc), h, config.drift_cutoff_wavelength_m);
-  for (std::size_t p = 0; p < pass_noise.size(); ++p)
-    pass_noise[p] = remove_drift(pass_profile(noise_twin->profiles, p, hc), h, config.drift_cutoff_wavelength_m);
   const double grid_lo = cr.grid_m.front(), grid_hi = grid_lo + h * static_cast<double>(G - 1);
   const auto not_covered = [&] {
     return std::runtime_error("the passes' common stretch does not cover the section (" + std::to_string(grid_lo) +
@@ -93,6 +87,15 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
   PassPowerOptions pass_options;
   if (correction == NoiseCorrection::pass_power_by_noise_share)
     pass_options.weight = config.half_car_pass_power.weight(r.iri_noise_m_per_km / iri_with_noise);
+  const bool by_pass_power = twin && pass_options.weight > 0 &&
+                             (correction == NoiseCorrection::pass_power ||
+                              correction == NoiseCorrection::pass_power_by_noise_share);
+  // The passes' own noise draws: for the pass-power profile where it is reported or, as a
+  // diagnosis, asked for (PipelineConfig::report_noise_iri).
+  const bool pass_power = by_pass_power || (twin && config.report_noise_iri);
+  std::vector<std::vector<double>> pass_noise(pass_power ? P : 0);
+  for (std::size_t p = 0; p < pass_noise.size(); ++p)
+    pass_noise[p] = remove_drift(pass_profile(noise_twin->profiles, p, hc), h, config.drift_cutoff_wavelength_m);
   const auto matched = [&](const PassPowerOptions& o) { return match_pass_power(with_noise, passes, pass_noise, {}, o); };
   const bool netted = twin && correction != NoiseCorrection::none && pass_options.weight > 0;
   const std::vector<double> consensus = !netted ? with_noise
@@ -114,10 +117,8 @@ void report_section(const Section& section, const ConsensusResult& cr, const Pip
 
   r.iri_m_per_km = netted ? iri_of(r.elevation_m) : iri_with_noise;
   r.iri_with_noise_m_per_km = iri_with_noise;
-  if (pass_power)
-    r.iri_pass_power_m_per_km = netted && pass_options.weight == 1 && correction != NoiseCorrection::fleet_noise_power
-                                    ? r.iri_m_per_km
-                                    : iri_of(on_report(matched({})));
+  if (by_pass_power && pass_options.weight == 1) r.iri_pass_power_m_per_km = r.iri_m_per_km;
+  else if (twin && config.report_noise_iri) r.iri_pass_power_m_per_km = iri_of(on_report(matched({})));
   try {
     Iso8608FitOptions io = config.iso8608;
     io.max_frequency_cycles_per_m = std::min(io.max_frequency_cycles_per_m, 0.5 / r.profile_shortest_wavelength_m);

@@ -74,8 +74,8 @@ struct SectionResult {
   /// The IRI of the fleet profile scaled to its passes' median power net of their noise
   /// twins' (signal/noise_power.h match_pass_power, weight 1): iri_m_per_km where that is
   /// what is reported (sprung_mass_pass_power; half_car_pass_power at a noise share of
-  /// noise_share_to or more), else computed where half_car_pass_power or
-  /// PipelineConfig::report_noise_iri asks for the passes' noise draws; NaN otherwise.
+  /// noise_share_to or more), a diagnosis elsewhere where asked for
+  /// (PipelineConfig::report_noise_iri); NaN otherwise.
   double iri_pass_power_m_per_km = std::numeric_limits<double>::quiet_NaN();
   /// Its 90 % interval (iri_interval.h, docs/decisions.md D18); NaN without a profile.
   IriInterval iri_interval;
